@@ -23,6 +23,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// exactly touching bodies) [-].
 constexpr double kTouchTolerance = 1e-12;
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+/// (k + 1) mod m and (k - 1) mod m for 0 <= k < m, without an integer division (a polygon loop does
+/// dozens per pair).
+int next_index(int k, int m) { return k + 1 == m ? 0 : k + 1; }
+int prev_index(int k, int m) { return k == 0 ? m - 1 : k - 1; }
 
 /// Orthonormal (t1, t2, n) with t1 x t2 = n: 2-D coordinates in the common plane.
 struct Frame {
@@ -188,8 +192,8 @@ void face_polygon(const ConvexPolyhedron& p, int f, const Frame& fr, bool is_b, 
   } else {
     // Reversed loop: side from loop[k] to loop[k-1] is the edge of loop position k-1.
     for (int j = 0; j < m; ++j) {
-      const int k = (m - j) % m;
-      out.push_back({fr.project(p.vertices[t.face_vertex[b0 + k]]), enc_b(t.face_edge[b0 + (k + m - 1) % m])});
+      const int k = j == 0 ? 0 : m - j;
+      out.push_back({fr.project(p.vertices[t.face_vertex[b0 + k]]), enc_b(t.face_edge[b0 + prev_index(k, m)])});
     }
   }
 }
@@ -205,7 +209,7 @@ void clip_polygon(std::vector<PolyVertex>& subject, const std::vector<PolyVertex
   static thread_local std::vector<PolyVertex> next;
   const int m = int(clip.size());
   for (int j = 0; j < m && !subject.empty(); ++j) {
-    const Vec2 P = clip[j].p, e = clip[(j + 1) % m].p - P;
+    const Vec2 P = clip[j].p, e = clip[next_index(j, m)].p - P;
     const double elen = e.norm();
     if (elen <= 0) continue;
     const double eps = eps_len * elen;
@@ -213,7 +217,7 @@ void clip_polygon(std::vector<PolyVertex>& subject, const std::vector<PolyVertex
     const int ns = int(subject.size());
     for (int k = 0; k < ns; ++k) {
       const PolyVertex& a = subject[k];
-      const PolyVertex& b = subject[(k + 1) % ns];
+      const PolyVertex& b = subject[next_index(k, ns)];
       const double da = cross2(e, a.p - P), db = cross2(e, b.p - P);
       if (da >= -eps) {
         next.push_back(a);
@@ -294,7 +298,7 @@ bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int
     const Vec2& q = subject[i].p;
     const double ha = fr.height(q, na, da), hb = fr.height(q, nb, db);
     const Vec3 x = fr.lift(q, 0.5 * (ha + hb));
-    const int lin = subject[(i + m - 1) % m].line, lout = subject[i].line;
+    const int lin = subject[prev_index(i, m)].line, lout = subject[i].line;
     out.points.push_back({x, has_area ? w[i] : 0.0, hb - ha, vertex_id(a, fa, b, fb, lin, lout)});
     if (m >= 2) out.polygon.push_back(x);
   }
@@ -317,7 +321,7 @@ bool edge_face(const ConvexPolyhedron& a, const ConvexPolyhedron& b, bool edge_o
   int l0 = -1, l1 = -1;  // clipping line (edge of the face body) that set each end, -1 = edge vertex
   const int m = int(poly.size());
   for (int j = 0; j < m; ++j) {
-    const Vec2 P = poly[j].p, d = poly[(j + 1) % m].p - P;
+    const Vec2 P = poly[j].p, d = poly[next_index(j, m)].p - P;
     const double len = d.norm();
     if (len <= 0) continue;
     const double eps = eps_len * len;
@@ -371,7 +375,7 @@ bool vertex_face(const ConvexPolyhedron& a, const ConvexPolyhedron& b, bool vert
   const double eps_len = 1e-12 * polygon_scale(poly);
   const int m = int(poly.size());
   for (int j = 0; j < m; ++j) {
-    const Vec2 d = poly[(j + 1) % m].p - poly[j].p;
+    const Vec2 d = poly[next_index(j, m)].p - poly[j].p;
     if (cross2(d, q - poly[j].p) < -eps_len * d.norm()) return false;
   }
   const double hv = fr.n.dot(xv), hf = fr.height(q, pf.face_normals[face], pf.face_offsets[face]);
@@ -574,16 +578,7 @@ void flip(Manifold& m) {
 
 bool finite_shape(const Shape& s) {
   switch (kind_of(s)) {
-    case ShapeKind::Polyhedron: {
-      const ConvexPolyhedron& p = std::get<ConvexPolyhedron>(s);
-      if (!p.topology || p.vertices.empty() || p.face_offsets.size() != p.face_normals.size()) return false;
-      // x - x is 0 for a finite x and NaN otherwise: one branch-free sum checks every coordinate.
-      double z = 0;
-      for (const Vec3& v : p.vertices) z += (v.x() - v.x()) + (v.y() - v.y()) + (v.z() - v.z());
-      for (const Vec3& n : p.face_normals) z += (n.x() - n.x()) + (n.y() - n.y()) + (n.z() - n.z());
-      for (const double d : p.face_offsets) z += d - d;
-      return z == 0 && std::isfinite(p.radius);
-    }
+    case ShapeKind::Polyhedron: return std::get<ConvexPolyhedron>(s).finite;  // checked once per pose
     case ShapeKind::Sphere: {
       const Sphere& sp = std::get<Sphere>(s);
       return sp.center.allFinite() && std::isfinite(sp.radius) && sp.radius >= 0;
@@ -711,7 +706,7 @@ bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const N
     const int b0 = t.face_begin[f.index], m = t.loop_size(f.index);
     // The face looks along -n: its loop reversed is counter-clockwise about +n.
     std::vector<int> loop(m);
-    for (int j = 0; j < m; ++j) loop[j] = t.face_vertex[b0 + (m - j) % m];
+    for (int j = 0; j < m; ++j) loop[j] = t.face_vertex[b0 + (j == 0 ? 0 : m - j)];
     std::vector<double> w(m, 0.0);
     double area = 0;
     const Vec2 q0 = fr.project(b.vertices[loop[0]]);

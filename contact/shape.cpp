@@ -72,6 +72,7 @@ ConvexPolyhedron ConvexPolyhedron::from_block(const blocks::Polyhedron& block, c
     for (const Vec3& v : s.vertices) { lo = std::min(lo, n.dot(v)); hi = std::max(hi, n.dot(v)); }
     s.min_width = std::min(s.min_width, hi - lo);
   }
+  s.update_finite();
   return s;
 }
 
@@ -95,6 +96,17 @@ void ConvexPolyhedron::pose_into(const Pose& pose, ConvexPolyhedron& w) const {
   w.center = pose.apply(center);
   w.radius = radius;
   w.min_width = min_width;
+  w.update_finite();
+}
+
+void ConvexPolyhedron::update_finite() {
+  // x - x is 0 for a finite x and NaN otherwise: one branch-free sum checks every coordinate.
+  double z = 0;
+  for (const Vec3& v : vertices) z += (v.x() - v.x()) + (v.y() - v.y()) + (v.z() - v.z());
+  for (const Vec3& n : face_normals) z += (n.x() - n.x()) + (n.y() - n.y()) + (n.z() - n.z());
+  for (const double d : face_offsets) z += d - d;
+  finite = topology != nullptr && !vertices.empty() && face_offsets.size() == face_normals.size() && z == 0 &&
+           std::isfinite(radius);
 }
 
 blocks::Aabb ConvexPolyhedron::bounds() const {

@@ -48,6 +48,10 @@ struct ConvexPolyhedron {
   Vec3 center = Vec3::Zero();      ///< reference point (origin of local coordinates; world centroid when posed) [m]
   double radius = 0.0;             ///< bounding-sphere radius about `center` [m]
   double min_width = 0.0;          ///< smallest width over the face normals (thickness of a sliver) [m]
+  /// Every vertex, normal and offset and the radius are finite, and the arrays agree in size: set by
+  /// from_block() and pose_into() (so that the narrow phase checks a shape once per pose, not once per
+  /// pair); call update_finite() after editing the members by hand.
+  bool finite = false;
 
   /// Builds the shape from a block; local coordinates are x - reference_point.
   /// Throws InputError when the block has no faces or an edge is not shared by exactly two faces.
@@ -56,6 +60,8 @@ struct ConvexPolyhedron {
   ConvexPolyhedron posed(const Pose& pose) const;
   /// Same as posed(), into `out`, reusing its storage (no allocation once sized; for the per-step loop).
   void pose_into(const Pose& pose, ConvexPolyhedron& out) const;
+  /// Recomputes `finite` from the members.
+  void update_finite();
   /// Tight axis-aligned box of the vertices [m].
   blocks::Aabb bounds() const;
 };

@@ -172,10 +172,24 @@ TEST(NarrowCases, IdenticalBlocksSamePlace) {
 TEST(NarrowCases, NonFiniteInputIsAFailureNotACrash) {
   ConvexPolyhedron bad = at(kCube, Vec3::Zero());
   bad.vertices[3].x() = std::numeric_limits<double>::quiet_NaN();
+  bad.update_finite();  // the documented step after editing a shape by hand
   NarrowPhase np;
   Manifold m;
   EXPECT_FALSE(np.detect(0, bad, 1, at(kCube, Vec3(0, 0, 1)), m));
   EXPECT_EQ(np.counters().failures, 1u);
+  EXPECT_EQ(np.counters().contacts, 0u);
+}
+
+TEST(NarrowCases, NonFinitePoseIsAFailureNotACrash) {
+  // A body whose pose blew up (NaN position, or a NaN quaternion): posing marks the shape non-finite.
+  NarrowPhase np;
+  Manifold m;
+  ConvexPolyhedron bad;
+  kCube.pose_into(Pose{Vec3(0, 0, std::numeric_limits<double>::quiet_NaN()), Quat::Identity()}, bad);
+  EXPECT_FALSE(np.detect(0, bad, 1, at(kCube, Vec3(0, 0, 1)), m));
+  kCube.pose_into(Pose{Vec3::Zero(), Quat(std::numeric_limits<double>::quiet_NaN(), 0, 0, 1)}, bad);
+  EXPECT_FALSE(np.detect(0, at(kCube, Vec3(0, 0, 1)), 1, bad, m));
+  EXPECT_EQ(np.counters().failures, 2u);
   EXPECT_EQ(np.counters().contacts, 0u);
 }
 
