@@ -2,3 +2,6 @@ talus_add_bench(bench_engine SOURCES bench_engine.cpp LIBS talus_engine)
 # Speed against accuracy and the stability map (CSV + PNG); not a Google Benchmark: run it by hand.
 add_executable(engine_accuracy accuracy.cpp)
 target_link_libraries(engine_accuracy PRIVATE talus_engine talus_io)
+# Bitwise fingerprint of a few runs (A/B of changes that must keep results); run it by hand.
+add_executable(engine_state_check state_check.cpp)
+target_link_libraries(engine_state_check PRIVATE talus_engine)
