@@ -140,6 +140,14 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
   posed_position_.resize(n);
   posed_orientation_.resize(n);
   posed_valid_.assign(static_cast<std::size_t>(n), 0);
+  // Point-contact area of block i against a block at least as large; computed at detection (where a bad
+  // fraction or volume throws) for the blocks where it is not defined.
+  const double fraction = settings_.joint.point_contact_area_fraction;
+  point_area_.assign(static_cast<std::size_t>(n), 0.0);
+  if (fraction > 0.0 && fraction <= 1.0)
+    for (BodyId i = 0; i < n; ++i)
+      if (volume_[i] > 0.0 && std::isfinite(volume_[i]))
+        point_area_[static_cast<std::size_t>(i)] = joints::point_contact_area(volume_[i], volume_[i], fraction);
 }
 
 
@@ -183,11 +191,25 @@ void ContactModel::compute(World& world, double dt) {
     }
   // Pairs whose normal could have changed since their detection (drift beyond half the normal margin).
   redetect_.clear();
-  if (!need_detection_ && d > 0.0)
-    for (std::size_t s = 0; s < current_.size(); ++s)
-      if (2.0 * current_.drift[s] > current_.normal_margin[s] + kMarginTolerance * (world.radius(current_.a[s]) + world.radius(current_.b[s])) &&
-          (redetect_.empty() || redetect_.back().a != current_.a[s] || redetect_.back().b != current_.b[s]))
-        redetect_.push_back({current_.a[s], current_.b[s]});
+  redetect_pairs_.clear();
+  if (!need_detection_ && d > 0.0) {
+    if (!pair_index_valid_ && !build_pair_index())
+      throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
+    const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+    const double* drift = current_.drift.data();
+    const double* margin = current_.normal_margin.data();
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::size_t begin = pair_begin_[k], end = pair_begin_[k + 1];
+      if (begin == end) continue;
+      const double tolerance = kMarginTolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
+      for (std::size_t s = begin; s < end; ++s)
+        if (2.0 * drift[s] > margin[s] + tolerance) {
+          redetect_.push_back(pairs[k]);
+          redetect_pairs_.push_back(k);
+          break;
+        }
+    }
+  }
   if (any) {
     detect(world, true);
     need_detection_ = false;
@@ -236,6 +258,101 @@ void ContactModel::pose(const World& world, BodyId i) {
   }
 }
 
+namespace {
+
+/// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
+double pair_effective_mass(const World& world, BodyId a, BodyId b) {
+  const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
+  return (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
+}
+
+/// Copies entries [from, from + count) of the per-slot arrays of `src` to `dst` at `to` (the arrays a
+/// re-detection keeps: the law's outputs are rewritten by every evaluation).
+void copy_kept(const SubContactArrays& src, std::size_t from, std::size_t count, SubContactArrays& dst, std::size_t to) {
+  const auto run = [&](const auto& x, auto& y) {
+    std::copy(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(from + count),
+              y.begin() + static_cast<std::ptrdiff_t>(to));
+  };
+  run(src.a, dst.a);
+  run(src.b, dst.b);
+  run(src.feature, dst.feature);
+  run(src.type, dst.type);
+  run(src.point, dst.point);
+  run(src.normal, dst.normal);
+  run(src.area, dst.area);
+  run(src.overlap, dst.overlap);
+  run(src.history, dst.history);
+  run(src.normal_margin, dst.normal_margin);
+  run(src.drift, dst.drift);
+}
+
+}  // namespace
+
+double ContactModel::sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const {
+  if (sc.area > 0.0) return sc.area;
+  const double pa = point_area_[static_cast<std::size_t>(m.a)], pb = point_area_[static_cast<std::size_t>(m.b)];
+  // point_contact_area(V_a, V_b) is that of the smaller block (std::min: a unless V_b < V_a).
+  if (pa > 0.0 && pb > 0.0) return volume_[m.b] < volume_[m.a] ? pb : pa;
+  return joints::point_contact_area(volume_[m.a], volume_[m.b], settings_.joint.point_contact_area_fraction);
+}
+
+std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots& old, std::size_t s) {
+  // Sub-contacts in feature order; the history of a feature the pair had before carries over.
+  detected_order_.resize(m.points.size());
+  std::iota(detected_order_.begin(), detected_order_.end(), 0);
+  std::sort(detected_order_.begin(), detected_order_.end(),
+            [&](int x, int y) { return m.points[x].feature < m.points[y].feature; });
+  std::size_t j = 0;
+  for (int idx : detected_order_) {
+    const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
+    current_.a[s] = m.a;
+    current_.b[s] = m.b;
+    current_.feature[s] = sc.feature;
+    current_.type[s] = m.type;
+    current_.point[s] = sc.point;
+    current_.normal[s] = m.normal;
+    current_.area[s] = sub_contact_area(m, sc);
+    current_.overlap[s] = -sc.gap;
+    current_.normal_margin[s] = m.normal_margin;
+    current_.drift[s] = 0.0;
+    while (j < old.count && old.feature[j] < sc.feature) ++j;
+    if (j < old.count && old.feature[j] == sc.feature) {
+      current_.history[s] = old.history[j];
+      normal_old_[s] = old.normal[j];
+      fresh_[s] = 0;
+      ++j;
+    } else {
+      current_.history[s] = joints::ContactHistory{};
+      normal_old_[s] = m.normal;
+      fresh_[s] = 1;
+    }
+    keep_[s] = 0;
+    ++s;
+  }
+  return s;
+}
+
+bool ContactModel::build_pair_index() {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  const std::size_t m = current_.size();
+  pair_begin_.resize(pairs.size() + 1);
+  std::size_t s = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    pair_begin_[k] = s;
+    while (s < m && current_.a[s] == pairs[k].a && current_.b[s] == pairs[k].b) ++s;
+  }
+  pair_begin_[pairs.size()] = s;
+  // The slots of the last detection are those it did not keep.
+  touched_.clear();
+  for (std::size_t t = 0; t < keep_.size(); ++t)
+    if (!keep_[t]) {
+      if (touched_.empty() || touched_.back()[1] != t) touched_.push_back({t, t});
+      ++touched_.back()[1];
+    }
+  pair_index_valid_ = s == m;
+  return pair_index_valid_;
+}
+
 void ContactModel::detect(World& world, bool full) {
   const int n = world.body_count();
   ++detections_;
@@ -247,6 +364,10 @@ void ContactModel::detect(World& world, bool full) {
       pose(world, p.b);
     }
     world.stage_times().add("contacts.broad_phase", sw.seconds());
+    if (pair_index_valid_ && !layout_changed_) {
+      redetect_in_place(world);
+      return;
+    }
   } else {
     Stopwatch sw;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
@@ -284,10 +405,9 @@ void ContactModel::detect(World& world, bool full) {
     }
     world.stage_times().add("contacts.narrow_phase", sw.seconds());
   }
+  Stopwatch sw;
   // New sub-contact list in key order; histories carried over by a merge with the previous list.
   std::swap(previous_, current_);
-  std::vector<Vec3> previous_normal_old;
-  std::swap(previous_normal_old, normal_old_);
   // Sub-contacts of the pairs that were not re-detected: their range in the previous list.
   auto previous_range = [&](std::size_t& j, const contact::BodyPair& p) {
     while (j < previous_.size() && (previous_.a[j] < p.a || (previous_.a[j] == p.a && previous_.b[j] < p.b))) ++j;
@@ -313,89 +433,185 @@ void ContactModel::detect(World& world, bool full) {
   normal_old_.resize(count);
   fresh_.assign(count, 0);
   keep_.assign(count, 0);
+  pair_begin_.resize(pairs.size() + 1);
+  touched_.clear();
   std::size_t s = 0, j = 0;
-  std::vector<int> order;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
+    pair_begin_[k] = s;
     if (kept(k)) {
       const std::size_t e = previous_range(j, pairs[k]);
-      for (; j < e; ++j, ++s) {
-        current_.a[s] = previous_.a[j];
-        current_.b[s] = previous_.b[j];
-        current_.feature[s] = previous_.feature[j];
-        current_.type[s] = previous_.type[j];
-        current_.point[s] = previous_.point[j];
-        current_.normal[s] = previous_.normal[j];
-        current_.area[s] = previous_.area[j];
-        current_.overlap[s] = previous_.overlap[j];
-        current_.history[s] = previous_.history[j];
-        current_.normal_margin[s] = previous_.normal_margin[j];
-        current_.drift[s] = previous_.drift[j];
-        normal_old_[s] = previous_.normal[j];
-        keep_[s] = 1;
-      }
+      copy_kept(previous_, j, e - j, current_, s);
+      std::copy(previous_.normal.begin() + static_cast<std::ptrdiff_t>(j), previous_.normal.begin() + static_cast<std::ptrdiff_t>(e),
+                normal_old_.begin() + static_cast<std::ptrdiff_t>(s));
+      std::fill(keep_.begin() + static_cast<std::ptrdiff_t>(s), keep_.begin() + static_cast<std::ptrdiff_t>(s + (e - j)), 1);
+      s += e - j;
+      j = e;
       continue;
     }
     if (!hit_[k]) continue;
     const contact::Manifold& m = manifolds_[k];
-    order.resize(m.points.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int x, int y) { return m.points[x].feature < m.points[y].feature; });
-    for (int idx : order) {
-      const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
-      current_.a[s] = m.a;
-      current_.b[s] = m.b;
-      current_.feature[s] = sc.feature;
-      current_.type[s] = m.type;
-      current_.point[s] = sc.point;
-      current_.normal[s] = m.normal;
-      current_.area[s] = sc.area > 0.0 ? sc.area
-                                       : joints::point_contact_area(volume_[m.a], volume_[m.b],
-                                                                    settings_.joint.point_contact_area_fraction);
-      current_.overlap[s] = -sc.gap;
-      current_.normal_margin[s] = m.normal_margin;
-      current_.drift[s] = 0.0;
-      const Key key{m.a, m.b, sc.feature};
-      while (j < previous_.size() && Key{previous_.a[j], previous_.b[j], previous_.feature[j]} < key) ++j;
-      if (j < previous_.size() && Key{previous_.a[j], previous_.b[j], previous_.feature[j]} == key) {
-        current_.history[s] = previous_.history[j];
-        normal_old_[s] = previous_.normal[j];
-        ++j;
-      } else {
-        current_.history[s] = joints::ContactHistory{};
-        normal_old_[s] = m.normal;
-        fresh_[s] = 1;
-      }
-      ++s;
-    }
+    // The previous sub-contacts of this pair (the merge cursor skips those of pairs that are gone).
+    while (j < previous_.size() && (previous_.a[j] < m.a || (previous_.a[j] == m.a && previous_.b[j] < m.b))) ++j;
+    std::size_t e = j;
+    while (e < previous_.size() && previous_.a[e] == m.a && previous_.b[e] == m.b) ++e;
+    const std::size_t first = s;
+    s = write_detected(m, Slots{previous_.feature.data() + j, previous_.normal.data() + j, previous_.history.data() + j, e - j}, s);
+    touched_.push_back({first, s});
+    j = e;
   }
+  pair_begin_[pairs.size()] = s;
+  pair_index_valid_ = true;
   layout_changed_ = true;
+  world.stage_times().add("contacts.list", sw.seconds());
+}
+
+void ContactModel::redetect_in_place(World& world) {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  const std::size_t r = redetect_pairs_.size();
+  if (narrow_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    narrow_.resize(static_cast<std::size_t>(omp_get_max_threads()), contact::NarrowPhase(settings_.detection.narrow));
+  {
+    Stopwatch sw;
+    manifolds_.resize(pairs.size());
+    hit_.resize(pairs.size());
+#pragma omp parallel for schedule(dynamic, 64) if (static_cast<std::ptrdiff_t>(r) >= kParallelMin)
+    for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(r); ++q) {
+      const std::size_t k = redetect_pairs_[static_cast<std::size_t>(q)];
+      const contact::BodyPair& p = pairs[k];
+      contact::NarrowPhase& np = narrow_[static_cast<std::size_t>(omp_get_thread_num())];
+      hit_[k] = np.detect(p.a, posed_[p.a], p.b, posed_[p.b], manifolds_[k]) ? 1 : 0;
+    }
+    world.stage_times().add("contacts.narrow_phase", sw.seconds());
+  }
+  Stopwatch sw;
+  // The slots detected last time are kept now: a rebuild would give them keep 1, fresh 0 and their normal
+  // as the previous one.
+  for (const std::array<std::size_t, 2>& t : touched_)
+    for (std::size_t s = t[0]; s < t[1]; ++s) {
+      keep_[s] = 1;
+      fresh_[s] = 0;
+      normal_old_[s] = current_.normal[s];
+    }
+  touched_.clear();
+  const auto new_count = [&](std::size_t k) { return hit_[k] ? manifolds_[k].points.size() : std::size_t{0}; };
+  bool same_layout = true;
+  for (std::size_t k : redetect_pairs_) same_layout = same_layout && new_count(k) == pair_begin_[k + 1] - pair_begin_[k];
+  if (same_layout) {
+    // Every re-detected pair has as many sub-contacts as before: overwrite its range (old features,
+    // normals and histories copied aside first, for the merge).
+    for (std::size_t k : redetect_pairs_) {
+      const std::size_t begin = pair_begin_[k], end = pair_begin_[k + 1];
+      if (begin == end) continue;
+      old_feature_.assign(current_.feature.begin() + static_cast<std::ptrdiff_t>(begin), current_.feature.begin() + static_cast<std::ptrdiff_t>(end));
+      old_normal_.assign(current_.normal.begin() + static_cast<std::ptrdiff_t>(begin), current_.normal.begin() + static_cast<std::ptrdiff_t>(end));
+      old_history_.assign(current_.history.begin() + static_cast<std::ptrdiff_t>(begin), current_.history.begin() + static_cast<std::ptrdiff_t>(end));
+      write_detected(manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), end - begin}, begin);
+      for (std::size_t s = begin; s < end; ++s) law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+      touched_.push_back({begin, end});
+    }
+    world.stage_times().add("contacts.list", sw.seconds());
+    return;
+  }
+  // Splice into the other buffer: the re-detected pairs are written at their new slots now; the runs of
+  // kept pairs between them are copied chunk by chunk by the next evaluate_laws() (splice_), while their
+  // data passes through the cache anyway.
+  std::size_t count = current_.size();
+  for (std::size_t k : redetect_pairs_) count = count - (pair_begin_[k + 1] - pair_begin_[k]) + new_count(k);
+  std::swap(previous_, current_);
+  std::swap(previous_normal_old_, normal_old_);
+  std::swap(previous_law_of_, law_of_);
+  std::swap(previous_effective_mass_, effective_mass_);
+  current_.resize(count);
+  normal_old_.resize(count);
+  law_of_.resize(count);
+  effective_mass_.resize(count);
+  fresh_.assign(count, 0);
+  keep_.assign(count, 1);
+  splice_.clear();
+  std::size_t from = 0, to = 0;  // next unread slot of previous_, next slot of current_
+  const auto copy_run = [&](std::size_t until) {
+    if (until > from) splice_.push_back({to, to + (until - from), from});
+    to += until - from;
+    from = until;
+  };
+  std::size_t first_changed = pairs.size();  // first re-detected pair whose sub-contact count changed
+  for (std::size_t k : redetect_pairs_) {
+    const std::size_t begin = pair_begin_[k], end = pair_begin_[k + 1];
+    copy_run(begin);
+    const std::size_t first = to;
+    if (hit_[k]) {
+      to = write_detected(manifolds_[k], Slots{previous_.feature.data() + begin, previous_.normal.data() + begin, previous_.history.data() + begin, end - begin}, to);
+      const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
+      for (std::size_t s = first; s < to; ++s) {
+        law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+        effective_mass_[s] = mass;
+      }
+      touched_.push_back({first, to});
+    }
+    if (first_changed == pairs.size() && to - first != end - begin) first_changed = k;
+    from = end;
+  }
+  copy_run(previous_.size());
+  splice_pending_ = true;
+  // Pair ranges from the first changed pair on (the ranges before it did not move).
+  std::size_t q = static_cast<std::size_t>(std::lower_bound(redetect_pairs_.begin(), redetect_pairs_.end(), first_changed) -
+                                           redetect_pairs_.begin());
+  std::size_t s = pair_begin_[first_changed], old_begin = pair_begin_[first_changed];
+  for (std::size_t k = first_changed; k < pairs.size(); ++k) {
+    const std::size_t old_next = pair_begin_[k + 1];
+    const bool detected = q < r && redetect_pairs_[q] == k;
+    pair_begin_[k] = s;
+    s += detected ? new_count(k) : old_next - old_begin;
+    if (detected) ++q;
+    old_begin = old_next;
+  }
+  pair_begin_[pairs.size()] = s;
+  world.stage_times().add("contacts.list", sw.seconds());
 }
 
 void ContactModel::index_sub_contacts(const World& world) {
   const int n = world.body_count();
   const std::size_t m = current_.size();
+  if (!pair_index_valid_ && !build_pair_index())
+    throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
   law_of_.resize(m);
   effective_mass_.resize(m);
   for (std::size_t s = 0; s < m; ++s) {
-    const BodyId a = current_.a[s], b = current_.b[s];
-    law_of_[s] = law_index(a, b, current_.feature[s]);
-    const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
-    effective_mass_[s] = (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
+    law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+    effective_mass_[s] = pair_effective_mass(world, current_.a[s], current_.b[s]);
   }
-  // Per-body gather lists (CSR) in sub-contact order.
+  // Per-body gather lists (CSR) of pair indices in pair order.
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   body_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (std::size_t s = 0; s < m; ++s) {
-    ++body_begin_[static_cast<std::size_t>(current_.a[s]) + 1];
-    ++body_begin_[static_cast<std::size_t>(current_.b[s]) + 1];
+  for (const contact::BodyPair& p : pairs) {
+    ++body_begin_[static_cast<std::size_t>(p.a) + 1];
+    ++body_begin_[static_cast<std::size_t>(p.b) + 1];
   }
   for (int i = 0; i < n; ++i) body_begin_[static_cast<std::size_t>(i) + 1] += body_begin_[static_cast<std::size_t>(i)];
-  body_items_.resize(2 * m);
+  body_pairs_.resize(2 * pairs.size());
   std::vector<int> fill(body_begin_.begin(), body_begin_.end() - 1);
-  for (std::size_t s = 0; s < m; ++s) {
-    body_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(current_.a[s])]++)] = static_cast<int>(2 * s);
-    body_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(current_.b[s])]++)] = static_cast<int>(2 * s + 1);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    body_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs[k].a)]++)] = static_cast<int>(k);
+    body_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs[k].b)]++)] = static_cast<int>(k);
   }
   layout_changed_ = false;
+}
+
+void ContactModel::copy_spliced(std::size_t begin, std::size_t end) {
+  // The runs are sorted by destination; start at the last one that begins at or before `begin`.
+  auto run = std::upper_bound(splice_.begin(), splice_.end(), begin,
+                              [](std::size_t s, const std::array<std::size_t, 3>& r) { return s < r[0]; });
+  if (run != splice_.begin()) --run;
+  for (; run != splice_.end() && (*run)[0] < end; ++run) {
+    const std::size_t lo = std::max(begin, (*run)[0]), hi = std::min(end, (*run)[1]);
+    if (lo >= hi) continue;
+    const std::size_t src = (*run)[2] + (lo - (*run)[0]), n = hi - lo;
+    copy_kept(previous_, src, n, current_, lo);
+    const auto at = [](auto& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
+    std::copy(at(previous_normal_old_, src), at(previous_normal_old_, src + n), at(normal_old_, lo));
+    std::copy(at(previous_law_of_, src), at(previous_law_of_, src + n), at(law_of_, lo));
+    std::copy(at(previous_effective_mass_, src), at(previous_effective_mass_, src + n), at(effective_mass_, lo));
+  }
 }
 
 void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all) {
@@ -424,6 +640,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const int* law_of = law_of_.data();
   const double* effective_mass = effective_mass_.data();
   const joints::JointLaw* laws = laws_.data();
+  const bool splice = splice_pending_;
   // One pass per sub-contact: rigid-motion update of the kept geometry (overlap change = relative normal
   // velocity x the last step, point moved with the mean motion, at the point before the move), then the
   // law at the moved point. Energies are summed per fixed chunk in sub-contact order (thread-count
@@ -432,6 +649,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
     double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0;
     const std::size_t end = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk);
+    if (splice) copy_spliced(static_cast<std::size_t>(c) * kChunk, end);
     for (std::size_t s = static_cast<std::size_t>(c) * kChunk; s < end; ++s) {
       const BodyId a = A[s], b = B[s];
       // Rigid motion of both blocks, read once (World::point_velocity: v + w x (p - x)).
@@ -497,6 +715,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum};
   }
   first_evaluation_ = false;
+  splice_pending_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
   for (const std::array<double, 3>& cs : chunk_sums_) {
     elastic_total += cs[0];
@@ -513,25 +732,32 @@ void ContactModel::gather(World& world) {
   const Vec3* point = current_.point.data();
   const Vec3* force = current_.force.data();
   const int* begin = body_begin_.data();
-  const int* items = body_items_.data();
+  const int* body_pairs = body_pairs_.data();
+  const std::size_t* pair_begin = pair_begin_.data();
+  const contact::BodyPair* pairs = broad_->pairs().data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     double magnitude = 0.0;
-    for (int k = begin[i]; k < begin[i + 1]; ++k) {
-      const int item = items[k];
-      const std::size_t s = static_cast<std::size_t>(item / 2);
-      const Vec3& fs = force[s];
+    for (int q = begin[i]; q < begin[i + 1]; ++q) {
+      const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
       // Torque about the centroid of the force at the sub-contact point (b receives +F, a receives -F).
-      if (item % 2) {
-        f += fs;
-        t += (point[s] - x).cross(fs);
+      if (pairs[k].b == i) {
+        for (std::size_t s = pair_begin[k]; s < pair_begin[k + 1]; ++s) {
+          const Vec3& fs = force[s];
+          f += fs;
+          t += (point[s] - x).cross(fs);
+          magnitude += fs.norm();
+        }
       } else {
-        f -= fs;
-        t += -(point[s] - x).cross(fs);
+        for (std::size_t s = pair_begin[k]; s < pair_begin[k + 1]; ++s) {
+          const Vec3& fs = force[s];
+          f -= fs;
+          t += -(point[s] - x).cross(fs);
+          magnitude += fs.norm();
+        }
       }
-      magnitude += fs.norm();
     }
     world.add_contact_resultant(i, f, t, magnitude);
   }
@@ -609,6 +835,9 @@ void ContactModel::import_state(const ContactModelState& s) {
   friction_ = s.friction;
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
+  if (!build_pair_index())
+    throw InputError("contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "
+                     "that is not a candidate pair of the restored broad phase");
 }
 
 }  // namespace talus::engine

@@ -113,6 +113,26 @@ class ContactModel : public Interactions {
   /// Narrow phase of the pairs with a moved block (full: all blocks posed, broad phase updated) or, when
   /// no block moved (full = false), of the pairs in redetect_ only.
   void detect(World& world, bool full);
+  /// Margin re-detection of the pairs redetect_pairs_ (pair list unchanged): writes their new
+  /// sub-contacts over their ranges when no pair's sub-contact count changed, else splices the list
+  /// (runs of the other pairs copied in bulk). Same list, histories and flags as a rebuild by detect().
+  void redetect_in_place(World& world);
+  /// The previous sub-contacts of a re-detected pair, in feature order: the merge source of write_detected.
+  struct Slots {
+    const std::uint64_t* feature;
+    const Vec3* normal;
+    const joints::ContactHistory* history;
+    std::size_t count;
+  };
+  /// Writes the sub-contacts of manifold `m` in feature order at slots s, s + 1, ... (geometry, fresh
+  /// history or the one of the same feature in `old`, previous normal, fresh and keep flags); returns the
+  /// slot after the last.
+  std::size_t write_detected(const contact::Manifold& m, const Slots& old, std::size_t s);
+  /// Area of a new sub-contact [m^2]: its own, or joints::point_contact_area for a point-like one.
+  double sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const;
+  /// pair_begin_ from the sorted sub-contact list and the broad phase's pairs; false if a sub-contact's
+  /// pair is not a candidate pair.
+  bool build_pair_index();
   void pose(const World& world, BodyId i);  // posed_ and bounds_ of block i at its current pose
   /// Per-sub-contact constants (law index, reduced mass) and the per-body gather lists of the current
   /// sub-contact list; rebuilt only when the list changed (layout_changed_).
@@ -144,13 +164,34 @@ class ContactModel : public Interactions {
   std::vector<std::uint8_t> keep_;     // 1 = kept from the previous step without re-detection
   std::vector<std::uint8_t> moved_;    // per block: moved beyond the update distance (re-detect its pairs)
   std::vector<contact::BodyPair> redetect_;  // pairs whose drift reached half their normal margin, sorted
+  std::vector<std::size_t> redetect_pairs_;  // the same pairs as indices into broad_->pairs()
   std::vector<std::uint8_t> redetect_pair_;  // per broad-phase pair: in redetect_
+  // The sub-contacts of pair k of broad_->pairs() are [pair_begin_[k], pair_begin_[k + 1]) (the list is
+  // sorted by key, the pairs by (a, b)); valid while pair_index_valid_ (set by every detection and by
+  // import_state).
+  std::vector<std::size_t> pair_begin_;
+  bool pair_index_valid_ = false;
+  std::vector<std::array<std::size_t, 2>> touched_;  // slot ranges detected by the last detection (keep_ = 0)
+  // scratch of the re-detections (kept to avoid allocations)
+  std::vector<Vec3> previous_normal_old_;
+  std::vector<int> previous_law_of_, detected_order_;
+  std::vector<double> previous_effective_mass_;
+  std::vector<std::uint64_t> old_feature_;
+  std::vector<Vec3> old_normal_;
+  std::vector<joints::ContactHistory> old_history_;
+  // Runs of kept slots not yet copied into current_ after a splice: destination begin, end, source begin
+  // in previous_ (and the previous_* arrays); copied by evaluate_laws() chunk by chunk.
+  std::vector<std::array<std::size_t, 3>> splice_;
+  bool splice_pending_ = false;
+  void copy_spliced(std::size_t begin, std::size_t end);
+  std::vector<double> point_area_;  // per block: point-contact area against an equal block [m^2] (0 = compute)
   // Derived from the sub-contact list, valid while layout_changed_ is false (set by detect() and at
   // construction, so a model whose list was restored from a checkpoint rebuilds them at its first step):
   std::vector<int> law_of_;               // per sub-contact: index into laws_
   std::vector<double> effective_mass_;    // per sub-contact: m_a m_b / (m_a + m_b) (inertial) [kg]
-  // per-body gather lists (CSR): sub-contact index * 2 + (0 = body a, 1 = body b)
-  std::vector<int> body_begin_, body_items_;
+  // per-body gather lists (CSR): the indices of the pairs that name the block, in pair order (so the
+  // block's sub-contacts are visited in sub-contact order)
+  std::vector<int> body_begin_, body_pairs_;
   bool layout_changed_ = true;
   std::vector<std::array<double, 3>> chunk_sums_;  // elastic, slip, viscous energy per fixed chunk [J]
   // detection bookkeeping
