@@ -119,10 +119,15 @@ inline std::array<double, 3> to_array(const Vec3& v) { return {v.x(), v.y(), v.z
 /// and its length restored instead.
 class PlaneRotation {
  public:
-  PlaneRotation(const Vec3& n_old, const Vec3& n_new, double twist)
-      : n_(n_new), axis_(n_old.cross(n_new)), c_(n_old.dot(n_new)), flipped_(c_ <= -1.0 + 1e-12),
-        same_normal_(n_old == n_new) {
-    inv_ = flipped_ ? 0.0 : 1.0 / (1.0 + c_);
+  PlaneRotation(const Vec3& n_old, const Vec3& n_new, double twist) : n_(n_new), same_normal_(n_old == n_new) {
+    // An unchanged normal (between detections, the common case) needs no Rodrigues terms; it is never
+    // flipped (n.n >= 0).
+    if (!same_normal_) {
+      axis_ = n_old.cross(n_new);
+      c_ = n_old.dot(n_new);
+      flipped_ = c_ <= -1.0 + 1e-12;
+      inv_ = flipped_ ? 0.0 : 1.0 / (1.0 + c_);
+    }
     if (twist != 0.0) {
       // A step turns a contact by far less than 1e-3 rad: there the Taylor polynomials below are exact to
       // double precision (first omitted terms t^6/720 and t^7/5040, < 1.4e-21 relative) and several times
@@ -155,9 +160,9 @@ class PlaneRotation {
   }
 
  private:
-  Vec3 n_, axis_;  // |axis_| = sin(theta)
-  double c_, inv_ = 0.0, cos_t_ = 1.0, sin_t_ = 0.0;
-  bool flipped_, same_normal_;
+  Vec3 n_, axis_ = Vec3::Zero();  // |axis_| = sin(theta)
+  double c_ = 1.0, inv_ = 0.0, cos_t_ = 1.0, sin_t_ = 0.0;
+  bool same_normal_, flipped_ = false;
 };
 
 /// Rotates one vector with the contact plane (see PlaneRotation).

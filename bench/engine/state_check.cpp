@@ -6,7 +6,13 @@
 //
 //   OMP_NUM_THREADS=1 build/bin/engine_state_check > a.txt   (old build, then new build)  ;  diff a.txt b.txt
 //   build/bin/engine_state_check --stats   also prints sub-contact statistics of the last step
+//   build/bin/engine_state_check --time 22 1000 [steps]   min / median step and stage times of RockMass
+//   valgrind --tool=callgrind build/bin/engine_state_check --only rock8_d1mm   instruction counts of one scene
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <map>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -115,15 +121,72 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
   print(name, steps, w, *contacts, stats);
 }
 
+/// Per-step timing of the RockMass benchmark scene (bench_engine.cpp, RockMass): n^3 blocks, update
+/// distance d, 10 warm-up steps, then `steps` timed steps; prints the minimum and the median over the steps
+/// of the step time and of each stage. The minimum is the cost of an undisturbed step: on a shared machine
+/// it scatters far less than a mean.
+void time_rock_mass(int n, double update_distance, int steps) {
+  bench::RockMassScene scene = bench::rock_mass_scene(n);
+  World& w = scene.world;
+  ContactModelSettings cs;
+  cs.joint.normal_stiffness = 1e10;
+  cs.joint.shear_stiffness = 1e9;
+  cs.joint.friction_angle = 30.0;
+  cs.geometry_update_distance = update_distance;
+  install_contacts(w, cs);
+  w.set_damping(DampingKind::Local, 0.8);
+  CriticalStep critical;
+  const double dt = choose_time_step(w, MechanicsSettings{}, critical);
+  for (int k = 0; k < 10; ++k) w.step(dt);
+  std::map<std::string, std::vector<double>> per_stage;
+  std::vector<double> step_time;
+  for (int k = 0; k < steps; ++k) {
+    const std::map<std::string, double> before = w.stage_times().seconds();
+    const auto t0 = std::chrono::steady_clock::now();
+    w.step(dt);
+    step_time.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    for (const auto& [name, sec] : w.stage_times().seconds())
+      per_stage[name].push_back(sec - (before.count(name) ? before.at(name) : 0.0));
+  }
+  const auto show = [&](const std::string& name, std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    std::printf("  %-24s min %8.3f ms  median %8.3f ms\n", name.c_str(), 1e3 * v.front(), 1e3 * v[v.size() / 2]);
+  };
+  if (std::getenv("TALUS_STEP_TIMES"))  // one line per step, for per-step minima over several runs
+    for (int k = 0; k < steps; ++k) {
+      std::printf("step %d %.6e", k, step_time[static_cast<std::size_t>(k)]);
+      for (const auto& [name, v] : per_stage) std::printf(" %s %.6e", name.c_str(), v[static_cast<std::size_t>(k)]);
+      std::printf("\n");
+    }
+  std::sort(step_time.begin(), step_time.end());
+  std::printf("RockMass n %d d %g m, %d free blocks, %d steps: block-steps/s %.0f (min step) %.0f (median step)\n", n,
+              update_distance, scene.free_blocks, steps, scene.free_blocks / step_time.front(),
+              scene.free_blocks / step_time[step_time.size() / 2]);
+  show("step", step_time);
+  for (const auto& [name, v] : per_stage) show(name, v);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool stats = argc > 1 && std::strcmp(argv[1], "--stats") == 0;
-  rock_mass("rock8_d0", 8, 0.0, 40, false, stats);
-  rock_mass("rock8_d1mm", 8, 1e-3, 300, false, stats);
-  rock_mass("rock6_bond_d1mm", 6, 1e-3, 300, true, stats);
-  rock_mass("rock6_bond_d0", 6, 0.0, 100, true, stats);
-  cube_bed("cubes4_d0", 4, 0.0, 400, stats);
-  cube_bed("cubes4_d1mm", 4, 1e-3, 400, stats);
+  bool stats = false;
+  std::string only;  // --only NAME runs one scene (e.g. under callgrind)
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--stats") == 0) stats = true;
+    if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    if (std::strcmp(argv[i], "--time") == 0 && i + 2 < argc) {  // --time N D_UM: RockMass N^3, update distance D [um]
+      const int n = std::atoi(argv[i + 1]);
+      const double d = 1e-6 * std::atof(argv[i + 2]);
+      time_rock_mass(n, d, i + 3 < argc ? std::atoi(argv[i + 3]) : 100);
+      return 0;
+    }
+  }
+  const auto run = [&](const char* name) { return only.empty() || only == name; };
+  if (run("rock8_d0")) rock_mass("rock8_d0", 8, 0.0, 40, false, stats);
+  if (run("rock8_d1mm")) rock_mass("rock8_d1mm", 8, 1e-3, 300, false, stats);
+  if (run("rock6_bond_d1mm")) rock_mass("rock6_bond_d1mm", 6, 1e-3, 300, true, stats);
+  if (run("rock6_bond_d0")) rock_mass("rock6_bond_d0", 6, 0.0, 100, true, stats);
+  if (run("cubes4_d0")) cube_bed("cubes4_d0", 4, 0.0, 400, stats);
+  if (run("cubes4_d1mm")) cube_bed("cubes4_d1mm", 4, 1e-3, 400, stats);
   return 0;
 }
