@@ -37,6 +37,43 @@ struct Key {
 
 }  // namespace
 
+namespace {
+
+/// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
+double pair_effective_mass(const World& world, BodyId a, BodyId b) {
+  const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
+  return (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
+}
+
+/// Copies entries [from, from + count) of the per-slot arrays of `src` to `dst` at `to`; the law's outputs
+/// (force, normal force, elastic energy, events) only if `outputs` (every evaluation rewrites them).
+void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count, SubContactArrays& dst, std::size_t to,
+                bool outputs) {
+  const auto run = [&](const auto& x, auto& y) {
+    std::copy(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(from + count),
+              y.begin() + static_cast<std::ptrdiff_t>(to));
+  };
+  run(src.a, dst.a);
+  run(src.b, dst.b);
+  run(src.feature, dst.feature);
+  run(src.type, dst.type);
+  run(src.point, dst.point);
+  run(src.normal, dst.normal);
+  run(src.area, dst.area);
+  run(src.overlap, dst.overlap);
+  run(src.history, dst.history);
+  run(src.normal_margin, dst.normal_margin);
+  run(src.drift, dst.drift);
+  if (!outputs) return;
+  run(src.force, dst.force);
+  run(src.normal_force, dst.normal_force);
+  run(src.elastic, dst.elastic);
+  run(src.events, dst.events);
+}
+
+}  // namespace
+
+
 void SubContactArrays::clear() { resize(0); }
 
 void SubContactArrays::resize(std::size_t n) {
@@ -173,13 +210,30 @@ contact::NarrowPhaseCounters ContactModel::counters() const {
 }
 
 std::size_t ContactModel::slipping_count() const {
-  return static_cast<std::size_t>(std::count_if(current_.events.begin(), current_.events.end(),
-                                                [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
+  const std::vector<std::uint8_t>& events = sub_contacts().events;
+  return static_cast<std::size_t>(
+      std::count_if(events.begin(), events.end(), [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
+}
+
+const SubContactArrays& ContactModel::sub_contacts() const {
+  if (compact_) return current_;
+  if (!view_valid_) {
+    view_ = SubContactArrays{};
+    view_.resize(live_);
+    std::size_t to = 0;
+    for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+      copy_slots(current_, pair_begin_[k], pair_count_[k], view_, to, true);
+      to += pair_count_[k];
+    }
+    view_valid_ = true;
+  }
+  return view_;
 }
 
 void ContactModel::compute(World& world, double dt) {
   const int n = world.body_count();
   if (n != static_cast<int>(local_.size())) throw NumericalError("contact model built for a different number of blocks");
+  view_valid_ = false;
   // Which blocks have moved (or turned) by more than the update distance since their last detection?
   const double d = settings_.geometry_update_distance;
   moved_.assign(static_cast<std::size_t>(n), need_detection_ || d <= 0.0 ? 1 : 0);
@@ -199,7 +253,7 @@ void ContactModel::compute(World& world, double dt) {
     const double* drift = current_.drift.data();
     const double* margin = current_.normal_margin.data();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const std::size_t begin = pair_begin_[k], end = pair_begin_[k + 1];
+      const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
       if (begin == end) continue;
       const double tolerance = kMarginTolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
       for (std::size_t s = begin; s < end; ++s)
@@ -258,36 +312,6 @@ void ContactModel::pose(const World& world, BodyId i) {
   }
 }
 
-namespace {
-
-/// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
-double pair_effective_mass(const World& world, BodyId a, BodyId b) {
-  const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
-  return (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
-}
-
-/// Copies entries [from, from + count) of the per-slot arrays of `src` to `dst` at `to` (the arrays a
-/// re-detection keeps: the law's outputs are rewritten by every evaluation).
-void copy_kept(const SubContactArrays& src, std::size_t from, std::size_t count, SubContactArrays& dst, std::size_t to) {
-  const auto run = [&](const auto& x, auto& y) {
-    std::copy(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(from + count),
-              y.begin() + static_cast<std::ptrdiff_t>(to));
-  };
-  run(src.a, dst.a);
-  run(src.b, dst.b);
-  run(src.feature, dst.feature);
-  run(src.type, dst.type);
-  run(src.point, dst.point);
-  run(src.normal, dst.normal);
-  run(src.area, dst.area);
-  run(src.overlap, dst.overlap);
-  run(src.history, dst.history);
-  run(src.normal_margin, dst.normal_margin);
-  run(src.drift, dst.drift);
-}
-
-}  // namespace
-
 double ContactModel::sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const {
   if (sc.area > 0.0) return sc.area;
   const double pa = point_area_[static_cast<std::size_t>(m.a)], pb = point_area_[static_cast<std::size_t>(m.b)];
@@ -335,13 +359,16 @@ std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots
 bool ContactModel::build_pair_index() {
   const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   const std::size_t m = current_.size();
-  pair_begin_.resize(pairs.size() + 1);
+  pair_begin_.resize(pairs.size());
+  pair_count_.resize(pairs.size());
   std::size_t s = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     pair_begin_[k] = s;
     while (s < m && current_.a[s] == pairs[k].a && current_.b[s] == pairs[k].b) ++s;
+    pair_count_[k] = static_cast<std::uint32_t>(s - pair_begin_[k]);
   }
-  pair_begin_[pairs.size()] = s;
+  live_ = m;
+  compact_ = true;
   // The slots of the last detection are those it did not keep.
   touched_.clear();
   for (std::size_t t = 0; t < keep_.size(); ++t)
@@ -349,8 +376,53 @@ bool ContactModel::build_pair_index() {
       if (touched_.empty() || touched_.back()[1] != t) touched_.push_back({t, t});
       ++touched_.back()[1];
     }
+  index_chunks();
   pair_index_valid_ = s == m;
   return pair_index_valid_;
+}
+
+void ContactModel::index_chunks() {
+  // Chunk c of the energy sums starts at sub-contact kChunk c of the list in key order (pair order).
+  chunk_start_.clear();
+  std::size_t logical = 0;
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+    const std::size_t count = pair_count_[k];
+    // Chunk boundaries in [logical, logical + count).
+    for (std::size_t next = (logical + kChunk - 1) / kChunk * kChunk; next < logical + count; next += kChunk)
+      chunk_start_.push_back({k, next - logical});
+    logical += count;
+  }
+}
+
+void ContactModel::compact() {
+  // Copy the list in key order into the other buffer (with the per-slot arrays of the law pass).
+  previous_.resize(live_);
+  previous_normal_old_.resize(live_);
+  previous_law_of_.resize(live_);
+  previous_effective_mass_.resize(live_);
+  previous_fresh_.resize(live_);
+  previous_keep_.resize(live_);
+  const auto at = [](auto& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
+  std::size_t to = 0;
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+    const std::size_t from = pair_begin_[k], n = pair_count_[k];
+    copy_slots(current_, from, n, previous_, to, true);
+    std::copy(at(normal_old_, from), at(normal_old_, from + n), at(previous_normal_old_, to));
+    std::copy(at(law_of_, from), at(law_of_, from + n), at(previous_law_of_, to));
+    std::copy(at(effective_mass_, from), at(effective_mass_, from + n), at(previous_effective_mass_, to));
+    std::copy(at(fresh_, from), at(fresh_, from + n), at(previous_fresh_, to));
+    std::copy(at(keep_, from), at(keep_, from + n), at(previous_keep_, to));
+    pair_begin_[k] = to;
+    to += n;
+  }
+  std::swap(previous_, current_);
+  std::swap(previous_normal_old_, normal_old_);
+  std::swap(previous_law_of_, law_of_);
+  std::swap(previous_effective_mass_, effective_mass_);
+  std::swap(previous_fresh_, fresh_);
+  std::swap(previous_keep_, keep_);
+  compact_ = true;
+  touched_.clear();  // called only where the flags of the last detection were reset or are rewritten
 }
 
 void ContactModel::detect(World& world, bool full) {
@@ -406,6 +478,7 @@ void ContactModel::detect(World& world, bool full) {
     world.stage_times().add("contacts.narrow_phase", sw.seconds());
   }
   Stopwatch sw;
+  if (!compact_) compact();  // the merge reads the previous list in key order
   // New sub-contact list in key order; histories carried over by a merge with the previous list.
   std::swap(previous_, current_);
   // Sub-contacts of the pairs that were not re-detected: their range in the previous list.
@@ -433,14 +506,17 @@ void ContactModel::detect(World& world, bool full) {
   normal_old_.resize(count);
   fresh_.assign(count, 0);
   keep_.assign(count, 0);
-  pair_begin_.resize(pairs.size() + 1);
+  pair_begin_.resize(pairs.size());
+  pair_count_.resize(pairs.size());
   touched_.clear();
   std::size_t s = 0, j = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     pair_begin_[k] = s;
+    pair_count_[k] = 0;
     if (kept(k)) {
       const std::size_t e = previous_range(j, pairs[k]);
-      copy_kept(previous_, j, e - j, current_, s);
+      copy_slots(previous_, j, e - j, current_, s, false);
+      pair_count_[k] = static_cast<std::uint32_t>(e - j);
       std::copy(previous_.normal.begin() + static_cast<std::ptrdiff_t>(j), previous_.normal.begin() + static_cast<std::ptrdiff_t>(e),
                 normal_old_.begin() + static_cast<std::ptrdiff_t>(s));
       std::fill(keep_.begin() + static_cast<std::ptrdiff_t>(s), keep_.begin() + static_cast<std::ptrdiff_t>(s + (e - j)), 1);
@@ -456,10 +532,13 @@ void ContactModel::detect(World& world, bool full) {
     while (e < previous_.size() && previous_.a[e] == m.a && previous_.b[e] == m.b) ++e;
     const std::size_t first = s;
     s = write_detected(m, Slots{previous_.feature.data() + j, previous_.normal.data() + j, previous_.history.data() + j, e - j}, s);
+    pair_count_[k] = static_cast<std::uint32_t>(s - first);
     touched_.push_back({first, s});
     j = e;
   }
-  pair_begin_[pairs.size()] = s;
+  live_ = s;
+  compact_ = true;
+  index_chunks();
   pair_index_valid_ = true;
   layout_changed_ = true;
   world.stage_times().add("contacts.list", sw.seconds());
@@ -493,95 +572,70 @@ void ContactModel::redetect_in_place(World& world) {
       normal_old_[s] = current_.normal[s];
     }
   touched_.clear();
+  // Holes left by earlier re-detections, and the pairs moved to the end of the storage (which the law pass
+  // reads out of order): compact once they are 1/32 of the list. Measured on RockMass 22^3 at d = 1 mm
+  // (about 1,200 slots move per step): 1/4 45 % slower law pass, 1/8 and 1/16 10 %, 1/64 and 1/128 spend
+  // more in the copies (docs/performance/engine.md, session 3).
+  if (current_.size() > live_ + live_ / 32 + kChunk) compact();
+  // A pair with no more sub-contacts than before is written over its range (leaving a hole at its end if
+  // it has fewer); one with more moves to new slots at the end of the storage (its old range becomes a
+  // hole). The list in key order is the pairs' ranges in pair order (sub_contacts(), export_state()).
   const auto new_count = [&](std::size_t k) { return hit_[k] ? manifolds_[k].points.size() : std::size_t{0}; };
-  bool same_layout = true;
-  for (std::size_t k : redetect_pairs_) same_layout = same_layout && new_count(k) == pair_begin_[k + 1] - pair_begin_[k];
-  if (same_layout) {
-    // Every re-detected pair has as many sub-contacts as before: overwrite its range (old features,
-    // normals and histories copied aside first, for the merge).
-    for (std::size_t k : redetect_pairs_) {
-      const std::size_t begin = pair_begin_[k], end = pair_begin_[k + 1];
-      if (begin == end) continue;
-      old_feature_.assign(current_.feature.begin() + static_cast<std::ptrdiff_t>(begin), current_.feature.begin() + static_cast<std::ptrdiff_t>(end));
-      old_normal_.assign(current_.normal.begin() + static_cast<std::ptrdiff_t>(begin), current_.normal.begin() + static_cast<std::ptrdiff_t>(end));
-      old_history_.assign(current_.history.begin() + static_cast<std::ptrdiff_t>(begin), current_.history.begin() + static_cast<std::ptrdiff_t>(end));
-      write_detected(manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), end - begin}, begin);
-      for (std::size_t s = begin; s < end; ++s) law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
-      touched_.push_back({begin, end});
-    }
-    world.stage_times().add("contacts.list", sw.seconds());
-    return;
+  std::size_t grow = 0;
+  for (std::size_t k : redetect_pairs_)
+    if (new_count(k) > pair_count_[k]) grow += new_count(k);
+  std::size_t tail = current_.size();
+  if (grow > 0) {
+    const std::size_t size = tail + grow;
+    current_.resize(size);
+    normal_old_.resize(size);
+    law_of_.resize(size);
+    effective_mass_.resize(size);
+    fresh_.resize(size);
+    keep_.resize(size);
   }
-  // Splice into the other buffer: the re-detected pairs are written at their new slots now; the runs of
-  // kept pairs between them are copied chunk by chunk by the next evaluate_laws() (splice_), while their
-  // data passes through the cache anyway.
-  std::size_t count = current_.size();
-  for (std::size_t k : redetect_pairs_) count = count - (pair_begin_[k + 1] - pair_begin_[k]) + new_count(k);
-  std::swap(previous_, current_);
-  std::swap(previous_normal_old_, normal_old_);
-  std::swap(previous_law_of_, law_of_);
-  std::swap(previous_effective_mass_, effective_mass_);
-  current_.resize(count);
-  normal_old_.resize(count);
-  law_of_.resize(count);
-  effective_mass_.resize(count);
-  fresh_.assign(count, 0);
-  keep_.assign(count, 1);
-  splice_.clear();
-  std::size_t from = 0, to = 0;  // next unread slot of previous_, next slot of current_
-  const auto copy_run = [&](std::size_t until) {
-    if (until > from) splice_.push_back({to, to + (until - from), from});
-    to += until - from;
-    from = until;
-  };
-  std::size_t first_changed = pairs.size();  // first re-detected pair whose sub-contact count changed
   for (std::size_t k : redetect_pairs_) {
-    const std::size_t begin = pair_begin_[k], end = pair_begin_[k + 1];
-    copy_run(begin);
-    const std::size_t first = to;
-    if (hit_[k]) {
-      to = write_detected(manifolds_[k], Slots{previous_.feature.data() + begin, previous_.normal.data() + begin, previous_.history.data() + begin, end - begin}, to);
-      const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
-      for (std::size_t s = first; s < to; ++s) {
-        law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
-        effective_mass_[s] = mass;
-      }
-      touched_.push_back({first, to});
+    const std::size_t begin = pair_begin_[k], old = pair_count_[k], count = new_count(k);
+    // The pair's previous sub-contacts, copied aside for the merge (its slots may be overwritten).
+    const auto at = [&](auto& v) { return v.begin() + static_cast<std::ptrdiff_t>(begin); };
+    old_feature_.assign(at(current_.feature), at(current_.feature) + static_cast<std::ptrdiff_t>(old));
+    old_normal_.assign(at(current_.normal), at(current_.normal) + static_cast<std::ptrdiff_t>(old));
+    old_history_.assign(at(current_.history), at(current_.history) + static_cast<std::ptrdiff_t>(old));
+    const std::size_t first = count > old ? tail : begin;
+    if (count != old) compact_ = false;
+    live_ = live_ - old + count;
+    pair_begin_[k] = first;
+    pair_count_[k] = static_cast<std::uint32_t>(count);
+    if (count == 0) continue;
+    const std::size_t last =
+        write_detected(manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), old}, first);
+    const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
+    for (std::size_t s = first; s < last; ++s) {
+      law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+      effective_mass_[s] = mass;
     }
-    if (first_changed == pairs.size() && to - first != end - begin) first_changed = k;
-    from = end;
+    if (count > old) tail = last;
+    touched_.push_back({first, last});
   }
-  copy_run(previous_.size());
-  splice_pending_ = true;
-  // Pair ranges from the first changed pair on (the ranges before it did not move).
-  std::size_t q = static_cast<std::size_t>(std::lower_bound(redetect_pairs_.begin(), redetect_pairs_.end(), first_changed) -
-                                           redetect_pairs_.begin());
-  std::size_t s = pair_begin_[first_changed], old_begin = pair_begin_[first_changed];
-  for (std::size_t k = first_changed; k < pairs.size(); ++k) {
-    const std::size_t old_next = pair_begin_[k + 1];
-    const bool detected = q < r && redetect_pairs_[q] == k;
-    pair_begin_[k] = s;
-    s += detected ? new_count(k) : old_next - old_begin;
-    if (detected) ++q;
-    old_begin = old_next;
-  }
-  pair_begin_[pairs.size()] = s;
+  index_chunks();
   world.stage_times().add("contacts.list", sw.seconds());
 }
 
 void ContactModel::index_sub_contacts(const World& world) {
   const int n = world.body_count();
-  const std::size_t m = current_.size();
   if (!pair_index_valid_ && !build_pair_index())
     throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
-  law_of_.resize(m);
-  effective_mass_.resize(m);
-  for (std::size_t s = 0; s < m; ++s) {
-    law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
-    effective_mass_[s] = pair_effective_mass(world, current_.a[s], current_.b[s]);
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  law_of_.resize(current_.size());
+  effective_mass_.resize(current_.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
+    for (std::size_t s = pair_begin_[k]; s < pair_begin_[k] + pair_count_[k]; ++s) {
+      law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+      effective_mass_[s] = mass;
+    }
   }
   // Per-body gather lists (CSR) of pair indices in pair order.
-  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   body_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const contact::BodyPair& p : pairs) {
     ++body_begin_[static_cast<std::size_t>(p.a) + 1];
@@ -597,25 +651,8 @@ void ContactModel::index_sub_contacts(const World& world) {
   layout_changed_ = false;
 }
 
-void ContactModel::copy_spliced(std::size_t begin, std::size_t end) {
-  // The runs are sorted by destination; start at the last one that begins at or before `begin`.
-  auto run = std::upper_bound(splice_.begin(), splice_.end(), begin,
-                              [](std::size_t s, const std::array<std::size_t, 3>& r) { return s < r[0]; });
-  if (run != splice_.begin()) --run;
-  for (; run != splice_.end() && (*run)[0] < end; ++run) {
-    const std::size_t lo = std::max(begin, (*run)[0]), hi = std::min(end, (*run)[1]);
-    if (lo >= hi) continue;
-    const std::size_t src = (*run)[2] + (lo - (*run)[0]), n = hi - lo;
-    copy_kept(previous_, src, n, current_, lo);
-    const auto at = [](auto& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
-    std::copy(at(previous_normal_old_, src), at(previous_normal_old_, src + n), at(normal_old_, lo));
-    std::copy(at(previous_law_of_, src), at(previous_law_of_, src + n), at(law_of_, lo));
-    std::copy(at(previous_effective_mass_, src), at(previous_effective_mass_, src + n), at(effective_mass_, lo));
-  }
-}
-
 void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all) {
-  const std::size_t m = current_.size();
+  const std::size_t m = live_;
   const double zeta = settings_.contact_damping;
   const double h = last_dt_;
   const bool initial_stress = first_evaluation_ && settings_.initial_stress.has_value();
@@ -640,7 +677,10 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const int* law_of = law_of_.data();
   const double* effective_mass = effective_mass_.data();
   const joints::JointLaw* laws = laws_.data();
-  const bool splice = splice_pending_;
+  const std::size_t* pair_begin = pair_begin_.data();
+  const std::uint32_t* pair_count = pair_count_.data();
+  const std::size_t pair_total = pair_count_.size();
+  const std::array<std::size_t, 2>* chunk_start = chunk_start_.data();
   // One pass per sub-contact: rigid-motion update of the kept geometry (overlap change = relative normal
   // velocity x the last step, point moved with the mean motion, at the point before the move), then the
   // law at the moved point. Energies are summed per fixed chunk in sub-contact order (thread-count
@@ -648,14 +688,29 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
 #pragma omp parallel for schedule(static) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
     double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0;
-    const std::size_t end = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk);
-    if (splice) copy_spliced(static_cast<std::size_t>(c) * kChunk, end);
-    for (std::size_t s = static_cast<std::size_t>(c) * kChunk; s < end; ++s) {
-      const BodyId a = A[s], b = B[s];
-      // Rigid motion of both blocks, read once (World::point_velocity: v + w x (p - x)).
-      const Vec3 xa = world.position(a), xb = world.position(b);
-      const Vec3 ua = world.velocity(a), ub = world.velocity(b);
-      const Vec3 wa = world.angular_velocity(a), wb = world.angular_velocity(b);
+    // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
+    std::size_t left = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk) - static_cast<std::size_t>(c) * kChunk;
+    std::size_t pair = chunk_start[c][0], offset = chunk_start[c][1];
+    // Rigid motion of the pair's two blocks (World::point_velocity: v + w x (p - x)), read once per pair:
+    // the sub-contacts of a pair are consecutive.
+    BodyId a = -1, b = -1;
+    Vec3 xa = Vec3::Zero(), xb = Vec3::Zero(), ua = Vec3::Zero(), ub = Vec3::Zero(), wa = Vec3::Zero(), wb = Vec3::Zero();
+    double radii = 0.0, spin_drift = 0.0;  // r_a + r_b [m]; |w_b - w_a| 2 (r_a + r_b) [m/s]
+    for (; left > 0; ++pair, offset = 0) {
+     if (pair >= pair_total) break;
+     const std::size_t range_end = pair_begin[pair] + pair_count[pair];
+     for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left) {
+      {
+        a = A[s];
+        b = B[s];
+        xa = world.position(a), xb = world.position(b);
+        ua = world.velocity(a), ub = world.velocity(b);
+        wa = world.angular_velocity(a), wb = world.angular_velocity(b);
+        radii = world.radius(a) + world.radius(b);
+        // Relative velocity of any point x of either block in the frame of the other: v_rel(p) +
+        // (w_b - w_a) x (x - p), with |x - p| <= 2 (r_a + r_b).
+        spin_drift = (wb - wa).norm() * 2.0 * radii;
+      }
       const Vec3 n = normal[s];
       // A sub-contact that follows the rigid motion has no new normal and is not new.
       const bool advanced = advance_all || keep[s] != 0;
@@ -664,9 +719,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (advanced) {
         const Vec3 va = ua + wa.cross(p - xa), vb = ub + wb.cross(p - xb);
         overlap[s] -= (vb - va).dot(n) * h;
-        // Relative velocity of any point x of either block in the frame of the other: v_rel(p) +
-        // (w_b - w_a) x (x - p), with |x - p| <= 2 (r_a + r_b).
-        drift[s] += ((vb - va).norm() + (wb - wa).norm() * 2.0 * (world.radius(a) + world.radius(b))) * h;
+        drift[s] += ((vb - va).norm() + spin_drift) * h;
         p += 0.5 * (va + vb) * h;
         point[s] = p;
       }
@@ -684,7 +737,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const joints::JointLaw& law = laws[law_of[s]];
       // A sub-contact first detected across a gap (interaction range > 0) was never in contact: it is not
       // bonded (no peak tensile strength or cohesion, no intact bridge) and carries no in-situ stress.
-      const bool gap = k.overlap < -1e-12 * (world.radius(a) + world.radius(b));
+      const bool gap = (fresh || initial_stress) && k.overlap < -1e-12 * radii;
       if (fresh && gap) history[s].state |= joints::kResidual | joints::kBrokenBridge;
       if (initial_stress && !gap) {
         const joints::JointStress js = joints::joint_stress_from_tensor(*settings_.initial_stress, n);
@@ -711,11 +764,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       elastic_sum += r.elastic_energy;
       slip_sum += r.slip_dissipation;
       viscous_sum += dissipated;
+     }
     }
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum};
   }
   first_evaluation_ = false;
-  splice_pending_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
   for (const std::array<double, 3>& cs : chunk_sums_) {
     elastic_total += cs[0];
@@ -734,6 +787,7 @@ void ContactModel::gather(World& world) {
   const int* begin = body_begin_.data();
   const int* body_pairs = body_pairs_.data();
   const std::size_t* pair_begin = pair_begin_.data();
+  const std::uint32_t* pair_count = pair_count_.data();
   const contact::BodyPair* pairs = broad_->pairs().data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
@@ -744,14 +798,14 @@ void ContactModel::gather(World& world) {
       const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
       // Torque about the centroid of the force at the sub-contact point (b receives +F, a receives -F).
       if (pairs[k].b == i) {
-        for (std::size_t s = pair_begin[k]; s < pair_begin[k + 1]; ++s) {
+        for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
           const Vec3& fs = force[s];
           f += fs;
           t += (point[s] - x).cross(fs);
           magnitude += fs.norm();
         }
       } else {
-        for (std::size_t s = pair_begin[k]; s < pair_begin[k + 1]; ++s) {
+        for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
           const Vec3& fs = force[s];
           f -= fs;
           t += -(point[s] - x).cross(fs);
@@ -772,10 +826,19 @@ ContactModel* install_contacts(World& world, const ContactModelSettings& setting
 
 ContactModelState ContactModel::export_state() const {
   ContactModelState s;
-  s.current = current_;
-  s.normal_old = normal_old_;
-  s.fresh = fresh_;
-  s.keep = keep_;
+  s.current = sub_contacts();
+  if (compact_) {
+    s.normal_old = normal_old_;
+    s.fresh = fresh_;
+    s.keep = keep_;
+  } else {
+    for (std::size_t k = 0; k < pair_count_.size(); ++k)
+      for (std::size_t t = pair_begin_[k]; t < pair_begin_[k] + pair_count_[k]; ++t) {
+        s.normal_old.push_back(normal_old_[t]);
+        s.fresh.push_back(fresh_[t]);
+        s.keep.push_back(keep_[t]);
+      }
+  }
   s.detected_position = detected_position_;
   s.detected_orientation = detected_orientation_;
   s.broad_phase_bounds = rebuild_bounds_;

@@ -101,7 +101,8 @@ class ContactModel : public Interactions {
   double viscous_dissipation() const override { return viscous_; }
   double stiffness_scale() const override { return stiffness_scale_; }
 
-  const SubContactArrays& sub_contacts() const { return current_; }
+  /// Every sub-contact, sorted by key (a copy in key order while the storage has holes, see pair_begin_).
+  const SubContactArrays& sub_contacts() const;
   /// Sum of the narrow-phase counters of all threads.
   contact::NarrowPhaseCounters counters() const;
   std::uint64_t detections() const { return detections_; }
@@ -113,10 +114,14 @@ class ContactModel : public Interactions {
   /// Narrow phase of the pairs with a moved block (full: all blocks posed, broad phase updated) or, when
   /// no block moved (full = false), of the pairs in redetect_ only.
   void detect(World& world, bool full);
-  /// Margin re-detection of the pairs redetect_pairs_ (pair list unchanged): writes their new
-  /// sub-contacts over their ranges when no pair's sub-contact count changed, else splices the list
-  /// (runs of the other pairs copied in bulk). Same list, histories and flags as a rebuild by detect().
+  /// Margin re-detection of the pairs redetect_pairs_ (pair list unchanged): a pair's new sub-contacts
+  /// are written over its range, or at the end of the storage if it has more than before; the other
+  /// sub-contacts stay where they are. Same list in key order, histories and flags as a rebuild by detect().
   void redetect_in_place(World& world);
+  /// Rewrites the storage in key order without holes (current_ and the per-slot arrays).
+  void compact();
+  /// chunk_start_ from the pair ranges.
+  void index_chunks();
   /// The previous sub-contacts of a re-detected pair, in feature order: the merge source of write_detected.
   struct Slots {
     const std::uint64_t* feature;
@@ -166,11 +171,21 @@ class ContactModel : public Interactions {
   std::vector<contact::BodyPair> redetect_;  // pairs whose drift reached half their normal margin, sorted
   std::vector<std::size_t> redetect_pairs_;  // the same pairs as indices into broad_->pairs()
   std::vector<std::uint8_t> redetect_pair_;  // per broad-phase pair: in redetect_
-  // The sub-contacts of pair k of broad_->pairs() are [pair_begin_[k], pair_begin_[k + 1]) (the list is
-  // sorted by key, the pairs by (a, b)); valid while pair_index_valid_ (set by every detection and by
-  // import_state).
+  // Storage: the sub-contacts of pair k of broad_->pairs() are the slots [pair_begin_[k], pair_begin_[k] +
+  // pair_count_[k]) of current_ and of the per-slot arrays (normal_old_, fresh_, keep_, law_of_,
+  // effective_mass_), in feature order; the list in key order is the pairs' ranges in pair order (the pairs
+  // are sorted by (a, b)). After a detection by detect() the ranges are consecutive (compact_); a margin
+  // re-detection that changes a pair's count leaves holes (slots of no pair), removed by compact().
+  // Valid while pair_index_valid_ (set by every detection and by import_state).
   std::vector<std::size_t> pair_begin_;
+  std::vector<std::uint32_t> pair_count_;
+  std::size_t live_ = 0;  // sub-contacts in the list (current_ may be larger)
+  bool compact_ = true;   // current_ is the list in key order
   bool pair_index_valid_ = false;
+  // Energy-sum chunk c (sub-contacts kChunk c ... of the list in key order) starts at (pair, offset in it).
+  std::vector<std::array<std::size_t, 2>> chunk_start_;
+  mutable SubContactArrays view_;  // the list in key order while !compact_ (sub_contacts())
+  mutable bool view_valid_ = false;
   std::vector<std::array<std::size_t, 2>> touched_;  // slot ranges detected by the last detection (keep_ = 0)
   // scratch of the re-detections (kept to avoid allocations)
   std::vector<Vec3> previous_normal_old_;
@@ -179,11 +194,7 @@ class ContactModel : public Interactions {
   std::vector<std::uint64_t> old_feature_;
   std::vector<Vec3> old_normal_;
   std::vector<joints::ContactHistory> old_history_;
-  // Runs of kept slots not yet copied into current_ after a splice: destination begin, end, source begin
-  // in previous_ (and the previous_* arrays); copied by evaluate_laws() chunk by chunk.
-  std::vector<std::array<std::size_t, 3>> splice_;
-  bool splice_pending_ = false;
-  void copy_spliced(std::size_t begin, std::size_t end);
+  std::vector<std::uint8_t> previous_fresh_, previous_keep_;
   std::vector<double> point_area_;  // per block: point-contact area against an equal block [m^2] (0 = compute)
   // Derived from the sub-contact list, valid while layout_changed_ is false (set by detect() and at
   // construction, so a model whose list was restored from a checkpoint rebuilds them at its first step):
