@@ -356,6 +356,35 @@ std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots
   return s;
 }
 
+bool ContactModel::same_features(const contact::Manifold& m, std::size_t begin) {
+  detected_order_.resize(m.points.size());
+  std::iota(detected_order_.begin(), detected_order_.end(), 0);
+  std::sort(detected_order_.begin(), detected_order_.end(),
+            [&](int x, int y) { return m.points[x].feature < m.points[y].feature; });
+  for (std::size_t i = 0; i < detected_order_.size(); ++i)
+    if (m.points[static_cast<std::size_t>(detected_order_[i])].feature != current_.feature[begin + i]) return false;
+  return true;
+}
+
+void ContactModel::write_geometry(const contact::Manifold& m, std::size_t s) {
+  // What write_detected() writes when every feature matches the one at its slot (detected_order_ from
+  // same_features()): the history stays, the previous normal is the slot's normal.
+  for (int idx : detected_order_) {
+    const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
+    normal_old_[s] = current_.normal[s];
+    current_.type[s] = m.type;
+    current_.point[s] = sc.point;
+    current_.normal[s] = m.normal;
+    current_.area[s] = sub_contact_area(m, sc);
+    current_.overlap[s] = -sc.gap;
+    current_.normal_margin[s] = m.normal_margin;
+    current_.drift[s] = 0.0;
+    fresh_[s] = 0;
+    keep_[s] = 0;
+    ++s;
+  }
+}
+
 bool ContactModel::build_pair_index() {
   const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   const std::size_t m = current_.size();
@@ -377,6 +406,7 @@ bool ContactModel::build_pair_index() {
       ++touched_.back()[1];
     }
   index_chunks();
+  indexed_pairs_ = pairs;
   pair_index_valid_ = s == m;
   return pair_index_valid_;
 }
@@ -477,6 +507,20 @@ void ContactModel::detect(World& world, bool full) {
     }
     world.stage_times().add("contacts.narrow_phase", sw.seconds());
   }
+  auto kept = [&](std::size_t k) {
+    const contact::BodyPair& p = pairs[k];
+    return !moved_[static_cast<std::size_t>(p.a)] && !moved_[static_cast<std::size_t>(p.b)] && !redetect_pair_[k];
+  };
+  // The storage is indexed by pairs: the detected pairs are written in place, as by a margin
+  // re-detection; a pair the broad phase dropped leaves a hole, a new one starts empty.
+  if (pair_index_valid_ && !layout_changed_) {
+    if (pairs != indexed_pairs_) reindex_pairs(world);
+    detected_pairs_.clear();
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (!kept(k)) detected_pairs_.push_back(k);
+    write_pairs(world, detected_pairs_);
+    return;
+  }
   Stopwatch sw;
   if (!compact_) compact();  // the merge reads the previous list in key order
   // New sub-contact list in key order; histories carried over by a merge with the previous list.
@@ -487,10 +531,6 @@ void ContactModel::detect(World& world, bool full) {
     std::size_t e = j;
     while (e < previous_.size() && previous_.a[e] == p.a && previous_.b[e] == p.b) ++e;
     return e;
-  };
-  auto kept = [&](std::size_t k) {
-    const contact::BodyPair& p = pairs[k];
-    return !moved_[static_cast<std::size_t>(p.a)] && !moved_[static_cast<std::size_t>(p.b)] && !redetect_pair_[k];
   };
   std::size_t count = 0;
   for (std::size_t k = 0, j = 0; k < pairs.size(); ++k) {
@@ -539,6 +579,7 @@ void ContactModel::detect(World& world, bool full) {
   live_ = s;
   compact_ = true;
   index_chunks();
+  indexed_pairs_ = pairs;
   pair_index_valid_ = true;
   layout_changed_ = true;
   world.stage_times().add("contacts.list", sw.seconds());
@@ -562,6 +603,11 @@ void ContactModel::redetect_in_place(World& world) {
     }
     world.stage_times().add("contacts.narrow_phase", sw.seconds());
   }
+  write_pairs(world, redetect_pairs_);
+}
+
+void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& detected) {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   Stopwatch sw;
   // The slots detected last time are kept now: a rebuild would give them keep 1, fresh 0 and their normal
   // as the previous one.
@@ -582,7 +628,7 @@ void ContactModel::redetect_in_place(World& world) {
   // hole). The list in key order is the pairs' ranges in pair order (sub_contacts(), export_state()).
   const auto new_count = [&](std::size_t k) { return hit_[k] ? manifolds_[k].points.size() : std::size_t{0}; };
   std::size_t grow = 0;
-  for (std::size_t k : redetect_pairs_)
+  for (std::size_t k : detected)
     if (new_count(k) > pair_count_[k]) grow += new_count(k);
   std::size_t tail = current_.size();
   if (grow > 0) {
@@ -594,8 +640,14 @@ void ContactModel::redetect_in_place(World& world) {
     fresh_.resize(size);
     keep_.resize(size);
   }
-  for (std::size_t k : redetect_pairs_) {
+  for (std::size_t k : detected) {
     const std::size_t begin = pair_begin_[k], old = pair_count_[k], count = new_count(k);
+    if (count > 0 && count == old && same_features(manifolds_[k], begin)) {
+      // The same features as before (the common case): only the geometry changes, the histories stay.
+      write_geometry(manifolds_[k], begin);
+      touched_.push_back({begin, begin + count});
+      continue;
+    }
     // The pair's previous sub-contacts, copied aside for the merge (its slots may be overwritten).
     const auto at = [&](auto& v) { return v.begin() + static_cast<std::ptrdiff_t>(begin); };
     old_feature_.assign(at(current_.feature), at(current_.feature) + static_cast<std::ptrdiff_t>(old));
@@ -621,21 +673,32 @@ void ContactModel::redetect_in_place(World& world) {
   world.stage_times().add("contacts.list", sw.seconds());
 }
 
-void ContactModel::index_sub_contacts(const World& world) {
-  const int n = world.body_count();
-  if (!pair_index_valid_ && !build_pair_index())
-    throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
+void ContactModel::reindex_pairs(const World& world) {
   const std::vector<contact::BodyPair>& pairs = broad_->pairs();
-  law_of_.resize(current_.size());
-  effective_mass_.resize(current_.size());
+  std::vector<std::size_t> begin(pairs.size(), 0);
+  std::vector<std::uint32_t> count(pairs.size(), 0);
+  std::size_t j = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
-    for (std::size_t s = pair_begin_[k]; s < pair_begin_[k] + pair_count_[k]; ++s) {
-      law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
-      effective_mass_[s] = mass;
+    for (; j < indexed_pairs_.size() && indexed_pairs_[j] < pairs[k]; ++j)
+      if (pair_count_[j] > 0) live_ -= pair_count_[j], compact_ = false;  // dropped pair
+    if (j < indexed_pairs_.size() && indexed_pairs_[j] == pairs[k]) {
+      begin[k] = pair_begin_[j];
+      count[k] = pair_count_[j];
+      ++j;
     }
   }
+  for (; j < indexed_pairs_.size(); ++j)
+    if (pair_count_[j] > 0) live_ -= pair_count_[j], compact_ = false;
+  pair_begin_.swap(begin);
+  pair_count_.swap(count);
+  indexed_pairs_ = pairs;
+  index_gather(world);
+}
+
+void ContactModel::index_gather(const World& world) {
   // Per-body gather lists (CSR) of pair indices in pair order.
+  const int n = world.body_count();
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   body_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
   for (const contact::BodyPair& p : pairs) {
     ++body_begin_[static_cast<std::size_t>(p.a) + 1];
@@ -648,6 +711,22 @@ void ContactModel::index_sub_contacts(const World& world) {
     body_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs[k].a)]++)] = static_cast<int>(k);
     body_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs[k].b)]++)] = static_cast<int>(k);
   }
+}
+
+void ContactModel::index_sub_contacts(const World& world) {
+  if (!pair_index_valid_ && !build_pair_index())
+    throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  law_of_.resize(current_.size());
+  effective_mass_.resize(current_.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
+    for (std::size_t s = pair_begin_[k]; s < pair_begin_[k] + pair_count_[k]; ++s) {
+      law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+      effective_mass_[s] = mass;
+    }
+  }
+  index_gather(world);
   layout_changed_ = false;
 }
 

@@ -118,6 +118,18 @@ class ContactModel : public Interactions {
   /// are written over its range, or at the end of the storage if it has more than before; the other
   /// sub-contacts stay where they are. Same list in key order, histories and flags as a rebuild by detect().
   void redetect_in_place(World& world);
+  /// Writes the new sub-contacts of the pairs `detected` (indices into broad_->pairs(), ascending; hit_ and
+  /// manifolds_ hold their narrow-phase results) into the storage; see redetect_in_place().
+  void write_pairs(World& world, const std::vector<std::size_t>& detected);
+  /// True if the features of `m` in feature order (left in detected_order_) are those at slots begin, ...
+  bool same_features(const contact::Manifold& m, std::size_t begin);
+  /// write_detected() for a pair whose features are unchanged (same_features()): geometry only.
+  void write_geometry(const contact::Manifold& m, std::size_t begin);
+  /// Maps the pair ranges from indexed_pairs_ onto the broad phase's new pair list (a dropped pair's slots
+  /// become holes, a new pair starts empty) and rebuilds the gather lists.
+  void reindex_pairs(const World& world);
+  /// Per-body gather lists of the broad phase's pairs.
+  void index_gather(const World& world);
   /// Rewrites the storage in key order without holes (current_ and the per-slot arrays).
   void compact();
   /// chunk_start_ from the pair ranges.
@@ -179,6 +191,8 @@ class ContactModel : public Interactions {
   // Valid while pair_index_valid_ (set by every detection and by import_state).
   std::vector<std::size_t> pair_begin_;
   std::vector<std::uint32_t> pair_count_;
+  std::vector<contact::BodyPair> indexed_pairs_;  // the pair list pair_begin_ refers to
+  std::vector<std::size_t> detected_pairs_;       // scratch of detect()
   std::size_t live_ = 0;  // sub-contacts in the list (current_ may be larger)
   bool compact_ = true;   // current_ is the list in key order
   bool pair_index_valid_ = false;
