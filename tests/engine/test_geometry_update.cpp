@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
+#include <tuple>
 #include <utility>
 
 #include "bench/engine/scene_rock_mass.hpp"
@@ -150,6 +152,42 @@ TEST(RockMass, RestartWithTheMarginStateIsBitIdentical) {
   control.contacts->import_state(no_drift);
   control.steps(60);
   EXPECT_NE(control.contacts->counters().pairs_tested, straight.contacts->counters().pairs_tested);
+}
+
+TEST(RockMass, StorageWithHolesStepsAsACompactList) {
+  // A margin re-detection that changes a pair's sub-contact count leaves a hole in the storage or moves the
+  // pair to its end (docs/engine.md, "Storage"); below 1/32 of the list (always here: the 3^3 mass has a
+  // few hundred sub-contacts) the holes stay. A model restored from its own exported state after every
+  // step is compact. Both must step bit for bit alike and list the same sub-contacts in key order.
+  SteppedMass holes, compact;
+  std::size_t count_changes = 0;
+  std::map<std::pair<BodyId, BodyId>, std::size_t> last;
+  for (int k = 0; k < 120; ++k) {
+    holes.steps(1);
+    compact.steps(1);
+    compact.contacts->import_state(compact.contacts->export_state());
+    std::map<std::pair<BodyId, BodyId>, std::size_t> counts;
+    const SubContactArrays& sc = holes.contacts->sub_contacts();
+    for (std::size_t s = 0; s < sc.size(); ++s) ++counts[{sc.a[s], sc.b[s]}];
+    if (k > 0)
+      for (const auto& [pair, n] : counts)
+        if (last.count(pair) && last.at(pair) != n) ++count_changes;
+    last = counts;
+  }
+  EXPECT_GT(count_changes, 0u);  // the holes were exercised
+  EXPECT_EQ(holes.scene.world.state_hash(), compact.scene.world.state_hash());
+  const SubContactArrays& x = holes.contacts->sub_contacts();
+  const SubContactArrays& y = compact.contacts->sub_contacts();
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t s = 0; s < x.size(); ++s) {
+    ASSERT_TRUE(x.a[s] == y.a[s] && x.b[s] == y.b[s] && x.feature[s] == y.feature[s]) << s;
+    if (s > 0) {  // keys in order (not strictly: the narrow phase can report an edge-edge feature id twice)
+      EXPECT_FALSE(std::make_tuple(x.a[s], x.b[s], x.feature[s]) < std::make_tuple(x.a[s - 1], x.b[s - 1], x.feature[s - 1]));
+    }
+    EXPECT_EQ(std::memcmp(&x.history[s], &y.history[s], sizeof(joints::ContactHistory)), 0) << s;
+    EXPECT_EQ(x.force[s], y.force[s]) << s;
+    EXPECT_EQ(x.drift[s], y.drift[s]) << s;
+  }
 }
 
 }  // namespace
