@@ -142,7 +142,10 @@ class PlaneRotation {
       }
     }
   }
-  Vec3 operator()(const Vec3& v) const {
+  // Always inlined: called out of line, the vector goes through memory in two 8-byte stores and one
+  // 16-byte load (a store-forwarding stall per call, a seventh of a relaxation step). Inlining changes no
+  // result (no FMA contraction in the build).
+  [[gnu::always_inline]] Vec3 operator()(const Vec3& v) const {
     // Between detections the normal is unchanged (n_old == n_new, Rodrigues is the identity): only the twist.
     Vec3 r = (flipped_ || same_normal_) ? v : Vec3(c_ * v + axis_.cross(v) + axis_ * (axis_.dot(v) * inv_));
     if (sin_t_ != 0.0 || cos_t_ != 1.0) r = cos_t_ * r + sin_t_ * n_.cross(r);
@@ -153,7 +156,7 @@ class PlaneRotation {
     }
     return r;
   }
-  std::array<double, 3> operator()(const std::array<double, 3>& a) const {
+  [[gnu::always_inline]] std::array<double, 3> operator()(const std::array<double, 3>& a) const {
     if (a[0] == 0.0 && a[1] == 0.0 && a[2] == 0.0) return a;
     const Vec3 r = (*this)(Vec3(a[0], a[1], a[2]));
     return {r.x(), r.y(), r.z()};
