@@ -116,8 +116,9 @@ BENCHMARK(CubeBed)->Args({10, 10, 10, 0, 0, 1500})->Args({10, 10, 10, 27, 0, 150
 // have landed and pack, the upper ones still fall).
 BENCHMARK(CubeBed)->Args({20, 20, 25, 27, 0, 300})->Unit(benchmark::kMillisecond)->Iterations(20);
 // The dense 10,000-block rock mass (22^3 blocks, 10,164 free): narrow phase every step, and geometry
-// update distance 1 mm (no re-detection after the first step: the joints close by < 0.1 mm); 10 warm-up
-// steps, then 100 timed steps.
+// update distance 1 mm (no block moves 1 mm: the joints close by < 0.1 mm; the edge and corner ties of the
+// settling mass are re-detected by the normal-margin rule, ~8.2k pairs per step); 10 warm-up steps, then
+// 100 timed steps.
 BENCHMARK(RockMass)->Args({22, 0, 10})->Args({22, 1000, 10})
     ->Unit(benchmark::kMillisecond)->Iterations(100);
 
