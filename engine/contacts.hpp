@@ -2,9 +2,10 @@
 /// Contact forces between the blocks of a World: the step stages broad phase -> narrow phase -> joint forces.
 ///
 /// Every sub-contact of every manifold carries one joints::ContactHistory. Histories are kept in contiguous
-/// arrays sorted by the key (body a, body b, feature id) and matched to the new manifolds of each step by a
-/// merge, so the shear history of a sub-contact persists across steps and pair-list rebuilds as long as the
-/// same two features touch (contact/manifold.hpp, feature_id).
+/// arrays, one range of slots per broad-phase pair in feature order (so the list in key order (body a,
+/// body b, feature id) is the pairs' ranges in pair order), and matched by feature to the new manifold of
+/// each detected pair, so the shear history of a sub-contact persists across steps and pair-list rebuilds
+/// as long as the same two features touch (contact/manifold.hpp, feature_id).
 ///
 /// Geometry update: by default the narrow phase runs every step. With geometry_update_distance d > 0 it
 /// runs only for the pairs of blocks that have moved (translation + rotation x bounding radius) by more
