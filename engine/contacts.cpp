@@ -37,6 +37,43 @@ struct Key {
 
 }  // namespace
 
+namespace {
+
+/// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
+double pair_effective_mass(const World& world, BodyId a, BodyId b) {
+  const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
+  return (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
+}
+
+/// Copies entries [from, from + count) of the per-slot arrays of `src` to `dst` at `to`; the law's outputs
+/// (force, normal force, elastic energy, events) only if `outputs` (every evaluation rewrites them).
+void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count, SubContactArrays& dst, std::size_t to,
+                bool outputs) {
+  const auto run = [&](const auto& x, auto& y) {
+    std::copy(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(from + count),
+              y.begin() + static_cast<std::ptrdiff_t>(to));
+  };
+  run(src.a, dst.a);
+  run(src.b, dst.b);
+  run(src.feature, dst.feature);
+  run(src.type, dst.type);
+  run(src.point, dst.point);
+  run(src.normal, dst.normal);
+  run(src.area, dst.area);
+  run(src.overlap, dst.overlap);
+  run(src.history, dst.history);
+  run(src.normal_margin, dst.normal_margin);
+  run(src.drift, dst.drift);
+  if (!outputs) return;
+  run(src.force, dst.force);
+  run(src.normal_force, dst.normal_force);
+  run(src.elastic, dst.elastic);
+  run(src.events, dst.events);
+}
+
+}  // namespace
+
+
 void SubContactArrays::clear() { resize(0); }
 
 void SubContactArrays::resize(std::size_t n) {
@@ -140,6 +177,14 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
   posed_position_.resize(n);
   posed_orientation_.resize(n);
   posed_valid_.assign(static_cast<std::size_t>(n), 0);
+  // Point-contact area of block i against a block at least as large; computed at detection (where a bad
+  // fraction or volume throws) for the blocks where it is not defined.
+  const double fraction = settings_.joint.point_contact_area_fraction;
+  point_area_.assign(static_cast<std::size_t>(n), 0.0);
+  if (fraction > 0.0 && fraction <= 1.0)
+    for (BodyId i = 0; i < n; ++i)
+      if (volume_[i] > 0.0 && std::isfinite(volume_[i]))
+        point_area_[static_cast<std::size_t>(i)] = joints::point_contact_area(volume_[i], volume_[i], fraction);
 }
 
 
@@ -165,13 +210,30 @@ contact::NarrowPhaseCounters ContactModel::counters() const {
 }
 
 std::size_t ContactModel::slipping_count() const {
-  return static_cast<std::size_t>(std::count_if(current_.events.begin(), current_.events.end(),
-                                                [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
+  const std::vector<std::uint8_t>& events = sub_contacts().events;
+  return static_cast<std::size_t>(
+      std::count_if(events.begin(), events.end(), [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
+}
+
+const SubContactArrays& ContactModel::sub_contacts() const {
+  if (compact_) return current_;
+  if (!view_valid_) {
+    view_ = SubContactArrays{};
+    view_.resize(live_);
+    std::size_t to = 0;
+    for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+      copy_slots(current_, pair_begin_[k], pair_count_[k], view_, to, true);
+      to += pair_count_[k];
+    }
+    view_valid_ = true;
+  }
+  return view_;
 }
 
 void ContactModel::compute(World& world, double dt) {
   const int n = world.body_count();
   if (n != static_cast<int>(local_.size())) throw NumericalError("contact model built for a different number of blocks");
+  view_valid_ = false;
   // Which blocks have moved (or turned) by more than the update distance since their last detection?
   const double d = settings_.geometry_update_distance;
   moved_.assign(static_cast<std::size_t>(n), need_detection_ || d <= 0.0 ? 1 : 0);
@@ -183,11 +245,25 @@ void ContactModel::compute(World& world, double dt) {
     }
   // Pairs whose normal could have changed since their detection (drift beyond half the normal margin).
   redetect_.clear();
-  if (!need_detection_ && d > 0.0)
-    for (std::size_t s = 0; s < current_.size(); ++s)
-      if (2.0 * current_.drift[s] > current_.normal_margin[s] + kMarginTolerance * (world.radius(current_.a[s]) + world.radius(current_.b[s])) &&
-          (redetect_.empty() || redetect_.back().a != current_.a[s] || redetect_.back().b != current_.b[s]))
-        redetect_.push_back({current_.a[s], current_.b[s]});
+  redetect_pairs_.clear();
+  if (!need_detection_ && d > 0.0) {
+    if (!pair_index_valid_ && !build_pair_index())
+      throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
+    const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+    const double* drift = current_.drift.data();
+    const double* margin = current_.normal_margin.data();
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
+      if (begin == end) continue;
+      const double tolerance = kMarginTolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
+      for (std::size_t s = begin; s < end; ++s)
+        if (2.0 * drift[s] > margin[s] + tolerance) {
+          redetect_.push_back(pairs[k]);
+          redetect_pairs_.push_back(k);
+          break;
+        }
+    }
+  }
   if (any) {
     detect(world, true);
     need_detection_ = false;
@@ -236,6 +312,149 @@ void ContactModel::pose(const World& world, BodyId i) {
   }
 }
 
+double ContactModel::sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const {
+  if (sc.area > 0.0) return sc.area;
+  const double pa = point_area_[static_cast<std::size_t>(m.a)], pb = point_area_[static_cast<std::size_t>(m.b)];
+  // point_contact_area(V_a, V_b) is that of the smaller block (std::min: a unless V_b < V_a).
+  if (pa > 0.0 && pb > 0.0) return volume_[m.b] < volume_[m.a] ? pb : pa;
+  return joints::point_contact_area(volume_[m.a], volume_[m.b], settings_.joint.point_contact_area_fraction);
+}
+
+std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots& old, std::size_t s) {
+  // Sub-contacts in feature order; the history of a feature the pair had before carries over.
+  detected_order_.resize(m.points.size());
+  std::iota(detected_order_.begin(), detected_order_.end(), 0);
+  std::sort(detected_order_.begin(), detected_order_.end(),
+            [&](int x, int y) { return m.points[x].feature < m.points[y].feature; });
+  std::size_t j = 0;
+  for (int idx : detected_order_) {
+    const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
+    current_.a[s] = m.a;
+    current_.b[s] = m.b;
+    current_.feature[s] = sc.feature;
+    current_.type[s] = m.type;
+    current_.point[s] = sc.point;
+    current_.normal[s] = m.normal;
+    current_.area[s] = sub_contact_area(m, sc);
+    current_.overlap[s] = -sc.gap;
+    current_.normal_margin[s] = m.normal_margin;
+    current_.drift[s] = 0.0;
+    while (j < old.count && old.feature[j] < sc.feature) ++j;
+    if (j < old.count && old.feature[j] == sc.feature) {
+      current_.history[s] = old.history[j];
+      normal_old_[s] = old.normal[j];
+      fresh_[s] = 0;
+      ++j;
+    } else {
+      current_.history[s] = joints::ContactHistory{};
+      normal_old_[s] = m.normal;
+      fresh_[s] = 1;
+    }
+    keep_[s] = 0;
+    ++s;
+  }
+  return s;
+}
+
+bool ContactModel::same_features(const contact::Manifold& m, std::size_t begin) {
+  detected_order_.resize(m.points.size());
+  std::iota(detected_order_.begin(), detected_order_.end(), 0);
+  std::sort(detected_order_.begin(), detected_order_.end(),
+            [&](int x, int y) { return m.points[x].feature < m.points[y].feature; });
+  for (std::size_t i = 0; i < detected_order_.size(); ++i)
+    if (m.points[static_cast<std::size_t>(detected_order_[i])].feature != current_.feature[begin + i]) return false;
+  return true;
+}
+
+void ContactModel::write_geometry(const contact::Manifold& m, std::size_t s) {
+  // What write_detected() writes when every feature matches the one at its slot (detected_order_ from
+  // same_features()): the history stays, the previous normal is the slot's normal.
+  for (int idx : detected_order_) {
+    const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
+    normal_old_[s] = current_.normal[s];
+    current_.type[s] = m.type;
+    current_.point[s] = sc.point;
+    current_.normal[s] = m.normal;
+    current_.area[s] = sub_contact_area(m, sc);
+    current_.overlap[s] = -sc.gap;
+    current_.normal_margin[s] = m.normal_margin;
+    current_.drift[s] = 0.0;
+    fresh_[s] = 0;
+    keep_[s] = 0;
+    ++s;
+  }
+}
+
+bool ContactModel::build_pair_index() {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  const std::size_t m = current_.size();
+  pair_begin_.resize(pairs.size());
+  pair_count_.resize(pairs.size());
+  std::size_t s = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    pair_begin_[k] = s;
+    while (s < m && current_.a[s] == pairs[k].a && current_.b[s] == pairs[k].b) ++s;
+    pair_count_[k] = static_cast<std::uint32_t>(s - pair_begin_[k]);
+  }
+  live_ = m;
+  compact_ = true;
+  // The slots of the last detection are those it did not keep.
+  touched_.clear();
+  for (std::size_t t = 0; t < keep_.size(); ++t)
+    if (!keep_[t]) {
+      if (touched_.empty() || touched_.back()[1] != t) touched_.push_back({t, t});
+      ++touched_.back()[1];
+    }
+  index_chunks();
+  indexed_pairs_ = pairs;
+  pair_index_valid_ = s == m;
+  return pair_index_valid_;
+}
+
+void ContactModel::index_chunks() {
+  // Chunk c of the energy sums starts at sub-contact kChunk c of the list in key order (pair order).
+  chunk_start_.clear();
+  std::size_t logical = 0;
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+    const std::size_t count = pair_count_[k];
+    // Chunk boundaries in [logical, logical + count).
+    for (std::size_t next = (logical + kChunk - 1) / kChunk * kChunk; next < logical + count; next += kChunk)
+      chunk_start_.push_back({k, next - logical});
+    logical += count;
+  }
+}
+
+void ContactModel::compact() {
+  // Copy the list in key order into the other buffer (with the per-slot arrays of the law pass).
+  previous_.resize(live_);
+  previous_normal_old_.resize(live_);
+  previous_law_of_.resize(live_);
+  previous_effective_mass_.resize(live_);
+  previous_fresh_.resize(live_);
+  previous_keep_.resize(live_);
+  const auto at = [](auto& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
+  std::size_t to = 0;
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+    const std::size_t from = pair_begin_[k], n = pair_count_[k];
+    copy_slots(current_, from, n, previous_, to, true);
+    std::copy(at(normal_old_, from), at(normal_old_, from + n), at(previous_normal_old_, to));
+    std::copy(at(law_of_, from), at(law_of_, from + n), at(previous_law_of_, to));
+    std::copy(at(effective_mass_, from), at(effective_mass_, from + n), at(previous_effective_mass_, to));
+    std::copy(at(fresh_, from), at(fresh_, from + n), at(previous_fresh_, to));
+    std::copy(at(keep_, from), at(keep_, from + n), at(previous_keep_, to));
+    pair_begin_[k] = to;
+    to += n;
+  }
+  std::swap(previous_, current_);
+  std::swap(previous_normal_old_, normal_old_);
+  std::swap(previous_law_of_, law_of_);
+  std::swap(previous_effective_mass_, effective_mass_);
+  std::swap(previous_fresh_, fresh_);
+  std::swap(previous_keep_, keep_);
+  compact_ = true;
+  touched_.clear();  // called only where the flags of the last detection were reset or are rewritten
+}
+
 void ContactModel::detect(World& world, bool full) {
   const int n = world.body_count();
   ++detections_;
@@ -247,6 +466,10 @@ void ContactModel::detect(World& world, bool full) {
       pose(world, p.b);
     }
     world.stage_times().add("contacts.broad_phase", sw.seconds());
+    if (pair_index_valid_ && !layout_changed_) {
+      redetect_in_place(world);
+      return;
+    }
   } else {
     Stopwatch sw;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
@@ -284,20 +507,30 @@ void ContactModel::detect(World& world, bool full) {
     }
     world.stage_times().add("contacts.narrow_phase", sw.seconds());
   }
+  auto kept = [&](std::size_t k) {
+    const contact::BodyPair& p = pairs[k];
+    return !moved_[static_cast<std::size_t>(p.a)] && !moved_[static_cast<std::size_t>(p.b)] && !redetect_pair_[k];
+  };
+  // The storage is indexed by pairs: the detected pairs are written in place, as by a margin
+  // re-detection; a pair the broad phase dropped leaves a hole, a new one starts empty.
+  if (pair_index_valid_ && !layout_changed_) {
+    if (pairs != indexed_pairs_) reindex_pairs(world);
+    detected_pairs_.clear();
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      if (!kept(k)) detected_pairs_.push_back(k);
+    write_pairs(world, detected_pairs_);
+    return;
+  }
+  Stopwatch sw;
+  if (!compact_) compact();  // the merge reads the previous list in key order
   // New sub-contact list in key order; histories carried over by a merge with the previous list.
   std::swap(previous_, current_);
-  std::vector<Vec3> previous_normal_old;
-  std::swap(previous_normal_old, normal_old_);
   // Sub-contacts of the pairs that were not re-detected: their range in the previous list.
   auto previous_range = [&](std::size_t& j, const contact::BodyPair& p) {
     while (j < previous_.size() && (previous_.a[j] < p.a || (previous_.a[j] == p.a && previous_.b[j] < p.b))) ++j;
     std::size_t e = j;
     while (e < previous_.size() && previous_.a[e] == p.a && previous_.b[e] == p.b) ++e;
     return e;
-  };
-  auto kept = [&](std::size_t k) {
-    const contact::BodyPair& p = pairs[k];
-    return !moved_[static_cast<std::size_t>(p.a)] && !moved_[static_cast<std::size_t>(p.b)] && !redetect_pair_[k];
   };
   std::size_t count = 0;
   for (std::size_t k = 0, j = 0; k < pairs.size(); ++k) {
@@ -313,93 +546,192 @@ void ContactModel::detect(World& world, bool full) {
   normal_old_.resize(count);
   fresh_.assign(count, 0);
   keep_.assign(count, 0);
+  pair_begin_.resize(pairs.size());
+  pair_count_.resize(pairs.size());
+  touched_.clear();
   std::size_t s = 0, j = 0;
-  std::vector<int> order;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
+    pair_begin_[k] = s;
+    pair_count_[k] = 0;
     if (kept(k)) {
       const std::size_t e = previous_range(j, pairs[k]);
-      for (; j < e; ++j, ++s) {
-        current_.a[s] = previous_.a[j];
-        current_.b[s] = previous_.b[j];
-        current_.feature[s] = previous_.feature[j];
-        current_.type[s] = previous_.type[j];
-        current_.point[s] = previous_.point[j];
-        current_.normal[s] = previous_.normal[j];
-        current_.area[s] = previous_.area[j];
-        current_.overlap[s] = previous_.overlap[j];
-        current_.history[s] = previous_.history[j];
-        current_.normal_margin[s] = previous_.normal_margin[j];
-        current_.drift[s] = previous_.drift[j];
-        normal_old_[s] = previous_.normal[j];
-        keep_[s] = 1;
-      }
+      copy_slots(previous_, j, e - j, current_, s, false);
+      pair_count_[k] = static_cast<std::uint32_t>(e - j);
+      std::copy(previous_.normal.begin() + static_cast<std::ptrdiff_t>(j), previous_.normal.begin() + static_cast<std::ptrdiff_t>(e),
+                normal_old_.begin() + static_cast<std::ptrdiff_t>(s));
+      std::fill(keep_.begin() + static_cast<std::ptrdiff_t>(s), keep_.begin() + static_cast<std::ptrdiff_t>(s + (e - j)), 1);
+      s += e - j;
+      j = e;
       continue;
     }
     if (!hit_[k]) continue;
     const contact::Manifold& m = manifolds_[k];
-    order.resize(m.points.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](int x, int y) { return m.points[x].feature < m.points[y].feature; });
-    for (int idx : order) {
-      const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
-      current_.a[s] = m.a;
-      current_.b[s] = m.b;
-      current_.feature[s] = sc.feature;
-      current_.type[s] = m.type;
-      current_.point[s] = sc.point;
-      current_.normal[s] = m.normal;
-      current_.area[s] = sc.area > 0.0 ? sc.area
-                                       : joints::point_contact_area(volume_[m.a], volume_[m.b],
-                                                                    settings_.joint.point_contact_area_fraction);
-      current_.overlap[s] = -sc.gap;
-      current_.normal_margin[s] = m.normal_margin;
-      current_.drift[s] = 0.0;
-      const Key key{m.a, m.b, sc.feature};
-      while (j < previous_.size() && Key{previous_.a[j], previous_.b[j], previous_.feature[j]} < key) ++j;
-      if (j < previous_.size() && Key{previous_.a[j], previous_.b[j], previous_.feature[j]} == key) {
-        current_.history[s] = previous_.history[j];
-        normal_old_[s] = previous_.normal[j];
-        ++j;
-      } else {
-        current_.history[s] = joints::ContactHistory{};
-        normal_old_[s] = m.normal;
-        fresh_[s] = 1;
-      }
-      ++s;
+    // The previous sub-contacts of this pair (the merge cursor skips those of pairs that are gone).
+    while (j < previous_.size() && (previous_.a[j] < m.a || (previous_.a[j] == m.a && previous_.b[j] < m.b))) ++j;
+    std::size_t e = j;
+    while (e < previous_.size() && previous_.a[e] == m.a && previous_.b[e] == m.b) ++e;
+    const std::size_t first = s;
+    s = write_detected(m, Slots{previous_.feature.data() + j, previous_.normal.data() + j, previous_.history.data() + j, e - j}, s);
+    pair_count_[k] = static_cast<std::uint32_t>(s - first);
+    touched_.push_back({first, s});
+    j = e;
+  }
+  live_ = s;
+  compact_ = true;
+  index_chunks();
+  indexed_pairs_ = pairs;
+  pair_index_valid_ = true;
+  layout_changed_ = true;
+  world.stage_times().add("contacts.list", sw.seconds());
+}
+
+void ContactModel::redetect_in_place(World& world) {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  const std::size_t r = redetect_pairs_.size();
+  if (narrow_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    narrow_.resize(static_cast<std::size_t>(omp_get_max_threads()), contact::NarrowPhase(settings_.detection.narrow));
+  {
+    Stopwatch sw;
+    manifolds_.resize(pairs.size());
+    hit_.resize(pairs.size());
+#pragma omp parallel for schedule(dynamic, 64) if (static_cast<std::ptrdiff_t>(r) >= kParallelMin)
+    for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(r); ++q) {
+      const std::size_t k = redetect_pairs_[static_cast<std::size_t>(q)];
+      const contact::BodyPair& p = pairs[k];
+      contact::NarrowPhase& np = narrow_[static_cast<std::size_t>(omp_get_thread_num())];
+      hit_[k] = np.detect(p.a, posed_[p.a], p.b, posed_[p.b], manifolds_[k]) ? 1 : 0;
+    }
+    world.stage_times().add("contacts.narrow_phase", sw.seconds());
+  }
+  write_pairs(world, redetect_pairs_);
+}
+
+void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& detected) {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  Stopwatch sw;
+  // The slots detected last time are kept now: a rebuild would give them keep 1, fresh 0 and their normal
+  // as the previous one.
+  for (const std::array<std::size_t, 2>& t : touched_)
+    for (std::size_t s = t[0]; s < t[1]; ++s) {
+      keep_[s] = 1;
+      fresh_[s] = 0;
+      normal_old_[s] = current_.normal[s];
+    }
+  touched_.clear();
+  // Holes left by earlier re-detections, and the pairs moved to the end of the storage (which the law pass
+  // reads out of order): compact once they are 1/32 of the list. Measured on RockMass 22^3 at d = 1 mm
+  // (about 1,200 slots move per step): 1/4 45 % slower law pass, 1/8 and 1/16 10 %, 1/64 and 1/128 spend
+  // more in the copies (docs/performance/engine.md, session 3).
+  if (current_.size() > live_ + live_ / 32 + kChunk) compact();
+  // A pair with no more sub-contacts than before is written over its range (leaving a hole at its end if
+  // it has fewer); one with more moves to new slots at the end of the storage (its old range becomes a
+  // hole). The list in key order is the pairs' ranges in pair order (sub_contacts(), export_state()).
+  const auto new_count = [&](std::size_t k) { return hit_[k] ? manifolds_[k].points.size() : std::size_t{0}; };
+  std::size_t grow = 0;
+  for (std::size_t k : detected)
+    if (new_count(k) > pair_count_[k]) grow += new_count(k);
+  std::size_t tail = current_.size();
+  if (grow > 0) {
+    const std::size_t size = tail + grow;
+    current_.resize(size);
+    normal_old_.resize(size);
+    law_of_.resize(size);
+    effective_mass_.resize(size);
+    fresh_.resize(size);
+    keep_.resize(size);
+  }
+  for (std::size_t k : detected) {
+    const std::size_t begin = pair_begin_[k], old = pair_count_[k], count = new_count(k);
+    if (count > 0 && count == old && same_features(manifolds_[k], begin)) {
+      // The same features as before (the common case): only the geometry changes, the histories stay.
+      write_geometry(manifolds_[k], begin);
+      touched_.push_back({begin, begin + count});
+      continue;
+    }
+    // The pair's previous sub-contacts, copied aside for the merge (its slots may be overwritten).
+    const auto at = [&](auto& v) { return v.begin() + static_cast<std::ptrdiff_t>(begin); };
+    old_feature_.assign(at(current_.feature), at(current_.feature) + static_cast<std::ptrdiff_t>(old));
+    old_normal_.assign(at(current_.normal), at(current_.normal) + static_cast<std::ptrdiff_t>(old));
+    old_history_.assign(at(current_.history), at(current_.history) + static_cast<std::ptrdiff_t>(old));
+    const std::size_t first = count > old ? tail : begin;
+    if (count != old) compact_ = false;
+    live_ = live_ - old + count;
+    pair_begin_[k] = first;
+    pair_count_[k] = static_cast<std::uint32_t>(count);
+    if (count == 0) continue;
+    const std::size_t last =
+        write_detected(manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), old}, first);
+    const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
+    for (std::size_t s = first; s < last; ++s) {
+      law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+      effective_mass_[s] = mass;
+    }
+    if (count > old) tail = last;
+    touched_.push_back({first, last});
+  }
+  index_chunks();
+  world.stage_times().add("contacts.list", sw.seconds());
+}
+
+void ContactModel::reindex_pairs(const World& world) {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  std::vector<std::size_t> begin(pairs.size(), 0);
+  std::vector<std::uint32_t> count(pairs.size(), 0);
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    for (; j < indexed_pairs_.size() && indexed_pairs_[j] < pairs[k]; ++j)
+      if (pair_count_[j] > 0) live_ -= pair_count_[j], compact_ = false;  // dropped pair
+    if (j < indexed_pairs_.size() && indexed_pairs_[j] == pairs[k]) {
+      begin[k] = pair_begin_[j];
+      count[k] = pair_count_[j];
+      ++j;
     }
   }
-  layout_changed_ = true;
+  for (; j < indexed_pairs_.size(); ++j)
+    if (pair_count_[j] > 0) live_ -= pair_count_[j], compact_ = false;
+  pair_begin_.swap(begin);
+  pair_count_.swap(count);
+  indexed_pairs_ = pairs;
+  index_gather(world);
+}
+
+void ContactModel::index_gather(const World& world) {
+  // Per-body gather lists (CSR) of pair indices in pair order.
+  const int n = world.body_count();
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  body_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (const contact::BodyPair& p : pairs) {
+    ++body_begin_[static_cast<std::size_t>(p.a) + 1];
+    ++body_begin_[static_cast<std::size_t>(p.b) + 1];
+  }
+  for (int i = 0; i < n; ++i) body_begin_[static_cast<std::size_t>(i) + 1] += body_begin_[static_cast<std::size_t>(i)];
+  body_pairs_.resize(2 * pairs.size());
+  std::vector<int> fill(body_begin_.begin(), body_begin_.end() - 1);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    body_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs[k].a)]++)] = static_cast<int>(k);
+    body_pairs_[static_cast<std::size_t>(fill[static_cast<std::size_t>(pairs[k].b)]++)] = static_cast<int>(k);
+  }
 }
 
 void ContactModel::index_sub_contacts(const World& world) {
-  const int n = world.body_count();
-  const std::size_t m = current_.size();
-  law_of_.resize(m);
-  effective_mass_.resize(m);
-  for (std::size_t s = 0; s < m; ++s) {
-    const BodyId a = current_.a[s], b = current_.b[s];
-    law_of_[s] = law_index(a, b, current_.feature[s]);
-    const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
-    effective_mass_[s] = (ma > 0 && mb > 0) ? ma * mb / (ma + mb) : std::max(ma, mb);
+  if (!pair_index_valid_ && !build_pair_index())
+    throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  law_of_.resize(current_.size());
+  effective_mass_.resize(current_.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
+    for (std::size_t s = pair_begin_[k]; s < pair_begin_[k] + pair_count_[k]; ++s) {
+      law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
+      effective_mass_[s] = mass;
+    }
   }
-  // Per-body gather lists (CSR) in sub-contact order.
-  body_begin_.assign(static_cast<std::size_t>(n) + 1, 0);
-  for (std::size_t s = 0; s < m; ++s) {
-    ++body_begin_[static_cast<std::size_t>(current_.a[s]) + 1];
-    ++body_begin_[static_cast<std::size_t>(current_.b[s]) + 1];
-  }
-  for (int i = 0; i < n; ++i) body_begin_[static_cast<std::size_t>(i) + 1] += body_begin_[static_cast<std::size_t>(i)];
-  body_items_.resize(2 * m);
-  std::vector<int> fill(body_begin_.begin(), body_begin_.end() - 1);
-  for (std::size_t s = 0; s < m; ++s) {
-    body_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(current_.a[s])]++)] = static_cast<int>(2 * s);
-    body_items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(current_.b[s])]++)] = static_cast<int>(2 * s + 1);
-  }
+  index_gather(world);
   layout_changed_ = false;
 }
 
 void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all) {
-  const std::size_t m = current_.size();
+  const std::size_t m = live_;
   const double zeta = settings_.contact_damping;
   const double h = last_dt_;
   const bool initial_stress = first_evaluation_ && settings_.initial_stress.has_value();
@@ -424,6 +756,10 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const int* law_of = law_of_.data();
   const double* effective_mass = effective_mass_.data();
   const joints::JointLaw* laws = laws_.data();
+  const std::size_t* pair_begin = pair_begin_.data();
+  const std::uint32_t* pair_count = pair_count_.data();
+  const std::size_t pair_total = pair_count_.size();
+  const std::array<std::size_t, 2>* chunk_start = chunk_start_.data();
   // One pass per sub-contact: rigid-motion update of the kept geometry (overlap change = relative normal
   // velocity x the last step, point moved with the mean motion, at the point before the move), then the
   // law at the moved point. Energies are summed per fixed chunk in sub-contact order (thread-count
@@ -431,13 +767,27 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
 #pragma omp parallel for schedule(static) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
     double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0;
-    const std::size_t end = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk);
-    for (std::size_t s = static_cast<std::size_t>(c) * kChunk; s < end; ++s) {
-      const BodyId a = A[s], b = B[s];
-      // Rigid motion of both blocks, read once (World::point_velocity: v + w x (p - x)).
-      const Vec3 xa = world.position(a), xb = world.position(b);
-      const Vec3 ua = world.velocity(a), ub = world.velocity(b);
-      const Vec3 wa = world.angular_velocity(a), wb = world.angular_velocity(b);
+    // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
+    std::size_t left = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk) - static_cast<std::size_t>(c) * kChunk;
+    std::size_t pair = chunk_start[c][0], offset = chunk_start[c][1];
+    // Rigid motion of the sub-contact's two blocks (World::point_velocity: v + w x (p - x)), read per
+    // sub-contact: hoisting it to the pair loop measured 30 % slower (register pressure across the law call).
+    BodyId a = -1, b = -1;
+    Vec3 xa = Vec3::Zero(), xb = Vec3::Zero(), ua = Vec3::Zero(), ub = Vec3::Zero(), wa = Vec3::Zero(), wb = Vec3::Zero();
+    double radii = 0.0, spin_drift = 0.0;  // r_a + r_b [m]; |w_b - w_a| 2 (r_a + r_b) [m/s]
+    for (; left > 0; ++pair, offset = 0) {
+      if (pair >= pair_total) break;
+      const std::size_t range_end = pair_begin[pair] + pair_count[pair];
+      for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left) {
+      a = A[s];
+      b = B[s];
+      xa = world.position(a), xb = world.position(b);
+      ua = world.velocity(a), ub = world.velocity(b);
+      wa = world.angular_velocity(a), wb = world.angular_velocity(b);
+      radii = world.radius(a) + world.radius(b);
+      // Relative velocity of any point x of either block in the frame of the other: v_rel(p) +
+      // (w_b - w_a) x (x - p), with |x - p| <= 2 (r_a + r_b).
+      spin_drift = (wb - wa).norm() * 2.0 * radii;
       const Vec3 n = normal[s];
       // A sub-contact that follows the rigid motion has no new normal and is not new.
       const bool advanced = advance_all || keep[s] != 0;
@@ -446,9 +796,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (advanced) {
         const Vec3 va = ua + wa.cross(p - xa), vb = ub + wb.cross(p - xb);
         overlap[s] -= (vb - va).dot(n) * h;
-        // Relative velocity of any point x of either block in the frame of the other: v_rel(p) +
-        // (w_b - w_a) x (x - p), with |x - p| <= 2 (r_a + r_b).
-        drift[s] += ((vb - va).norm() + (wb - wa).norm() * 2.0 * (world.radius(a) + world.radius(b))) * h;
+        drift[s] += ((vb - va).norm() + spin_drift) * h;
         p += 0.5 * (va + vb) * h;
         point[s] = p;
       }
@@ -466,7 +814,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const joints::JointLaw& law = laws[law_of[s]];
       // A sub-contact first detected across a gap (interaction range > 0) was never in contact: it is not
       // bonded (no peak tensile strength or cohesion, no intact bridge) and carries no in-situ stress.
-      const bool gap = k.overlap < -1e-12 * (world.radius(a) + world.radius(b));
+      const bool gap = (fresh || initial_stress) && k.overlap < -1e-12 * radii;
       if (fresh && gap) history[s].state |= joints::kResidual | joints::kBrokenBridge;
       if (initial_stress && !gap) {
         const joints::JointStress js = joints::joint_stress_from_tensor(*settings_.initial_stress, n);
@@ -493,6 +841,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       elastic_sum += r.elastic_energy;
       slip_sum += r.slip_dissipation;
       viscous_sum += dissipated;
+      }
     }
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum};
   }
@@ -513,25 +862,33 @@ void ContactModel::gather(World& world) {
   const Vec3* point = current_.point.data();
   const Vec3* force = current_.force.data();
   const int* begin = body_begin_.data();
-  const int* items = body_items_.data();
+  const int* body_pairs = body_pairs_.data();
+  const std::size_t* pair_begin = pair_begin_.data();
+  const std::uint32_t* pair_count = pair_count_.data();
+  const contact::BodyPair* pairs = broad_->pairs().data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     double magnitude = 0.0;
-    for (int k = begin[i]; k < begin[i + 1]; ++k) {
-      const int item = items[k];
-      const std::size_t s = static_cast<std::size_t>(item / 2);
-      const Vec3& fs = force[s];
+    for (int q = begin[i]; q < begin[i + 1]; ++q) {
+      const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
       // Torque about the centroid of the force at the sub-contact point (b receives +F, a receives -F).
-      if (item % 2) {
-        f += fs;
-        t += (point[s] - x).cross(fs);
+      if (pairs[k].b == i) {
+        for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
+          const Vec3& fs = force[s];
+          f += fs;
+          t += (point[s] - x).cross(fs);
+          magnitude += fs.norm();
+        }
       } else {
-        f -= fs;
-        t += -(point[s] - x).cross(fs);
+        for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
+          const Vec3& fs = force[s];
+          f -= fs;
+          t += -(point[s] - x).cross(fs);
+          magnitude += fs.norm();
+        }
       }
-      magnitude += fs.norm();
     }
     world.add_contact_resultant(i, f, t, magnitude);
   }
@@ -546,10 +903,19 @@ ContactModel* install_contacts(World& world, const ContactModelSettings& setting
 
 ContactModelState ContactModel::export_state() const {
   ContactModelState s;
-  s.current = current_;
-  s.normal_old = normal_old_;
-  s.fresh = fresh_;
-  s.keep = keep_;
+  s.current = sub_contacts();
+  if (compact_) {
+    s.normal_old = normal_old_;
+    s.fresh = fresh_;
+    s.keep = keep_;
+  } else {
+    for (std::size_t k = 0; k < pair_count_.size(); ++k)
+      for (std::size_t t = pair_begin_[k]; t < pair_begin_[k] + pair_count_[k]; ++t) {
+        s.normal_old.push_back(normal_old_[t]);
+        s.fresh.push_back(fresh_[t]);
+        s.keep.push_back(keep_[t]);
+      }
+  }
   s.detected_position = detected_position_;
   s.detected_orientation = detected_orientation_;
   s.broad_phase_bounds = rebuild_bounds_;
@@ -609,6 +975,9 @@ void ContactModel::import_state(const ContactModelState& s) {
   friction_ = s.friction;
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
+  if (!build_pair_index())
+    throw InputError("contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "
+                     "that is not a candidate pair of the restored broad phase");
 }
 
 }  // namespace talus::engine

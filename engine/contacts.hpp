@@ -2,9 +2,10 @@
 /// Contact forces between the blocks of a World: the step stages broad phase -> narrow phase -> joint forces.
 ///
 /// Every sub-contact of every manifold carries one joints::ContactHistory. Histories are kept in contiguous
-/// arrays sorted by the key (body a, body b, feature id) and matched to the new manifolds of each step by a
-/// merge, so the shear history of a sub-contact persists across steps and pair-list rebuilds as long as the
-/// same two features touch (contact/manifold.hpp, feature_id).
+/// arrays, one range of slots per broad-phase pair in feature order (so the list in key order (body a,
+/// body b, feature id) is the pairs' ranges in pair order), and matched by feature to the new manifold of
+/// each detected pair, so the shear history of a sub-contact persists across steps and pair-list rebuilds
+/// as long as the same two features touch (contact/manifold.hpp, feature_id).
 ///
 /// Geometry update: by default the narrow phase runs every step. With geometry_update_distance d > 0 it
 /// runs only for the pairs of blocks that have moved (translation + rotation x bounding radius) by more
@@ -101,7 +102,8 @@ class ContactModel : public Interactions {
   double viscous_dissipation() const override { return viscous_; }
   double stiffness_scale() const override { return stiffness_scale_; }
 
-  const SubContactArrays& sub_contacts() const { return current_; }
+  /// Every sub-contact, sorted by key (a copy in key order while the storage has holes, see pair_begin_).
+  const SubContactArrays& sub_contacts() const;
   /// Sum of the narrow-phase counters of all threads.
   contact::NarrowPhaseCounters counters() const;
   std::uint64_t detections() const { return detections_; }
@@ -113,6 +115,42 @@ class ContactModel : public Interactions {
   /// Narrow phase of the pairs with a moved block (full: all blocks posed, broad phase updated) or, when
   /// no block moved (full = false), of the pairs in redetect_ only.
   void detect(World& world, bool full);
+  /// Margin re-detection of the pairs redetect_pairs_ (pair list unchanged): a pair's new sub-contacts
+  /// are written over its range, or at the end of the storage if it has more than before; the other
+  /// sub-contacts stay where they are. Same list in key order, histories and flags as a rebuild by detect().
+  void redetect_in_place(World& world);
+  /// Writes the new sub-contacts of the pairs `detected` (indices into broad_->pairs(), ascending; hit_ and
+  /// manifolds_ hold their narrow-phase results) into the storage; see redetect_in_place().
+  void write_pairs(World& world, const std::vector<std::size_t>& detected);
+  /// True if the features of `m` in feature order (left in detected_order_) are those at slots begin, ...
+  bool same_features(const contact::Manifold& m, std::size_t begin);
+  /// write_detected() for a pair whose features are unchanged (same_features()): geometry only.
+  void write_geometry(const contact::Manifold& m, std::size_t begin);
+  /// Maps the pair ranges from indexed_pairs_ onto the broad phase's new pair list (a dropped pair's slots
+  /// become holes, a new pair starts empty) and rebuilds the gather lists.
+  void reindex_pairs(const World& world);
+  /// Per-body gather lists of the broad phase's pairs.
+  void index_gather(const World& world);
+  /// Rewrites the storage in key order without holes (current_ and the per-slot arrays).
+  void compact();
+  /// chunk_start_ from the pair ranges.
+  void index_chunks();
+  /// The previous sub-contacts of a re-detected pair, in feature order: the merge source of write_detected.
+  struct Slots {
+    const std::uint64_t* feature;
+    const Vec3* normal;
+    const joints::ContactHistory* history;
+    std::size_t count;
+  };
+  /// Writes the sub-contacts of manifold `m` in feature order at slots s, s + 1, ... (geometry, fresh
+  /// history or the one of the same feature in `old`, previous normal, fresh and keep flags); returns the
+  /// slot after the last.
+  std::size_t write_detected(const contact::Manifold& m, const Slots& old, std::size_t s);
+  /// Area of a new sub-contact [m^2]: its own, or joints::point_contact_area for a point-like one.
+  double sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const;
+  /// pair_begin_ from the sorted sub-contact list and the broad phase's pairs; false if a sub-contact's
+  /// pair is not a candidate pair.
+  bool build_pair_index();
   void pose(const World& world, BodyId i);  // posed_ and bounds_ of block i at its current pose
   /// Per-sub-contact constants (law index, reduced mass) and the per-body gather lists of the current
   /// sub-contact list; rebuilt only when the list changed (layout_changed_).
@@ -144,13 +182,42 @@ class ContactModel : public Interactions {
   std::vector<std::uint8_t> keep_;     // 1 = kept from the previous step without re-detection
   std::vector<std::uint8_t> moved_;    // per block: moved beyond the update distance (re-detect its pairs)
   std::vector<contact::BodyPair> redetect_;  // pairs whose drift reached half their normal margin, sorted
+  std::vector<std::size_t> redetect_pairs_;  // the same pairs as indices into broad_->pairs()
   std::vector<std::uint8_t> redetect_pair_;  // per broad-phase pair: in redetect_
+  // Storage: the sub-contacts of pair k of broad_->pairs() are the slots [pair_begin_[k], pair_begin_[k] +
+  // pair_count_[k]) of current_ and of the per-slot arrays (normal_old_, fresh_, keep_, law_of_,
+  // effective_mass_), in feature order; the list in key order is the pairs' ranges in pair order (the pairs
+  // are sorted by (a, b)). After a detection by detect() the ranges are consecutive (compact_); a margin
+  // re-detection that changes a pair's count leaves holes (slots of no pair), removed by compact().
+  // Valid while pair_index_valid_ (set by every detection and by import_state).
+  std::vector<std::size_t> pair_begin_;
+  std::vector<std::uint32_t> pair_count_;
+  std::vector<contact::BodyPair> indexed_pairs_;  // the pair list pair_begin_ refers to
+  std::vector<std::size_t> detected_pairs_;       // scratch of detect()
+  std::size_t live_ = 0;  // sub-contacts in the list (current_ may be larger)
+  bool compact_ = true;   // current_ is the list in key order
+  bool pair_index_valid_ = false;
+  // Energy-sum chunk c (sub-contacts kChunk c ... of the list in key order) starts at (pair, offset in it).
+  std::vector<std::array<std::size_t, 2>> chunk_start_;
+  mutable SubContactArrays view_;  // the list in key order while !compact_ (sub_contacts())
+  mutable bool view_valid_ = false;
+  std::vector<std::array<std::size_t, 2>> touched_;  // slot ranges detected by the last detection (keep_ = 0)
+  // scratch of the re-detections (kept to avoid allocations)
+  std::vector<Vec3> previous_normal_old_;
+  std::vector<int> previous_law_of_, detected_order_;
+  std::vector<double> previous_effective_mass_;
+  std::vector<std::uint64_t> old_feature_;
+  std::vector<Vec3> old_normal_;
+  std::vector<joints::ContactHistory> old_history_;
+  std::vector<std::uint8_t> previous_fresh_, previous_keep_;
+  std::vector<double> point_area_;  // per block: point-contact area against an equal block [m^2] (0 = compute)
   // Derived from the sub-contact list, valid while layout_changed_ is false (set by detect() and at
   // construction, so a model whose list was restored from a checkpoint rebuilds them at its first step):
   std::vector<int> law_of_;               // per sub-contact: index into laws_
   std::vector<double> effective_mass_;    // per sub-contact: m_a m_b / (m_a + m_b) (inertial) [kg]
-  // per-body gather lists (CSR): sub-contact index * 2 + (0 = body a, 1 = body b)
-  std::vector<int> body_begin_, body_items_;
+  // per-body gather lists (CSR): the indices of the pairs that name the block, in pair order (so the
+  // block's sub-contacts are visited in sub-contact order)
+  std::vector<int> body_begin_, body_pairs_;
   bool layout_changed_ = true;
   std::vector<std::array<double, 3>> chunk_sums_;  // elastic, slip, viscous energy per fixed chunk [J]
   // detection bookkeeping
