@@ -1,6 +1,7 @@
 #include "contact/broad_phase.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -95,6 +96,7 @@ class CellGrid final : public BroadPhase {
     const double inv = 1.0 / cell;
     entries_.clear();
     large_.clear();
+    first_cell_.resize(std::size_t(n));
     constexpr std::int64_t kAxis = std::int64_t(1) << 21;
     for (int i = 0; i < n; ++i) {
       const Aabb& b = boxes[i];
@@ -111,6 +113,7 @@ class CellGrid final : public BroadPhase {
         big = big || c1[k] - c0[k] >= kMaxSpan || c1[k] >= kAxis;
       }
       if (big) { large_.push_back(i); continue; }
+      first_cell_[std::size_t(i)] = {c0[0], c0[1], c0[2]};
       for (std::int64_t x = c0[0]; x <= c1[0]; ++x)
         for (std::int64_t y = c0[1]; y <= c1[1]; ++y)
           for (std::int64_t z = c0[2]; z <= c1[2]; ++z)
@@ -148,13 +151,16 @@ class CellGrid final : public BroadPhase {
       const std::uint64_t key = entries_[s].key;
       for (std::size_t p = s; p < e; ++p) {
         const Aabb& bp = boxes[entries_[p].body];
+        const std::array<std::int64_t, 3>& cp = first_cell_[std::size_t(entries_[p].body)];
         for (std::size_t q = p + 1; q < e; ++q) {
           const Aabb& bq = boxes[entries_[q].body];
           if (!bp.overlaps(bq)) continue;
-          const Vec3 corner = bp.min.cwiseMax(bq.min);
-          const std::uint64_t cx = std::uint64_t(std::floor((corner.x() - lo.x()) * inv));
-          const std::uint64_t cy = std::uint64_t(std::floor((corner.y() - lo.y()) * inv));
-          const std::uint64_t cz = std::uint64_t(std::floor((corner.z() - lo.z()) * inv));
+          // The cell of the intersection's lower corner max(min_p, min_q) is the larger of the two boxes'
+          // first cells on each axis (the cell index floor((x - lo) / cell) is monotone in x).
+          const std::array<std::int64_t, 3>& cq = first_cell_[std::size_t(entries_[q].body)];
+          const std::uint64_t cx = std::uint64_t(std::max(cp[0], cq[0]));
+          const std::uint64_t cy = std::uint64_t(std::max(cp[1], cq[1]));
+          const std::uint64_t cz = std::uint64_t(std::max(cp[2], cq[2]));
           if (((cx << 42) | (cy << 21) | cz) != key) continue;
           out.push_back({entries_[p].body, entries_[q].body});  // bodies ascending within a cell
         }
@@ -186,6 +192,7 @@ class CellGrid final : public BroadPhase {
   std::vector<double> extent_;
   std::vector<int> large_;
   std::vector<char> is_large_;
+  std::vector<std::array<std::int64_t, 3>> first_cell_;  // per box: its lowest cell on each axis
 };
 
 }  // namespace

@@ -5,6 +5,10 @@
 #include <exception>
 #include <limits>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace talus::contact {
 
 void NarrowPhaseCounters::add(const NarrowPhaseCounters& o) {
@@ -416,6 +420,94 @@ bool parallel_edges(const ConvexPolyhedron& a, int ea, const ConvexPolyhedron& b
   return true;
 }
 
+#if defined(__x86_64__)
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+/// The Gauss-map test of polyhedron_polyhedron_common_plane for every edge pair, four edges of b per AVX2
+/// register: bit j of crossing[i] is set when the arc of edge i of a and the negated arc of edge j of b
+/// cross. The same tables as the scalar search (va[i][f] = -n_bf . arc_i, vb[j][g] = n_ag . arc_j, the
+/// products and sums of Vec3::dot in its order, no fused multiply-add) and the same test (cba dba < 0,
+/// adc bdc < 0, cba bdc > 0), so the result is bitwise the scalar one. cba = va[i][left_j] is picked from
+/// the two registers holding row i by a lane permutation, so both bodies may have at most 8 faces; b at
+/// most 64 edges. Returns false (nothing written) for larger shapes.
+__attribute__((target("avx2"))) bool gauss_crossings_avx2(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
+                                                           std::uint64_t* crossing) {
+  // (No lambdas here: they would not inherit the target attribute.)
+  const int fa = int(a.face_normals.size()), fb = int(b.face_normals.size());
+  const auto& ea = a.topology->edges;
+  const auto& eb = b.topology->edges;
+  const int na = int(ea.size()), nb = int(eb.size());
+  if (fa > 8 || fb > 8 || nb > 64) return false;
+  const int groups = (nb + 3) / 4;
+  alignas(32) double bn[3][8] = {};       // b's face normals, by axis
+  alignas(32) double arc_b[3][64] = {};   // b's edge arcs n_right x n_left, by axis
+  alignas(32) double vb[8][64];           // vb[g][j] = n_ag . arc_j
+  alignas(32) std::int32_t pick[2][64][2];  // per edge j of b and side (left, right): float lanes of the face
+  alignas(32) double high[2][64];           // ... and whether the face is in the upper register (all ones)
+  for (int f = 0; f < fb; ++f)
+    for (int k = 0; k < 3; ++k) bn[k][f] = b.face_normals[f][k];
+  for (int j = 0; j < groups * 4; ++j) {
+    const bool real = j < nb;
+    if (real) {
+      const Vec3 arc = b.face_normals[eb[j].right].cross(b.face_normals[eb[j].left]);  // D x C = B2 x B1
+      for (int k = 0; k < 3; ++k) arc_b[k][j] = arc[k];
+    }
+    const int face[2] = {real ? eb[j].left : 0, real ? eb[j].right : 0};
+    for (int side = 0; side < 2; ++side) {
+      pick[side][j][0] = 2 * (face[side] & 3);
+      pick[side][j][1] = 2 * (face[side] & 3) + 1;
+      high[side][j] = face[side] >= 4 ? -0.0 : 0.0;  // blendv selects on the sign bit
+    }
+  }
+  for (int g = 0; g < fa; ++g) {
+    const Vec3& n = a.face_normals[g];
+    const __m256d nx = _mm256_set1_pd(n.x()), ny = _mm256_set1_pd(n.y()), nz = _mm256_set1_pd(n.z());
+    for (int q = 0; q < groups; ++q) {
+      const __m256d v = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx, _mm256_load_pd(&arc_b[0][4 * q])),
+                                                    _mm256_mul_pd(ny, _mm256_load_pd(&arc_b[1][4 * q]))),
+                                      _mm256_mul_pd(nz, _mm256_load_pd(&arc_b[2][4 * q])));
+      _mm256_store_pd(&vb[g][4 * q], v);
+    }
+  }
+  const __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+  const __m256d bx0 = _mm256_load_pd(&bn[0][0]), by0 = _mm256_load_pd(&bn[1][0]), bz0 = _mm256_load_pd(&bn[2][0]);
+  const __m256d bx1 = _mm256_load_pd(&bn[0][4]), by1 = _mm256_load_pd(&bn[1][4]), bz1 = _mm256_load_pd(&bn[2][4]);
+  for (int i = 0; i < na; ++i) {
+    const Vec3 arc = a.face_normals[ea[i].right].cross(a.face_normals[ea[i].left]);  // B x A
+    const __m256d ax = _mm256_set1_pd(arc.x()), ay = _mm256_set1_pd(arc.y()), az = _mm256_set1_pd(arc.z());
+    // Row i of va: faces 0-3 and 4-7 of b.
+    const __m256 va0 = _mm256_castpd_ps(_mm256_xor_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(bx0, ax), _mm256_mul_pd(by0, ay)), _mm256_mul_pd(bz0, az)), sign));
+    const __m256 va1 = _mm256_castpd_ps(_mm256_xor_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(bx1, ax), _mm256_mul_pd(by1, ay)), _mm256_mul_pd(bz1, az)), sign));
+    const double* vbl = vb[ea[i].left];
+    const double* vbr = vb[ea[i].right];
+    std::uint64_t mask = 0;
+    for (int q = 0; q < groups; ++q) {
+      const __m256i pl = _mm256_load_si256(reinterpret_cast<const __m256i*>(&pick[0][4 * q][0]));
+      const __m256i pr = _mm256_load_si256(reinterpret_cast<const __m256i*>(&pick[1][4 * q][0]));
+      const __m256d cba = _mm256_blendv_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(va0, pl)),
+                                           _mm256_castps_pd(_mm256_permutevar8x32_ps(va1, pl)),
+                                           _mm256_load_pd(&high[0][4 * q]));
+      const __m256d dba = _mm256_blendv_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(va0, pr)),
+                                           _mm256_castps_pd(_mm256_permutevar8x32_ps(va1, pr)),
+                                           _mm256_load_pd(&high[1][4 * q]));
+      const __m256d adc = _mm256_load_pd(vbl + 4 * q), bdc = _mm256_load_pd(vbr + 4 * q);
+      const __m256d cross = _mm256_and_pd(
+          _mm256_and_pd(_mm256_cmp_pd(_mm256_mul_pd(cba, dba), zero, _CMP_LT_OQ),
+                        _mm256_cmp_pd(_mm256_mul_pd(adc, bdc), zero, _CMP_LT_OQ)),
+          _mm256_cmp_pd(_mm256_mul_pd(cba, bdc), zero, _CMP_GT_OQ));
+      mask |= std::uint64_t(_mm256_movemask_pd(cross)) << (4 * q);
+    }
+    crossing[i] = mask;
+  }
+  return true;
+}
+#endif
+
 }  // namespace
 
 void build_manifold(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Vec3& normal, double gap,
@@ -506,57 +598,78 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
   const double margin = 1e-9 * (a.radius + b.radius);
   const auto& ea = a.topology->edges;
   const auto& eb = b.topology->edges;
-  // Gauss-map test values: for each edge i of a, the face normals of b (negated) against the arc plane of
-  // edge i; for each edge j of b, the face normals of a against the arc plane of edge j. Tabulating them
-  // costs E_a F_b + E_b F_a dot products instead of 4 E_a E_b.
-  const int fa = int(a.face_normals.size()), fb = int(b.face_normals.size());
-  const int na = int(ea.size()), nb = int(eb.size());
-  static thread_local std::vector<double> va, vb;
-  va.resize(std::size_t(na) * fb);
-  vb.resize(std::size_t(nb) * fa);
-  for (int i = 0; i < na; ++i) {
-    const Vec3 arc = a.face_normals[ea[i].right].cross(a.face_normals[ea[i].left]);  // B x A
-    for (int f = 0; f < fb; ++f) va[std::size_t(i) * fb + f] = -b.face_normals[f].dot(arc);
-  }
-  for (int j = 0; j < nb; ++j) {
-    const Vec3 arc = b.face_normals[eb[j].right].cross(b.face_normals[eb[j].left]);  // D x C = B2 x B1
-    for (int f = 0; f < fa; ++f) vb[std::size_t(j) * fa + f] = a.face_normals[f].dot(arc);
-  }
   // The separation sep = s/len along the unit axis is compared without the square root and the division:
   // sep > t  <=>  (s >= 0 and (t < 0 or s^2 > t^2 len^2)) or (s < 0 and t < 0 and s^2 < t^2 len^2).
   const auto exceeds = [](double sn, double len2, double t) {
     if (sn >= 0) return t < 0 || sn * sn > t * t * len2;
     return t < 0 && sn * sn < t * t * len2;
   };
-  for (int i = 0; i < na; ++i) {
-    const double* vai = &va[std::size_t(i) * fb];
+  // The axis of edge i of a and edge j of b, whose arcs cross; false when it separates the pair beyond
+  // the range. (Inlined: out of line, best and best_n would live in memory for the whole search.)
+  const auto edge_axis = [&](int i, int j) __attribute__((always_inline)) {
     const Vec3 pa = a.vertices[ea[i].v0];
     const Vec3 da = a.vertices[ea[i].v1] - pa;
-    const double da2 = da.squaredNorm();
+    const Vec3 pb = b.vertices[eb[j].v0];
+    const Vec3 db = b.vertices[eb[j].v1] - pb;
+    Vec3 n = da.cross(db);
+    const double len2 = n.squaredNorm();
+    if (len2 <= 1e-24 * da.squaredNorm() * db.squaredNorm()) return true;  // parallel edges: covered by the face axes
+    if (n.dot(pa - a.center) < 0) n = -n;
+    const double sn = n.dot(pb - pa);
+    if (exceeds(sn, len2, range)) return false;
+    if (exceeds(sn, len2, best + margin)) {
+      const double len = std::sqrt(len2);
+      if (track && (n / len).dot(best_n) < same) runner_up = std::max(runner_up, best);
+      best = sn / len;
+      best_n = n / len;
+    } else if (track && exceeds(sn, len2, runner_up)) {
+      // Only an axis that would raise the runner-up pays for the square root.
+      const double len = std::sqrt(len2);
+      if ((n / len).dot(best_n) < same) runner_up = sn / len;
+    }
+    return true;
+  };
+  const int na = int(ea.size()), nb = int(eb.size());
+  static thread_local std::vector<std::uint64_t> crossing;
+  crossing.resize(std::size_t(na));
+#if defined(__x86_64__)
+  const bool vectorised = s.simd && cpu_has_avx2() && gauss_crossings_avx2(a, b, crossing.data());
+#else
+  const bool vectorised = false;
+#endif
+  if (vectorised) {
+    // Edge pairs in the order of the scalar loop below, so the result is bitwise the same.
+    for (int i = 0; i < na; ++i) {
+      const std::uint64_t m = crossing[std::size_t(i)];
+      for (int j = 0; j < nb; ++j)
+        if (((m >> j) & 1u) && !edge_axis(i, j)) return false;
+    }
+  } else {
+    // Gauss-map test values: for each edge i of a, the face normals of b (negated) against the arc plane
+    // of edge i; for each edge j of b, the face normals of a against the arc plane of edge j. Tabulating
+    // them costs E_a F_b + E_b F_a dot products instead of 4 E_a E_b.
+    const int fa = int(a.face_normals.size()), fb = int(b.face_normals.size());
+    static thread_local std::vector<double> va, vb;
+    va.resize(std::size_t(na) * fb);
+    vb.resize(std::size_t(nb) * fa);
+    for (int i = 0; i < na; ++i) {
+      const Vec3 arc = a.face_normals[ea[i].right].cross(a.face_normals[ea[i].left]);  // B x A
+      for (int f = 0; f < fb; ++f) va[std::size_t(i) * fb + f] = -b.face_normals[f].dot(arc);
+    }
     for (int j = 0; j < nb; ++j) {
-      // Arc (A1, A2) of a against arc (-B1, -B2) of b.
-      const double* vbj = &vb[std::size_t(j) * fa];
-      const double cba = vai[eb[j].left], dba = vai[eb[j].right];
-      const double adc = vbj[ea[i].left], bdc = vbj[ea[i].right];
-      // Non-short-circuit '&': one well-predicted branch instead of three data-dependent ones.
-      if (!((cba * dba < 0) & (adc * bdc < 0) & (cba * bdc > 0))) continue;
-      const Vec3 pb = b.vertices[eb[j].v0];
-      const Vec3 db = b.vertices[eb[j].v1] - pb;
-      Vec3 n = da.cross(db);
-      const double len2 = n.squaredNorm();
-      if (len2 <= 1e-24 * da2 * db.squaredNorm()) continue;  // parallel edges: covered by the face axes
-      if (n.dot(pa - a.center) < 0) n = -n;
-      const double sn = n.dot(pb - pa);
-      if (exceeds(sn, len2, range)) return false;
-      if (exceeds(sn, len2, best + margin)) {
-        const double len = std::sqrt(len2);
-        if (track && (n / len).dot(best_n) < same) runner_up = std::max(runner_up, best);
-        best = sn / len;
-        best_n = n / len;
-      } else if (track && exceeds(sn, len2, runner_up)) {
-        // Only an axis that would raise the runner-up pays for the square root.
-        const double len = std::sqrt(len2);
-        if ((n / len).dot(best_n) < same) runner_up = sn / len;
+      const Vec3 arc = b.face_normals[eb[j].right].cross(b.face_normals[eb[j].left]);  // D x C = B2 x B1
+      for (int f = 0; f < fa; ++f) vb[std::size_t(j) * fa + f] = a.face_normals[f].dot(arc);
+    }
+    for (int i = 0; i < na; ++i) {
+      const double* vai = &va[std::size_t(i) * fb];
+      for (int j = 0; j < nb; ++j) {
+        // Arc (A1, A2) of a against arc (-B1, -B2) of b.
+        const double* vbj = &vb[std::size_t(j) * fa];
+        const double cba = vai[eb[j].left], dba = vai[eb[j].right];
+        const double adc = vbj[ea[i].left], bdc = vbj[ea[i].right];
+        // Non-short-circuit '&': one well-predicted branch instead of three data-dependent ones.
+        if (!((cba * dba < 0) & (adc * bdc < 0) & (cba * bdc > 0))) continue;
+        if (!edge_axis(i, j)) return false;
       }
     }
   }

@@ -76,7 +76,9 @@ void BM_DetectionPass(benchmark::State& state) {
   bs.kind = kind;
   bs.skin = 0.01;
   auto broad = make_broad_phase(bs);
-  NarrowPhase narrow;
+  NarrowPhaseSettings ns;
+  ns.simd = state.range(2) != 0;
+  NarrowPhase narrow(ns);
   Manifold m;
   std::size_t contacts = 0, pairs = 0;
   const auto pass = [&]() {
@@ -101,10 +103,12 @@ void BM_DetectionPass(benchmark::State& state) {
   state.counters["contacts"] = double(contacts);
   state.counters["ns_per_block"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate |
                                                                     benchmark::Counter::kInvert);
-  state.SetLabel(to_string(kind));
+  state.SetLabel(std::string(to_string(kind)) + (ns.simd ? "" : " scalar"));
 }
+// Args: blocks per side, broad phase (0 cell grid, 1 aabb tree), AVX2 Gauss-map test (1 on, 0 off).
 BENCHMARK(BM_DetectionPass)
-    ->Args({10, 0})->Args({22, 0})->Args({47, 0})->Args({22, 1})->Args({47, 1})
+    ->Args({10, 0, 1})->Args({22, 0, 1})->Args({47, 0, 1})->Args({22, 1, 1})->Args({47, 1, 1})
+    ->Args({22, 0, 0})->Args({47, 0, 0})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 /// Broad phase alone (rebuild) on the same assemblies.

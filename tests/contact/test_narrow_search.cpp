@@ -1,5 +1,5 @@
-// The common-plane search of narrow_phase.cpp is optimised (tabulated Gauss-map test, branch-free candidate
-// lists, vertex-major face minima). This test keeps a plain implementation of the same search, written as
+// The common-plane search of narrow_phase.cpp is optimised (tabulated Gauss-map test, an AVX2 version of
+// it). This test keeps a plain implementation of the same search, written as
 // the method is described in docs/contact.md, and checks that both give the same manifold on random pairs
 // and on every candidate pair of a dense block assembly.
 #include <gtest/gtest.h>
@@ -171,6 +171,74 @@ TEST(NarrowSearch, DenseAssemblyPairsMatchPlainSearch) {
   }
   std::printf("grid: %d pairs, %d contacts, %d bitwise identical\n", c.pairs, c.contacts, c.identical);
   EXPECT_GT(c.contacts, c.pairs * 9 / 10);
+}
+
+/// The AVX2 Gauss-map test (NarrowPhaseSettings::simd) against the scalar one: the same manifold, bit for
+/// bit, including the normal margin. On a CPU without AVX2 both runs take the scalar path.
+bool same_bits(const Manifold& x, const Manifold& y) {
+  if (!(x.type == y.type && x.normal == y.normal && x.gap == y.gap && x.area == y.area &&
+        x.normal_margin == y.normal_margin && x.points.size() == y.points.size() && x.polygon.size() == y.polygon.size()))
+    return false;
+  for (std::size_t k = 0; k < x.points.size(); ++k)
+    if (!(x.points[k].feature == y.points[k].feature && x.points[k].point == y.points[k].point &&
+          x.points[k].gap == y.points[k].gap && x.points[k].area == y.points[k].area))
+      return false;
+  for (std::size_t k = 0; k < x.polygon.size(); ++k)
+    if (!(x.polygon[k] == y.polygon[k])) return false;
+  return true;
+}
+
+TEST(NarrowSearch, SimdAndScalarGaussMapTestsAreBitwiseEqual) {
+  Rng rng(20261217);
+  int pairs = 0, contacts = 0;
+  const auto compare = [&](const ConvexPolyhedron& a, const ConvexPolyhedron& b, NarrowPhaseSettings s) {
+    for (const bool track : {false, true}) {
+      s.track_normal_margin = track;
+      s.simd = true;
+      Manifold m1, m0;
+      const bool hit1 = NarrowPhase(s).detect(0, a, 1, b, m1);
+      s.simd = false;
+      const bool hit0 = NarrowPhase(s).detect(0, a, 1, b, m0);
+      ++pairs;
+      ASSERT_EQ(hit1, hit0) << pairs;
+      if (!hit1) continue;
+      ++contacts;
+      ASSERT_TRUE(same_bits(m1, m0)) << pairs;
+    }
+  };
+  for (int i = 0; i < 3000; ++i) {
+    // Boxes (6 faces: the AVX2 path) and 6-point hulls (at most 8 faces), near one another.
+    const auto shape = [&]() {
+      if (rng.uniform() < 0.6) return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
+      return test::random_polyhedron(rng, 6, Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
+    };
+    const ConvexPolyhedron la = shape(), lb = shape();
+    const ConvexPolyhedron a = at(la, Vec3::Zero(), test::random_rotation(rng));
+    const ConvexPolyhedron b = at(lb, rng.unit_vector() * rng.uniform(0.3, 1.2), test::random_rotation(rng));
+    NarrowPhaseSettings s;
+    s.interaction_range = rng.uniform() < 0.5 ? 0.0 : 0.05;
+    compare(a, b, s);
+    compare(b, a, s);
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  // Every candidate pair of the dense grid: nearly aligned blocks, the near-degenerate tests.
+  const bench::Assembly as = bench::dense_grid(8);
+  std::vector<ConvexPolyhedron> world;
+  std::vector<blocks::Aabb> boxes;
+  for (std::size_t i = 0; i < as.local.size(); ++i) {
+    world.push_back(as.local[i].posed(as.poses[i]));
+    boxes.push_back(world.back().bounds());
+  }
+  BroadPhaseSettings bs;
+  bs.skin = 0.01;
+  auto broad = make_broad_phase(bs);
+  broad->update(boxes);
+  for (const BodyPair& p : broad->pairs()) {
+    compare(world[p.a], world[p.b], NarrowPhaseSettings{});
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  std::printf("simd vs scalar: %d searches, %d contacts, all bitwise equal\n", pairs, contacts);
+  EXPECT_GT(contacts, pairs / 2);
 }
 
 }  // namespace
