@@ -426,6 +426,30 @@ bool cpu_has_avx2() {
   return has;
 }
 
+/// lo[f] = min over the vertices v of `other` of n_f . v for each face f of `faces` (at most 8), four faces
+/// per AVX2 register: the products and sums of Vec3::dot in its order and the minima in vertex order, as
+/// `lo = std::min(lo, n.dot(v))` does (_mm256_min_pd(h, lo) is h < lo ? h : lo), so bitwise the scalar
+/// result.
+__attribute__((target("avx2"))) void face_minima_avx2(const ConvexPolyhedron& faces, const ConvexPolyhedron& other,
+                                                       double* lo) {
+  alignas(32) double n[3][8] = {};
+  const int count = int(faces.face_normals.size());
+  for (int f = 0; f < count; ++f)
+    for (int k = 0; k < 3; ++k) n[k][f] = faces.face_normals[f][k];
+  const __m256d nx0 = _mm256_load_pd(&n[0][0]), ny0 = _mm256_load_pd(&n[1][0]), nz0 = _mm256_load_pd(&n[2][0]);
+  const __m256d nx1 = _mm256_load_pd(&n[0][4]), ny1 = _mm256_load_pd(&n[1][4]), nz1 = _mm256_load_pd(&n[2][4]);
+  __m256d lo0 = _mm256_set1_pd(kInf), lo1 = lo0;
+  for (const Vec3& v : other.vertices) {
+    const __m256d x = _mm256_set1_pd(v.x()), y = _mm256_set1_pd(v.y()), z = _mm256_set1_pd(v.z());
+    const __m256d h0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx0, x), _mm256_mul_pd(ny0, y)), _mm256_mul_pd(nz0, z));
+    const __m256d h1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx1, x), _mm256_mul_pd(ny1, y)), _mm256_mul_pd(nz1, z));
+    lo0 = _mm256_min_pd(h0, lo0);
+    lo1 = _mm256_min_pd(h1, lo1);
+  }
+  _mm256_storeu_pd(lo, lo0);
+  _mm256_storeu_pd(lo + 4, lo1);
+}
+
 /// The Gauss-map test of polyhedron_polyhedron_common_plane for every edge pair, four edges of b per AVX2
 /// register: bit j of crossing[i] is set when the arc of edge i of a and the negated arc of edge j of b
 /// cross. The same tables as the scalar search (va[i][f] = -n_bf . arc_i, vb[j][g] = n_ag . arc_j, the
@@ -574,11 +598,24 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
       runner_up = sep;
     }
   };
-  // Face normals of a: separation = min over b of n.v - offset.
+  // Face normals of a: separation = min over b of n.v - offset. With AVX2 the minima of all faces (at
+  // most 8) are taken four faces per register, bitwise as below.
+  double lo_a[8], lo_b[8];
+#if defined(__x86_64__)
+  const bool face_lanes = s.simd && a.face_normals.size() <= 8 && b.face_normals.size() <= 8 && cpu_has_avx2();
+  if (face_lanes) {
+    face_minima_avx2(a, b, lo_a);
+    face_minima_avx2(b, a, lo_b);
+  }
+#else
+  const bool face_lanes = false;
+#endif
   for (int f = 0; f < int(a.face_normals.size()); ++f) {
     const Vec3& n = a.face_normals[f];
     double lo = kInf;
-    for (const Vec3& v : b.vertices) lo = std::min(lo, n.dot(v));
+    if (face_lanes) lo = lo_a[f];
+    else
+      for (const Vec3& v : b.vertices) lo = std::min(lo, n.dot(v));
     const double sep = lo - a.face_offsets[f];
     if (sep > range) return false;
     consider(sep, n);
@@ -587,7 +624,9 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
   for (int f = 0; f < int(b.face_normals.size()); ++f) {
     const Vec3& n = b.face_normals[f];
     double lo = kInf;
-    for (const Vec3& v : a.vertices) lo = std::min(lo, n.dot(v));
+    if (face_lanes) lo = lo_b[f];
+    else
+      for (const Vec3& v : a.vertices) lo = std::min(lo, n.dot(v));
     const double sep = lo - b.face_offsets[f];
     if (sep > range) return false;
     consider(sep, -n);
