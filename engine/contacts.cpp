@@ -320,6 +320,16 @@ double ContactModel::sub_contact_area(const contact::Manifold& m, const contact:
   return joints::point_contact_area(volume_[m.a], volume_[m.b], settings_.joint.point_contact_area_fraction);
 }
 
+void ContactModel::write_sub_contact_geometry(const contact::Manifold& m, const contact::SubContact& sc, std::size_t s) {
+  current_.type[s] = m.type;
+  current_.point[s] = sc.point;
+  current_.normal[s] = m.normal;
+  current_.area[s] = sub_contact_area(m, sc);
+  current_.overlap[s] = -sc.gap;
+  current_.normal_margin[s] = m.normal_margin;
+  current_.drift[s] = 0.0;
+}
+
 std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots& old, std::size_t s) {
   // Sub-contacts in feature order; the history of a feature the pair had before carries over.
   detected_order_.resize(m.points.size());
@@ -332,13 +342,7 @@ std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots
     current_.a[s] = m.a;
     current_.b[s] = m.b;
     current_.feature[s] = sc.feature;
-    current_.type[s] = m.type;
-    current_.point[s] = sc.point;
-    current_.normal[s] = m.normal;
-    current_.area[s] = sub_contact_area(m, sc);
-    current_.overlap[s] = -sc.gap;
-    current_.normal_margin[s] = m.normal_margin;
-    current_.drift[s] = 0.0;
+    write_sub_contact_geometry(m, sc, s);
     while (j < old.count && old.feature[j] < sc.feature) ++j;
     if (j < old.count && old.feature[j] == sc.feature) {
       current_.history[s] = old.history[j];
@@ -372,13 +376,7 @@ void ContactModel::write_geometry(const contact::Manifold& m, std::size_t s) {
   for (int idx : detected_order_) {
     const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
     normal_old_[s] = current_.normal[s];
-    current_.type[s] = m.type;
-    current_.point[s] = sc.point;
-    current_.normal[s] = m.normal;
-    current_.area[s] = sub_contact_area(m, sc);
-    current_.overlap[s] = -sc.gap;
-    current_.normal_margin[s] = m.normal_margin;
-    current_.drift[s] = 0.0;
+    write_sub_contact_geometry(m, sc, s);
     fresh_[s] = 0;
     keep_[s] = 0;
     ++s;

@@ -148,6 +148,9 @@ class ContactModel : public Interactions {
   std::size_t write_detected(const contact::Manifold& m, const Slots& old, std::size_t s);
   /// Area of a new sub-contact [m^2]: its own, or joints::point_contact_area for a point-like one.
   double sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const;
+  /// Slot s takes the detected geometry of sub-contact sc of m (type, point, normal, area, overlap, normal
+  /// margin; drift restarts at 0); the key and the history are the caller's.
+  void write_sub_contact_geometry(const contact::Manifold& m, const contact::SubContact& sc, std::size_t s);
   /// pair_begin_ from the sorted sub-contact list and the broad phase's pairs; false if a sub-contact's
   /// pair is not a candidate pair.
   bool build_pair_index();

@@ -87,12 +87,7 @@ void RockMass(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   bench::RockMassScene scene = bench::rock_mass_scene(n);
   World& w = scene.world;
-  ContactModelSettings cs;
-  cs.joint.normal_stiffness = 1e10;
-  cs.joint.shear_stiffness = 1e9;
-  cs.joint.friction_angle = 30.0;
-  cs.geometry_update_distance = 1e-6 * static_cast<double>(state.range(1));
-  ContactModel* contacts = install_contacts(w, cs);
+  ContactModel* contacts = install_contacts(w, bench::rock_mass_contacts(1e-6 * static_cast<double>(state.range(1))));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);

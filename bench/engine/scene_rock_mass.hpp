@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "blocks/cutter.hpp"
+#include "engine/contacts.hpp"
 #include "engine/world.hpp"
 
 namespace talus::engine::bench {
@@ -51,6 +52,17 @@ inline RockMassScene rock_mass_scene(int n, double density = 2600.0) {
     out.world.add_body(d);
   }
   return out;
+}
+
+/// The scene's joints: LinearCoulomb kn = 1e10 Pa/m, ks = 1e9 Pa/m, friction 30 deg, no cohesion;
+/// `update_distance` is ContactModelSettings::geometry_update_distance [m].
+inline ContactModelSettings rock_mass_contacts(double update_distance) {
+  ContactModelSettings cs;
+  cs.joint.normal_stiffness = 1e10;
+  cs.joint.shear_stiffness = 1e9;
+  cs.joint.friction_angle = 30.0;
+  cs.geometry_update_distance = update_distance;
+  return cs;
 }
 
 }  // namespace talus::engine::bench

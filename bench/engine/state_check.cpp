@@ -86,11 +86,7 @@ void print(const char* name, int steps, const World& w, const ContactModel& c, b
 void rock_mass(const char* name, int n, double update_distance, int steps, bool bonded, bool stats) {
   bench::RockMassScene scene = bench::rock_mass_scene(n);
   World& w = scene.world;
-  ContactModelSettings cs;
-  cs.joint.normal_stiffness = 1e10;
-  cs.joint.shear_stiffness = 1e9;
-  cs.joint.friction_angle = 30.0;
-  cs.geometry_update_distance = update_distance;
+  ContactModelSettings cs = bench::rock_mass_contacts(update_distance);
   if (bonded) {  // peak and residual strength, dilation, contact dashpots
     cs.joint.cohesion = 2e4;
     cs.joint.tensile_strength = 1e4;
@@ -128,12 +124,7 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
 void time_rock_mass(int n, double update_distance, int steps) {
   bench::RockMassScene scene = bench::rock_mass_scene(n);
   World& w = scene.world;
-  ContactModelSettings cs;
-  cs.joint.normal_stiffness = 1e10;
-  cs.joint.shear_stiffness = 1e9;
-  cs.joint.friction_angle = 30.0;
-  cs.geometry_update_distance = update_distance;
-  install_contacts(w, cs);
+  install_contacts(w, bench::rock_mass_contacts(update_distance));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);

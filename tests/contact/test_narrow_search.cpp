@@ -82,6 +82,27 @@ bool reference_common_plane(const ConvexPolyhedron& a, const ConvexPolyhedron& b
   return true;
 }
 
+/// The benchmark's dense grid of side^3 blocks, posed, with its broad-phase pairs (skin 0.01 m).
+struct DenseGrid {
+  std::vector<ConvexPolyhedron> world;
+  std::vector<BodyPair> pairs;
+};
+DenseGrid dense_grid_pairs(int side) {
+  const bench::Assembly as = bench::dense_grid(side);
+  DenseGrid g;
+  std::vector<blocks::Aabb> boxes;
+  for (std::size_t i = 0; i < as.local.size(); ++i) {
+    g.world.push_back(as.local[i].posed(as.poses[i]));
+    boxes.push_back(g.world.back().bounds());
+  }
+  BroadPhaseSettings bs;
+  bs.skin = 0.01;
+  auto broad = make_broad_phase(bs);
+  broad->update(boxes);
+  g.pairs = broad->pairs();
+  return g;
+}
+
 /// Compares two manifolds to `tol` (lengths) and tol * L (areas); counts the bitwise-identical ones.
 struct Comparison {
   int pairs = 0, contacts = 0, identical = 0;
@@ -152,20 +173,11 @@ TEST(NarrowSearch, RandomPairsMatchPlainSearch) {
 TEST(NarrowSearch, DenseAssemblyPairsMatchPlainSearch) {
   // Every candidate pair of the benchmark's dense grid (face, edge and corner neighbours overlapping by
   // 5e-4 m, near-parallel faces and edges: the ties and near-degenerate Gauss-map tests).
-  const bench::Assembly as = bench::dense_grid(8);
-  std::vector<ConvexPolyhedron> world;
-  std::vector<blocks::Aabb> boxes;
-  for (std::size_t i = 0; i < as.local.size(); ++i) {
-    world.push_back(as.local[i].posed(as.poses[i]));
-    boxes.push_back(world.back().bounds());
-  }
-  BroadPhaseSettings bs;
-  bs.skin = 0.01;
-  auto broad = make_broad_phase(bs);
-  broad->update(boxes);
+  const DenseGrid grid = dense_grid_pairs(8);
+  const std::vector<ConvexPolyhedron>& world = grid.world;
   Comparison c;
   NarrowPhaseSettings s;
-  for (const BodyPair& p : broad->pairs()) {
+  for (const BodyPair& p : grid.pairs) {
     c.check(world[p.a], world[p.b], s, 1.0, "grid pair", p.a);
     if (::testing::Test::HasFatalFailure()) return;
   }
@@ -222,18 +234,9 @@ TEST(NarrowSearch, SimdAndScalarGaussMapTestsAreBitwiseEqual) {
     if (::testing::Test::HasFatalFailure()) return;
   }
   // Every candidate pair of the dense grid: nearly aligned blocks, the near-degenerate tests.
-  const bench::Assembly as = bench::dense_grid(8);
-  std::vector<ConvexPolyhedron> world;
-  std::vector<blocks::Aabb> boxes;
-  for (std::size_t i = 0; i < as.local.size(); ++i) {
-    world.push_back(as.local[i].posed(as.poses[i]));
-    boxes.push_back(world.back().bounds());
-  }
-  BroadPhaseSettings bs;
-  bs.skin = 0.01;
-  auto broad = make_broad_phase(bs);
-  broad->update(boxes);
-  for (const BodyPair& p : broad->pairs()) {
+  const DenseGrid grid = dense_grid_pairs(8);
+  const std::vector<ConvexPolyhedron>& world = grid.world;
+  for (const BodyPair& p : grid.pairs) {
     compare(world[p.a], world[p.b], NarrowPhaseSettings{});
     if (::testing::Test::HasFatalFailure()) return;
   }
