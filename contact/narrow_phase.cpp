@@ -270,6 +270,29 @@ std::uint64_t vertex_id(const ConvexPolyhedron& a, int fa, const ConvexPolyhedro
   return feature_id(FeatureKind::Edge, eaid, FeatureKind::Edge, ebid);
 }
 
+/// Where the point q of the common plane lies on the boundary of face f of p (projected): the nearest loop
+/// vertex within tol [m], else the nearest edge within tol, else the face itself.
+Feature boundary_feature(const ConvexPolyhedron& p, int f, const Frame& fr, const Vec2& q, double tol) {
+  const PolyhedronTopology& t = *p.topology;
+  const int b0 = t.face_begin[f], m = t.loop_size(f);
+  int vbest = -1, ebest = -1;
+  double dv = tol, de = tol;
+  for (int k = 0; k < m; ++k) {
+    const Vec2 u = fr.project(p.vertices[t.face_vertex[b0 + k]]);
+    const Vec2 w = fr.project(p.vertices[t.face_vertex[b0 + next_index(k, m)]]);
+    const double d = (u - q).lpNorm<Eigen::Infinity>();
+    if (d <= dv) { dv = d; vbest = t.face_vertex[b0 + k]; }
+    const Vec2 e = w - u;
+    const double len2 = e.squaredNorm();
+    const double s = len2 > 0 ? std::clamp(e.dot(q - u) / len2, 0.0, 1.0) : 0.0;
+    const double dseg = (u + s * e - q).lpNorm<Eigen::Infinity>();
+    if (dseg <= de) { de = dseg; ebest = t.face_edge[b0 + k]; }
+  }
+  if (vbest >= 0) return {FeatureKind::Vertex, vbest};
+  if (ebest >= 0) return {FeatureKind::Edge, ebest};
+  return {FeatureKind::Face, f};
+}
+
 /// Face-face: clip the two faces in the common plane; sub-contacts at the polygon vertices carry
 /// area weights from a fan triangulation (each triangle's area split equally among its three vertices),
 /// which reproduces the resultant and the moment of a uniform pressure exactly.
@@ -303,7 +326,18 @@ bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int
     const double ha = fr.height(q, na, da), hb = fr.height(q, nb, db);
     const Vec3 x = fr.lift(q, 0.5 * (ha + hb));
     const int lin = subject[prev_index(i, m)].line, lout = subject[i].line;
-    out.points.push_back({x, has_area ? w[i] : 0.0, hb - ha, vertex_id(a, fa, b, fb, lin, lout)});
+    // A two-vertex polygon (two faces touching along an edge stretch) has both sides on the same pair of
+    // lines, so the side labels would give its two ends the same id; each end is named instead by where
+    // it lies on the two faces' boundaries (a vertex, else an edge): distinct unless the stretch is
+    // shorter than the tolerance.
+    std::uint64_t id;
+    if (m != 2) {
+      id = vertex_id(a, fa, b, fb, lin, lout);
+    } else {
+      const Feature on_a = boundary_feature(a, fa, fr, q, 1e-9 * scale), on_b = boundary_feature(b, fb, fr, q, 1e-9 * scale);
+      id = feature_id(on_a.kind, on_a.index, on_b.kind, on_b.index);
+    }
+    out.points.push_back({x, has_area ? w[i] : 0.0, hb - ha, id});
     if (m >= 2) out.polygon.push_back(x);
   }
   return true;

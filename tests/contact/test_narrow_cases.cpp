@@ -5,8 +5,10 @@
 #include <limits>
 #include <set>
 
+#include "blocks/cutter.hpp"
 #include "contact/narrow_phase.hpp"
 #include "core/error.hpp"
+#include "core/rng.hpp"
 #include "shapes.hpp"
 
 namespace talus::contact {
@@ -347,6 +349,59 @@ TEST(NarrowCases, SettingsSpellings) {
   FallbackPolicy f;
   EXPECT_TRUE(parse_fallback("none", f));
   EXPECT_EQ(f, FallbackPolicy::None);
+}
+
+}  // namespace
+}  // namespace talus::contact
+
+namespace talus::contact {
+namespace {
+
+TEST(NarrowCases, SubContactIdsAreUniqueInEveryManifoldOfACutMass) {
+  // A 3 m cube cut by three orthogonal joint sets into 27 exactly touching unit cubes: face, edge and corner
+  // neighbours, coplanar faces touching along an edge (two-vertex contact polygons: both ends once had
+  // the same id) and at a point. Also with the blocks turned and shifted by up to 1e-12 ... 1e-6 m/rad.
+  blocks::ModelSettings ms;
+  ms.domain.type = "box";
+  ms.domain.min = Vec3::Zero();
+  ms.domain.max = Vec3::Constant(3.0);
+  ms.joint_sets.resize(3);
+  const double dips[3][2] = {{0.0, 0.0}, {90.0, 0.0}, {90.0, 90.0}};
+  for (int k = 0; k < 3; ++k) {
+    ms.joint_sets[std::size_t(k)].dip = dips[k][0];
+    ms.joint_sets[std::size_t(k)].dip_direction = dips[k][1];
+    ms.joint_sets[std::size_t(k)].spacing = 1.0;
+    ms.joint_sets[std::size_t(k)].origin = Vec3::Zero();
+  }
+  const blocks::Model model = blocks::cut(ms, 1);
+  ASSERT_EQ(model.blocks.size(), 27u);
+  for (const double amp : {0.0, 1e-12, 1e-9, 1e-6}) {
+    Rng rng(11);
+    std::vector<ConvexPolyhedron> w;
+    for (const blocks::Polyhedron& b : model.blocks) {
+      const Vec3 c = b.mass_properties().centroid;
+      const Quat q(Eigen::AngleAxisd(amp * rng.uniform(-1.0, 1.0), rng.unit_vector()));
+      w.push_back(ConvexPolyhedron::from_block(b, c).posed(Pose{c + amp * rng.unit_vector(), q}));
+    }
+    NarrowPhase np;
+    int contacts = 0, edge_stretches = 0;
+    for (int i = 0; i < 27; ++i)
+      for (int j = i + 1; j < 27; ++j) {
+        Manifold m;
+        if (!np.detect(i, w[std::size_t(i)], j, w[std::size_t(j)], m)) continue;
+        ++contacts;
+        edge_stretches += m.type == ContactType::EdgeFace;
+        std::set<std::uint64_t> ids;
+        for (const SubContact& p : m.points) EXPECT_TRUE(ids.insert(p.feature).second) << "amp " << amp << " pair " << i << " " << j;
+      }
+    // 54 face, 72 edge and 32 corner neighbours touch exactly; a perturbation opens gaps at most edge and
+    // corner ties (these draws keep 60 or more contacts).
+    EXPECT_GE(contacts, 54) << amp;
+    if (amp == 0.0) {
+      EXPECT_EQ(contacts, 54 + 72 + 32);
+      EXPECT_EQ(edge_stretches, 72);  // every edge neighbour touches along an edge stretch
+    }
+  }
 }
 
 }  // namespace
