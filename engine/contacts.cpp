@@ -24,17 +24,6 @@ constexpr std::ptrdiff_t kParallelMin = 256;
 /// The same scale as the narrow phase's touch tolerances (contact/narrow_phase.cpp).
 constexpr double kMarginTolerance = 1e-9;
 
-struct Key {
-  BodyId a, b;
-  std::uint64_t feature;
-  friend bool operator<(const Key& x, const Key& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.feature < y.feature;
-  }
-  friend bool operator==(const Key&, const Key&) = default;
-};
-
 }  // namespace
 
 namespace {
