@@ -526,6 +526,11 @@ std::vector<Polyhedron> intact_domain(const DomainSettings& d, double tol) {
   constexpr double kMaxDomainCoordinate = 1e9;  // [m]
   check(d.min.cwiseAbs().maxCoeff() <= kMaxDomainCoordinate && d.max.cwiseAbs().maxCoeff() <= kMaxDomainCoordinate,
         "domain.max", "domain coordinates must be within 1e9 m of the origin");
+  // A box thinner than the model tolerance (relative to its diagonal) along an axis has vertices that
+  // coincide within the tolerance: no block of it could pass validation. 100 tolerances leave room.
+  check(((d.max - d.min).array() > 100.0 * tol).all(), "domain.max",
+        "the domain box is thinner than 100 model tolerances (" + std::to_string(100.0 * tol) +
+            " m) along an axis; its blocks could not be told apart from their own vertices");
   std::vector<Polyhedron> blocks{Polyhedron::box(d.min, d.max)};
   if (d.type != "slope") return blocks;
   CutStatistics scratch;
