@@ -270,9 +270,12 @@ Polyhedron Polyhedron::from_points(const std::vector<Vec3>& input, double tol) {
   }
   Polyhedron out = compact(points, std::move(faces));
   // A hull that is flat or needle-thin within the tolerance is not a block; say so rather than return
-  // one with zero volume or a degenerate face.
-  if (const std::string why = out.validate(tol); !why.empty())
-    throw InputError("from_points: the points do not bound a valid block within the tolerance " + fmt(tol) + " m (" + why + ")");
+  // one with zero volume or a degenerate face. A tolerance below 1e-12 of the block's size is inside the
+  // rounding band of its coordinates, so the check uses at least that (for blocks up to 1e6 m across;
+  // beyond, no size-relative tolerance keeps distinct vertices apart: docs/reliability.md, limits).
+  const double check_tol = out.size() > 1e6 ? tol : std::max(tol, 1e-12 * out.size());
+  if (const std::string why = out.validate(check_tol); !why.empty())
+    throw InputError("from_points: the points do not bound a valid block within the tolerance " + fmt(check_tol) + " m (" + why + ")");
   return out;
 }
 
