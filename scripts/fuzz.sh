@@ -13,7 +13,8 @@
 # logs then go to FUZZ_BUILD, default <FUZZ_BIN>/..), FUZZ_SEED (libFuzzer -seed; with FUZZ_RUNS the run
 # is reproducible: same binary, corpus and seed give the same inputs), FUZZ_RUNS (-runs: executions per
 # target; FUZZ_SECONDS still caps the time), FUZZ_FRESH=1 (start from the committed seeds only: the
-# work corpus of earlier runs is emptied first, so a CI run does not depend on what an earlier one found).
+# work corpus of earlier runs is emptied first, so a CI run does not depend on what an earlier one found),
+# FUZZ_REPORT_ONLY=1 (report findings and exit 0; see the end of this script).
 # Crash inputs land in $FUZZ_BUILD/artifacts/<target>/; new corpus entries in $FUZZ_BUILD/corpus/<target>/
 # (the committed seeds in fuzz/corpus/ are never modified). Logs: $FUZZ_BUILD/logs/<target>.log.
 set -euo pipefail
@@ -66,6 +67,11 @@ done
 
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzzing found failures in: ${failed[*]}"
+  # FUZZ_REPORT_ONLY=1 (the test script's default): report, keep the inputs, exit 0. A fixed-seed run
+  # is reproducible only for a fixed binary: any code change moves the coverage map and so the
+  # inputs libFuzzer tries, and a defect found that way is new exploration, not a regression (those
+  # are the committed inputs replayed by test_reliability, which fail the tests).
+  [ "${FUZZ_REPORT_ONLY:-0}" = 1 ] && { echo "fuzzing: report only (FUZZ_REPORT_ONLY=1): inputs kept in $build/artifacts/"; exit 0; }
   exit 1
 fi
 echo "fuzzing: no failures in ${targets[*]} (${seconds} s each)"

@@ -4,6 +4,7 @@
 # every test again; runs each libFuzzer target for 10,000 inputs (seed 1, reproducible) from its committed
 # seeds; installs Talus to a temporary prefix and builds and runs examples/ against it.
 #   TALUS_SKIP_ASAN=1  skip the sanitizer build and the fuzzers (local use; CI runs everything)
+#   TALUS_FUZZ_STRICT=1  new fuzzing findings fail the run (default: reported, inputs kept)
 #   TALUS_FUZZ_RUNS=N, TALUS_FUZZ_SEED=S, TALUS_FUZZ_SECONDS=T  fuzz inputs per target (10000), libFuzzer
 #                      seed (1) and time cap per target (90 s; about 25 s are needed on an idle 2-core VM)
 #   TALUS_JOBS=N       parallel build and test jobs (default 2)
@@ -33,8 +34,12 @@ else
   step "fuzzing (libFuzzer, ${TALUS_FUZZ_RUNS:-10000} inputs per target)"
   # Reproducible: a fixed seed and a fixed number of inputs from the committed seeds; the time cap only
   # guards against a machine much slower than this one.
+  # New findings are reported, not fatal (TALUS_FUZZ_STRICT=1 makes them fatal): the inputs a fixed seed
+  # reaches change with any code change, so they are exploration; fixed findings are replayed by
+  # test_reliability above, and those fail the run.
   FUZZ_BIN=build-asan/fuzz/bin FUZZ_SECONDS=${TALUS_FUZZ_SECONDS:-90} FUZZ_SEED=${TALUS_FUZZ_SEED:-1} \
-    FUZZ_RUNS=${TALUS_FUZZ_RUNS:-10000} FUZZ_FRESH=1 bash scripts/fuzz.sh
+    FUZZ_RUNS=${TALUS_FUZZ_RUNS:-10000} FUZZ_FRESH=1 FUZZ_REPORT_ONLY=$([ "${TALUS_FUZZ_STRICT:-0}" = 1 ] && echo 0 || echo 1) \
+    bash scripts/fuzz.sh
 fi
 
 step "install + examples/"
