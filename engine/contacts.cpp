@@ -138,6 +138,7 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     laws_.push_back(joints::make_joint_law(j));
     laws_.push_back(joints::make_bridge_law(j));
   }
+  coulomb_table_ = detail::CoulombTable(laws_);
   const int fractures = static_cast<int>(settings.fracture_joint.size());
   face_law_.resize(static_cast<std::size_t>(n));
   for (BodyId i = 0; i < n; ++i)
@@ -747,34 +748,34 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const std::uint32_t* pair_count = pair_count_.data();
   const std::size_t pair_total = pair_count_.size();
   const std::array<std::size_t, 2>* chunk_start = chunk_start_.data();
-  // One pass per sub-contact: rigid-motion update of the kept geometry (overlap change = relative normal
-  // velocity x the last step, point moved with the mean motion, at the point before the move), then the
-  // law at the moved point. Energies are summed per fixed chunk in sub-contact order (thread-count
-  // independent).
-#pragma omp parallel for schedule(static) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
+  // One pass over the sub-contacts; energies are summed per fixed chunk in sub-contact order (thread-count
+  // independent). The vector kernel steps kept LinearCoulomb sub-contacts four at a time, bitwise as the scalar path
+  // (engine/coulomb_kernel.hpp); it has no dashpot and no in-situ stress.
+  const bool vector_kernel =
+      settings_.simd && zeta == 0.0 && !initial_stress && detail::kept_coulomb_kernel_available();
+  detail::KeptCoulombArgs kernel{};
+  if (vector_kernel && m > 0)
+    kernel = {A, B, world.position(0).data(), world.velocity(0).data(), world.angular_velocity(0).data(),
+              world.radius_data(), point->data(), normal->data(), area, overlap, drift, history, force->data(),
+              normal_force, elastic, events, law_of, &coulomb_table_, h};
+  const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
+  std::uint64_t vector_lanes = 0;
+#pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
-    double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0;
-    // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
-    std::size_t left = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk) - static_cast<std::size_t>(c) * kChunk;
-    std::size_t pair = chunk_start[c][0], offset = chunk_start[c][1];
-    // Rigid motion of the sub-contact's two blocks (World::point_velocity: v + w x (p - x)), read per
-    // sub-contact: hoisting it to the pair loop measured 30 % slower (register pressure across the law call).
-    BodyId a = -1, b = -1;
-    Vec3 xa = Vec3::Zero(), xb = Vec3::Zero(), ua = Vec3::Zero(), ub = Vec3::Zero(), wa = Vec3::Zero(), wb = Vec3::Zero();
-    double radii = 0.0, spin_drift = 0.0;  // r_a + r_b [m]; |w_b - w_a| 2 (r_a + r_b) [m/s]
-    for (; left > 0; ++pair, offset = 0) {
-      if (pair >= pair_total) break;
-      const std::size_t range_end = pair_begin[pair] + pair_count[pair];
-      for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left) {
-      a = A[s];
-      b = B[s];
-      xa = world.position(a), xb = world.position(b);
-      ua = world.velocity(a), ub = world.velocity(b);
-      wa = world.angular_velocity(a), wb = world.angular_velocity(b);
-      radii = world.radius(a) + world.radius(b);
+    // Per position in the chunk (sub-contact order): the energies, summed in that order at the end.
+    std::array<double, kChunk> elastic_at, slip_at, viscous_at;
+    // One sub-contact by the scalar path: rigid-motion update of the kept geometry (overlap change =
+    // relative normal velocity x the last step, point moved with the mean motion, at the point before the
+    // move), then the law at the moved point.
+    const auto scalar = [&](std::size_t s, std::size_t q) {
+      const BodyId a = A[s], b = B[s];
+      const Vec3 xa = world.position(a), xb = world.position(b);
+      const Vec3 ua = world.velocity(a), ub = world.velocity(b);
+      const Vec3 wa = world.angular_velocity(a), wb = world.angular_velocity(b);
+      const double radii = world.radius(a) + world.radius(b);
       // Relative velocity of any point x of either block in the frame of the other: v_rel(p) +
       // (w_b - w_a) x (x - p), with |x - p| <= 2 (r_a + r_b).
-      spin_drift = (wb - wa).norm() * 2.0 * radii;
+      const double spin_drift = (wb - wa).norm() * 2.0 * radii;
       const Vec3 n = normal[s];
       // A sub-contact that follows the rigid motion has no new normal and is not new.
       const bool advanced = advance_all || keep[s] != 0;
@@ -825,13 +826,52 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       normal_force[s] = r.normal_force;
       elastic[s] = r.elastic_energy;
       events[s] = r.events;
-      elastic_sum += r.elastic_energy;
-      slip_sum += r.slip_dissipation;
-      viscous_sum += dissipated;
+      elastic_at[q] = r.elastic_energy;
+      slip_at[q] = r.slip_dissipation;
+      viscous_at[q] = dissipated;
+    };
+    std::size_t lane_slot[4], lane_at[4];
+    int lanes = 0;
+    const auto run_lanes = [&](bool full) {
+      double slip[4];
+      const unsigned done = full ? detail::kept_coulomb_avx2(kernel, lane_slot, slip) : 0u;
+      vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
+      for (int l = 0; l < lanes; ++l) {
+        if (done >> l & 1u) {
+          elastic_at[lane_at[l]] = elastic[lane_slot[l]];
+          slip_at[lane_at[l]] = slip[l];
+          viscous_at[lane_at[l]] = 0.0;
+        } else {
+          scalar(lane_slot[l], lane_at[l]);
+        }
       }
+      lanes = 0;
+    };
+    // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
+    std::size_t left = std::min(m, (static_cast<std::size_t>(c) + 1) * kChunk) - static_cast<std::size_t>(c) * kChunk;
+    std::size_t pair = chunk_start[c][0], offset = chunk_start[c][1], q = 0;
+    for (; left > 0; ++pair, offset = 0) {
+      if (pair >= pair_total) break;
+      const std::size_t range_end = pair_begin[pair] + pair_count[pair];
+      for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
+        if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
+          lane_slot[lanes] = s, lane_at[lanes] = q;
+          if (++lanes == 4) run_lanes(true);
+        } else {
+          scalar(s, q);
+        }
+      }
+    }
+    run_lanes(false);  // fewer than four left: scalar
+    double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0;
+    for (std::size_t i = 0; i < q; ++i) {
+      elastic_sum += elastic_at[i];
+      slip_sum += slip_at[i];
+      viscous_sum += viscous_at[i];
     }
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum};
   }
+  vector_lanes_ += vector_lanes;
   first_evaluation_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
   for (const std::array<double, 3>& cs : chunk_sums_) {

@@ -43,6 +43,7 @@
 #include "joints/contact_state.hpp"
 #include "joints/joint_law.hpp"
 #include "joints/settings.hpp"
+#include "engine/coulomb_kernel.hpp"
 #include "engine/world.hpp"
 
 namespace talus::engine {
@@ -63,6 +64,9 @@ struct ContactModelSettings {
   /// exists at the first force evaluation starts with the joint stresses this tensor induces on its plane
   /// (joints::joint_stress_from_tensor, joints::set_initial_stress), instead of an unloaded spring.
   std::optional<Mat3> initial_stress;
+  /// Step kept LinearCoulomb sub-contacts with the AVX2 kernel where the CPU has it (engine/coulomb_kernel.hpp;
+  /// bitwise the results of the scalar path); false forces the scalar path.
+  bool simd = true;
 };
 
 /// State of the sub-contacts after the last compute(), one entry per sub-contact, sorted by key.
@@ -108,6 +112,8 @@ class ContactModel : public Interactions {
   contact::NarrowPhaseCounters counters() const;
   std::uint64_t detections() const { return detections_; }
   std::uint64_t broad_phase_rebuilds() const { return broad_->rebuilds() + static_cast<std::uint64_t>(rebuilds_offset_); }
+  /// Sub-contact steps done by the vector kernel (engine/coulomb_kernel.hpp) since construction.
+  std::uint64_t vector_lanes() const { return vector_lanes_; }
   /// Sub-contacts that are slipping (kSlipping in the last step).
   std::size_t slipping_count() const;
 
@@ -166,6 +172,7 @@ class ContactModel : public Interactions {
   ContactModelSettings settings_;
   joints::JointLaw law_;
   std::vector<joints::JointLaw> laws_;        // [0] = law_, then per fracture: joint law, bridge law
+  detail::CoulombTable coulomb_table_{{}};    // LinearCoulomb parameters of laws_ (the vector kernel)
   std::vector<std::vector<int>> face_law_;    // per block, per face: index into laws_
   int law_index(BodyId a, BodyId b, std::uint64_t feature) const;
   double stiffness_scale_ = 0.0;  // largest stiffness per area of the law [Pa/m]
@@ -229,6 +236,7 @@ class ContactModel : public Interactions {
   bool need_detection_ = true;
   bool first_evaluation_ = true;  // the in-situ stress is applied at the first evaluate_laws()
   std::uint64_t detections_ = 0;
+  std::uint64_t vector_lanes_ = 0;
   double last_dt_ = 0.0;
   double elastic_ = 0.0, friction_ = 0.0, viscous_ = 0.0;
 

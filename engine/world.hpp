@@ -120,6 +120,7 @@ class World {
   Vec3 point_velocity(BodyId i, const Vec3& p) const { return velocity_[i] + omega_[i].cross(p - position_[i]); }
   /// Bounding radius: largest distance of a vertex from the centroid [m].
   double radius(BodyId i) const { return radius_[i]; }
+  const double* radius_data() const { return radius_.data(); }  ///< radius() of every block, contiguous [m]
   /// Total force of the last step before damping (gravity + applied + contacts) [N].
   const Vec3& unbalanced_force(BodyId i) const { return force_[i]; }
   const Vec3& unbalanced_torque(BodyId i) const { return torque_[i]; }

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
@@ -61,7 +62,9 @@ enum ContactState : std::uint32_t {
 /// bonded bridge switches law in place on breaking, and because the engine needs a single
 /// fixed-size, trivially copyable element type for its contiguous history array (and checkpoints).
 /// Each law documents which fields it uses; unused fields stay zero.
-struct ContactHistory {
+struct alignas(64) ContactHistory {
+  // The first cache line holds what the default law (LinearCoulomb) reads and writes every step, so a
+  // sub-contact that does not slip touches one line of its record; the record is cache-line aligned.
   /// Stored elastic shear: traction [Pa] for the joint laws (force = traction * area, so the force
   /// follows a change of sub-contact area), force [N] for the sphere laws. World frame, in the plane.
   std::array<double, 3> shear{};
@@ -70,6 +73,9 @@ struct ContactHistory {
   /// Normal displacement added to the geometric overlap [m]: dilation and any pre-stress closure
   /// (LinearCoulomb, BartonBandis, BondedBridge after breaking).
   double normal_shift = 0.0;
+  std::uint32_t state = 0;  ///< ContactState bits
+  std::uint32_t padding = 0;
+  // Second cache line.
   /// Incremental laws: normal stress of the last step [Pa] (ContinuouslyYielding).
   double normal_stress = 0.0;
   /// Overlap of the last step [m] (incremental normal laws).
@@ -82,12 +88,9 @@ struct ContactHistory {
   double reversal_factor = 0.0;
   /// ContinuouslyYielding: unit direction of the last non-zero shear increment (reversal test) [-].
   std::array<double, 3> last_direction{};
-  std::uint32_t state = 0;  ///< ContactState bits
-  std::uint32_t padding = 0;
 };
-static_assert(std::is_trivially_copyable_v<ContactHistory>);
-static_assert(std::is_standard_layout_v<ContactHistory>);
 static_assert(sizeof(ContactHistory) == 128);
+static_assert(offsetof(ContactHistory, normal_stress) == 64);
 
 /// Output of one law evaluation.
 struct ContactResult {
@@ -177,9 +180,14 @@ inline Vec3 rotate_with_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_ne
 inline void rotate_history(ContactHistory& h, const ContactKinematics& k) {
   if (k.normal_old == k.normal && k.twist == 0.0) return;
   const PlaneRotation rot(k.normal_old, k.normal, k.twist);
-  h.shear = rot(h.shear);
-  h.shear_displacement = rot(h.shear_displacement);
-  h.last_direction = rot(h.last_direction);
+  // A zero vector is left unwritten (it rotates to itself): the default law never sets last_direction,
+  // which lies in the second cache line of the record, so a non-slipping sub-contact dirties one line.
+  const auto rotate = [&rot](std::array<double, 3>& a) {
+    if (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0) a = rot(a);
+  };
+  rotate(h.shear);
+  rotate(h.shear_displacement);
+  rotate(h.last_direction);
 }
 
 /// Energy dissipated per unit area [J/m^2] (per unit of "area" for the sphere laws, whose stiffness is

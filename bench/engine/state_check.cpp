@@ -50,7 +50,17 @@ std::uint64_t contact_hash(const ContactModelState& s) {
   Hash h;
   const SubContactArrays& c = s.current;
   h.vec(c.a), h.vec(c.b), h.vec(c.feature), h.vec(c.type), h.vec(c.point), h.vec(c.normal), h.vec(c.area);
-  h.vec(c.overlap), h.vec(c.history), h.vec(c.force), h.vec(c.normal_force), h.vec(c.elastic), h.vec(c.events);
+  h.vec(c.overlap);
+  // The history field by field in the order of its first layout (session 3), so fingerprints do not depend on
+  // the record's layout.
+  const std::size_t nh = c.history.size();
+  h.value(nh);
+  for (const joints::ContactHistory& r : c.history) {
+    h.value(r.shear), h.value(r.shear_displacement), h.value(r.normal_shift), h.value(r.normal_stress);
+    h.value(r.last_overlap), h.value(r.plastic_shear), h.value(r.friction_state), h.value(r.reversal_factor);
+    h.value(r.last_direction), h.value(r.state), h.value(r.padding);
+  }
+  h.vec(c.force), h.vec(c.normal_force), h.vec(c.elastic), h.vec(c.events);
   h.vec(c.normal_margin), h.vec(c.drift);
   h.vec(s.normal_old), h.vec(s.fresh), h.vec(s.keep), h.vec(s.detected_position);
   for (const Quat& q : s.detected_orientation) h.bytes(q.coeffs().data(), 4 * sizeof(double));

@@ -172,10 +172,10 @@ TEST(CheckpointFile, DamagedFilesAreInputErrorsNamingTheFile) {
   {
     auto f = h5::File::open(dir / "m.h5", true);
     f.remove("contacts/history");
-    f.set_attribute("format_version", std::int64_t{2}, "/");
+    f.set_attribute("format_version", kCheckpointFormatVersion + 1, "/");
     f.close();
   }
-  refused(dir / "m.h5", "format version 2");
+  refused(dir / "m.h5", "format version " + std::to_string(kCheckpointFormatVersion + 1));
   {
     auto f = h5::File::open(dir / "m.h5", true);
     f.set_attribute("format_version", kCheckpointFormatVersion, "/");

@@ -1,0 +1,121 @@
+// The AVX2 law kernel (engine/coulomb_kernel.hpp) against the scalar law path: the same scene stepped with
+// ContactModelSettings::simd on and off must end in a bitwise identical world and contact state. The scenes
+// are cut rock masses relaxing with the geometry update distance d = 1 mm (so most sub-contacts are kept,
+// the kernel's case) and joints that stay elastic, open, slide at the residual strength, lose a peak
+// strength (scalar fallback) or dilate (scalar fallback). Each scene also asserts that both paths were
+// taken, so that a kernel that silently handed every lane back to the scalar path would fail.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+#include "bench/engine/scene_rock_mass.hpp"
+#include "engine/contacts.hpp"
+#include "engine/run.hpp"
+
+namespace talus::engine {
+namespace {
+
+struct Outcome {
+  std::uint64_t world_hash = 0;
+  ContactModelState state;
+  std::uint64_t vector_lanes = 0;
+  std::uint64_t law_steps = 0;  ///< sub-contact law evaluations over the run
+  std::size_t separated = 0, slipping = 0, residual = 0;
+};
+
+Outcome relax(const joints::JointSettings& joint, bool simd, int steps) {
+  bench::RockMassScene scene = bench::rock_mass_scene(4, 2600.0);
+  World& w = scene.world;
+  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  cs.joint = joint;
+  cs.simd = simd;
+  ContactModel* c = install_contacts(w, cs);
+  MechanicsSettings m;  // relax, local damping 0.8
+  m.max_steps = 1;
+  Outcome out;
+  for (int k = 0; k < steps; ++k) {
+    run(w, m);
+    out.law_steps += c->sub_contacts().size();
+  }
+  out.world_hash = w.state_hash();
+  out.state = c->export_state();
+  out.vector_lanes = c->vector_lanes();
+  const SubContactArrays& sc = c->sub_contacts();
+  for (std::size_t s = 0; s < sc.size(); ++s) {
+    if (sc.events[s] & joints::kSeparated) ++out.separated;
+    if (sc.events[s] & joints::kSlipping) ++out.slipping;
+    if (sc.history[s].state & joints::kResidual) ++out.residual;
+  }
+  return out;
+}
+
+template <class T>
+bool same_bytes(const std::vector<T>& x, const std::vector<T>& y) {
+  return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0);
+}
+
+void expect_identical(const Outcome& v, const Outcome& s) {
+  EXPECT_EQ(v.world_hash, s.world_hash);
+  const SubContactArrays& x = v.state.current;
+  const SubContactArrays& y = s.state.current;
+  ASSERT_EQ(x.size(), y.size());
+  EXPECT_TRUE(same_bytes(x.point, y.point));
+  EXPECT_TRUE(same_bytes(x.overlap, y.overlap));
+  EXPECT_TRUE(same_bytes(x.drift, y.drift));
+  EXPECT_TRUE(same_bytes(x.history, y.history));
+  EXPECT_TRUE(same_bytes(x.force, y.force));
+  EXPECT_TRUE(same_bytes(x.normal_force, y.normal_force));
+  EXPECT_TRUE(same_bytes(x.elastic, y.elastic));
+  EXPECT_TRUE(same_bytes(x.events, y.events));
+  EXPECT_EQ(v.state.elastic, s.state.elastic);
+  EXPECT_EQ(v.state.friction, s.state.friction);
+}
+
+joints::JointSettings coulomb() {
+  joints::JointSettings j;
+  j.normal_stiffness = 1e10;
+  j.shear_stiffness = 1e9;
+  j.friction_angle = 30.0;
+  j.residual_friction_angle = 30.0;
+  return j;
+}
+
+// The steps of the runs: 60 steps of a 4^3 mass (48 free blocks, about 1,100 sub-contacts).
+constexpr int kSteps = 60;
+
+TEST(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
+  if (!detail::kept_coulomb_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  const Outcome v = relax(coulomb(), true, kSteps), s = relax(coulomb(), false, kSteps);
+  expect_identical(v, s);
+  EXPECT_EQ(s.vector_lanes, 0u);
+  // Most law evaluations of a relaxing mass at d = 1 mm are kept sub-contacts: the kernel must do them.
+  EXPECT_GT(v.vector_lanes, v.law_steps / 2);
+  // The vertical joints and the edge and corner contacts of the cut mass open or slide at zero strength.
+  EXPECT_GT(v.separated, 0u);
+  EXPECT_GT(v.slipping, 0u);
+}
+
+TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
+  if (!detail::kept_coulomb_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  // Cohesion and tensile strength drop to residual on failure (the scalar path's step), then sliding at the
+  // residual strength (the kernel's); with dilation every sliding lane goes back to the scalar path.
+  for (double dilation : {0.0, 5.0}) {
+    joints::JointSettings j = coulomb();
+    j.cohesion = 2e3;
+    j.tensile_strength = 1e3;
+    j.residual_cohesion = 0.0;
+    j.residual_tensile_strength = 0.0;
+    j.dilation_angle = dilation;
+    const Outcome v = relax(j, true, kSteps), s = relax(j, false, kSteps);
+    SCOPED_TRACE(dilation);
+    expect_identical(v, s);
+    EXPECT_GT(v.vector_lanes, 0u);
+    EXPECT_LT(v.vector_lanes, v.law_steps);
+    EXPECT_GT(v.residual, 0u);  // some joints lost their peak strength
+    EXPECT_GT(v.slipping + v.separated, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace talus::engine
