@@ -5,6 +5,19 @@
 // fails the check, or whose features along the normal are two faces (coplanar faces, where EPA's normal is
 // only as good as its tolerance and the manifold depends on it), is rejected (-1) so that the caller can
 // fall back to the common-plane method and count it.
+//
+// Bounded time: libccd's EPA loops until a new support point fails to advance the nearest face, with no
+// iteration limit, and its expansion only replaces the nearest face by three (faces the new point also
+// sees stay), so the polytope can go non-convex and revisit the same support points forever. Seen on
+// coplanar faces (finding 12, docs/reliability.md): the witness of a face spanning the flat facet of the
+// Minkowski difference is tilted off the facet's normal (6.5e-6 rad there), and the support along it is
+// a facet corner that is already a vertex of the polytope yet lies 5e-6 to 1e-4 m beyond that face
+// (impossible in a convex polytope, where the face would have gone when the corner was added): EPA
+// re-adds two corners in turn, forever, each pass adding three faces that the next passes scan (time
+// grows faster than linearly). The support callbacks therefore carry a budget (kMaxSupportPairs); once
+// spent they return the origin, which ends EPA at its next step, and the result is rejected (-1).
+// Extreme aspect ratios, where EPA's tolerance would sit under the coordinates' round-off (finding 8),
+// are rejected before libccd is called.
 #include <ccd/ccd.h>
 
 #include <algorithm>
@@ -24,13 +37,37 @@ constexpr double kAcceptance = 1e-5;
 /// it EPA's tolerance would sit under the coordinates' round-off.
 constexpr double kMaxScaleRatioInverse = 1e-10;
 
+/// Support-point pairs libccd may request for one pair of blocks, GJK and EPA together [-]. libccd's EPA
+/// has no iteration limit; past this budget the supports collapse to the origin, which ends libccd's
+/// loops at their next test (see SupportBudget), and the result is rejected (-1, a counted fallback).
+/// The 10,000 random pairs of test_contact_accuracy need at most 26; a looping EPA (finding 12) spends
+/// the budget in ~3 ms (each of its iterations scans the whole polytope).
+constexpr int kMaxSupportPairs = 500;
+
+/// Shared by the two bodies of one query. libccd calls support1 (body a) then support2 (body b) for each
+/// Minkowski-difference point, so body a's call decides and body b's follows, and an exhausted budget
+/// gives the point a - b = 0 exactly: GJK is bounded by max_iterations anyway, and EPA stops at its next
+/// support because 0 does not advance beyond any face at positive distance (nextSupport returns -1).
+/// libccd then returns normally and frees its polytope; nothing unwinds through C code.
+struct SupportBudget {
+  int remaining = kMaxSupportPairs;
+  bool exhausted = false;
+};
+
 struct CcdBody {
   const ConvexPolyhedron* shape;
-  double inflate;  ///< radius of the ball added to the support [m]
+  double inflate;         ///< radius of the ball added to the support [m]
+  bool counts;            ///< body a (support1): spends the budget
+  SupportBudget* budget;  ///< shared by both bodies
 };
 
 void ccd_support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   const auto* body = static_cast<const CcdBody*>(obj);
+  if (body->counts && !body->budget->exhausted && --body->budget->remaining < 0) body->budget->exhausted = true;
+  if (body->budget->exhausted) {
+    for (int k = 0; k < 3; ++k) out->v[k] = 0.0;
+    return;
+  }
   const Vec3 d(dir->v[0], dir->v[1], dir->v[2]);
   const auto& vs = body->shape->vertices;
   std::size_t best = 0;
@@ -72,7 +109,8 @@ int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron&
   if (!(size > kMaxScaleRatioInverse * extent)) return -1;
   const double roundoff = 64.0 * std::numeric_limits<double>::epsilon() * extent;
   const double inflate = range + 1e-3 * size;
-  CcdBody ba{&a, inflate}, bb{&b, 0.0};
+  SupportBudget budget;
+  CcdBody ba{&a, inflate, true, &budget}, bb{&b, 0.0, false, &budget};
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = ccd_support;
@@ -85,6 +123,7 @@ int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron&
   ccd_real_t depth = 0;
   ccd_vec3_t dir, pos;
   const int res = ccdGJKPenetration(&ba, &bb, &ccd, &depth, &dir, &pos);
+  if (budget.exhausted) return -1;  // EPA did not converge within the budget
   if (res != 0) return 0;  // the inflated bodies do not overlap: gap > inflate > range
   Vec3 n(dir.v[0], dir.v[1], dir.v[2]);
   const double len = n.norm();

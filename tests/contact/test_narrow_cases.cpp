@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <set>
+#include <vector>
 
 #include "blocks/cutter.hpp"
 #include "contact/narrow_phase.hpp"
@@ -157,6 +158,44 @@ TEST(NarrowCases, GjkLeavesANeedleOfAspect1e13ToTheCommonPlane) {
   expect_finite(m);
   EXPECT_NEAR(m.normal.x(), 1.0, 1e-15);
   EXPECT_NEAR(m.gap, -1e-3, 1e-9);  // coordinates of 5e11 m: round-off ~1e-4 m on z, not on x
+}
+
+TEST(NarrowCases, GjkGivesUpOnALoopingEpaAndFallsBackToTheCommonPlane) {
+  // Fuzzer finding 12 (tests/reliability/fuzz_inputs/contact/libccd_epa_loops_on_coplanar_faces), decoded
+  // as fuzz/contact.hpp does: two hulls whose faces on the plane x = y overlap, touching at gap 0 (b is
+  // moved along (1, 1, 1), which keeps that plane). libccd's EPA cycled between two corners of the flat
+  // facet of the Minkowski difference forever; now the support budget ends it and the pair falls back.
+  const std::vector<Vec3> pa = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0.375}, {0.25, 0.25, -12.5}, {5.625, 5.625, 5.625}};
+  const std::vector<Vec3> pb = {{5.625, -11.625, -12.5}, {5.625, 5.625, 5.625}, {5.625, 5.625, -12.5},
+                                {-12.25, -12.5, -12.5}, {-12.5, -12.5, -12.5}};
+  const blocks::Polyhedron ba = blocks::Polyhedron::from_points(pa, 1e-9);
+  const blocks::Polyhedron bb = blocks::Polyhedron::from_points(pb, 1e-9);
+  const Vec3 ca = ba.mass_properties().centroid, cb = bb.mass_properties().centroid;
+  const ConvexPolyhedron a = at(ConvexPolyhedron::from_block(ba, ca), ca);
+  const ConvexPolyhedron b = at(ConvexPolyhedron::from_block(bb, cb), cb + Vec3(-0.125, -0.125, -0.125));
+  NarrowPhaseSettings s;
+  s.method = Method::Gjk;
+  s.interaction_range = 0;
+  Manifold m;
+  EXPECT_EQ(polyhedron_polyhedron_gjk(a, b, s, m), -1);  // returns (before the fix: never)
+  NarrowPhase np(s);
+  ASSERT_TRUE(np.detect(0, a, 1, b, m));
+  EXPECT_EQ(np.counters().fallbacks, 1u);
+  EXPECT_TRUE(m.fallback);
+  expect_finite(m);
+  // Coplanar faces: normal (1, -1, 0)/sqrt 2 from a to b and gap 0, up to the round-off of posing
+  // 12 m coordinates (~1e-15 m).
+  EXPECT_EQ(m.type, ContactType::FaceFace);
+  EXPECT_LT((m.normal - Vec3(1, -1, 0).normalized()).norm(), 1e-12);
+  EXPECT_NEAR(m.gap, 0.0, 1e-12);
+  // Area: a's face (t, z) = (0.25, -12.5), (5.625, 5.625), (0, 1), (0, 0) clipped by b's triangle z <= t,
+  // t <= 5.5, z >= -12.625, where t = x = y, is 49317/1376 in (t, z) (exact rational clip), times sqrt 2 for
+  // the in-plane length of t. The tolerance is round-off relative to the 12 m coordinates, with margin.
+  const double area = 49317.0 / 1376.0 * std::sqrt(2.0);
+  EXPECT_NEAR(m.area, area, 1e-12 * area);
+  double weights = 0;
+  for (const SubContact& p : m.points) weights += p.area;
+  EXPECT_NEAR(weights, area, 1e-12 * area);
 }
 
 TEST(NarrowCases, IdenticalBlocksSamePlace) {

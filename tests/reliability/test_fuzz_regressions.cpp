@@ -70,7 +70,9 @@ std::size_t replay(const std::string& target, Target run, bool open = false) {
 TEST(FuzzRegressions, CaseParserInputsOnlyEverThrowInputError) { EXPECT_GE(replay("case_parser", talus::fuzz::run_case_parser), 15u); }
 TEST(FuzzRegressions, PolyhedronInputsGiveInputErrorOrValidBlocks) { EXPECT_GE(replay("polyhedron", talus::fuzz::run_polyhedron), 9u); }
 TEST(FuzzRegressions, CutterInputsConserveVolumeWithValidBlocks) { EXPECT_GE(replay("cutter", talus::fuzz::run_cutter), 4u); }
-TEST(FuzzRegressions, ContactInputsGiveFiniteManifolds) { EXPECT_GE(replay("contact", talus::fuzz::run_contact), 3u); }
+// Contact: 3 seeds and the inputs of findings 8 and 12 (libccd's EPA looped on both; a hang here ends at
+// the CTest timeout).
+TEST(FuzzRegressions, ContactInputsGiveFiniteManifolds) { EXPECT_GE(replay("contact", talus::fuzz::run_contact), 5u); }
 
 // The checks themselves must be able to fail: a polyhedron with a face turned inside out is reported.
 TEST(FuzzRegressions, PolyhedronCheckRejectsAnInvalidBlock) {
