@@ -40,7 +40,8 @@ constexpr double kMaxScaleRatioInverse = 1e-10;
 /// Support-point pairs libccd may request for one pair of blocks, GJK and EPA together [-]. libccd's EPA
 /// has no iteration limit; past this budget the supports collapse to the origin, which ends libccd's
 /// loops at their next test (see SupportBudget), and the result is rejected (-1, a counted fallback).
-/// The 10,000 random pairs of test_contact_accuracy need at most 26; a looping EPA (finding 12) spends
+/// The 10,000 random pairs of test_contact_accuracy need at most 26, random pairs of 100-point hulls 61
+/// (2,000 pairs, measured with a counting support function); a looping EPA (finding 12) spends
 /// the budget in ~3 ms (each of its iterations scans the whole polytope).
 constexpr int kMaxSupportPairs = 500;
 
