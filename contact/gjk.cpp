@@ -47,7 +47,8 @@ constexpr int kMaxSupportPairs = 500;
 
 /// Shared by the two bodies of one query. libccd calls support1 (body a) then support2 (body b) for each
 /// Minkowski-difference point, so body a's call decides and body b's follows, and an exhausted budget
-/// gives the point a - b = 0 exactly: GJK is bounded by max_iterations anyway, and EPA stops at its next
+/// gives the point a - b = 0 exactly: GJK is bounded by max_iterations anyway (a GJK that runs through
+/// all 500 spends the budget too, so it is a fallback, not "no contact"), and EPA stops at its next
 /// support because 0 does not advance beyond any face at positive distance (nextSupport returns -1).
 /// libccd then returns normally and frees its polytope; nothing unwinds through C code.
 struct SupportBudget {
@@ -102,10 +103,10 @@ int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron&
   const double range = s.interaction_range;
   if ((b.center - a.center).norm() - a.radius - b.radius > range) return 0;
   const double size = std::min(a.min_width, b.min_width);
-  // libccd's EPA iterates until its tolerance is met and has no iteration limit of its own: a tolerance
-  // below the round-off of the coordinates never is (a 0.1 m-thin needle 1e12 m long looped forever in
-  // the fuzzer). Such extreme pairs are left to the common plane (counted fallback), and the
-  // tolerances are kept above the coordinates' round-off.
+  // libccd's EPA iterates until its tolerance is met: a tolerance below the round-off of the coordinates
+  // never is (a 0.1 m-thin needle 1e12 m long looped in the fuzzer, finding 8). Such extreme pairs are left
+  // to the common plane (counted fallback) without spending the support budget, and the tolerances are
+  // kept above the coordinates' round-off.
   const double extent = std::max({a.center.cwiseAbs().maxCoeff() + a.radius, b.center.cwiseAbs().maxCoeff() + b.radius});
   if (!(size > kMaxScaleRatioInverse * extent)) return -1;
   const double roundoff = 64.0 * std::numeric_limits<double>::epsilon() * extent;
