@@ -120,6 +120,7 @@ void run_mechanics(RunContext& ctx) {
   cs.joint = c.joint;
   cs.contact_damping = m.contact_damping;
   cs.geometry_update_distance = m.geometry_update_distance;
+  cs.normal_margin_tolerance = m.normal_margin_tolerance;
   cs.initial_stress = m.initial_stress;
   if (ctx.model) cs.fracture_joint = fracture_joints(*ctx.model, c);
   engine::ContactModel* contacts = engine::install_contacts(world, cs);

@@ -19,10 +19,6 @@ constexpr std::size_t kChunk = 1024;  // fixed chunk of the deterministic energy
 /// Loops shorter than this run on one thread: a parallel region costs more than it saves, and on a
 /// loaded machine a barrier can wait for a descheduled thread for a whole time slice.
 constexpr std::ptrdiff_t kParallelMin = 256;
-/// Relative motion below this fraction of the pair's size does not count against the normal margin [-]:
-/// the rounding drift of blocks at rest would otherwise re-detect every exact tie (margin 0) every step.
-/// The same scale as the narrow phase's touch tolerances (contact/narrow_phase.cpp).
-constexpr double kMarginTolerance = 1e-9;
 
 }  // namespace
 
@@ -120,6 +116,8 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     throw InputError("contact damping must be in [0, 1], got " + std::to_string(settings.contact_damping));
   if (!(settings.geometry_update_distance >= 0.0) || !std::isfinite(settings.geometry_update_distance))
     throw InputError("geometry update distance must be finite and >= 0");
+  if (!(settings.normal_margin_tolerance >= 0.0 && settings.normal_margin_tolerance <= 1e-2))
+    throw InputError("normal margin tolerance must be in [0, 1e-2]");
   const double range = std::max({settings.detection.narrow.interaction_range, 2.0 * settings.geometry_update_distance,
                                   tension_interaction_range(world, settings)});
   settings_.detection.narrow.interaction_range = range;
@@ -245,7 +243,7 @@ void ContactModel::compute(World& world, double dt) {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
       if (begin == end) continue;
-      const double tolerance = kMarginTolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
+      const double tolerance = settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
       for (std::size_t s = begin; s < end; ++s)
         if (2.0 * drift[s] > margin[s] + tolerance) {
           redetect_.push_back(pairs[k]);

@@ -55,6 +55,11 @@ struct ContactModelSettings {
   joints::JointSettings joint;
   double contact_damping = 0.0;        ///< zeta, fraction of critical damping [-], in [0, 1]
   double geometry_update_distance = 0.0;  ///< see above [m]; 0 = narrow phase every step
+  /// A kept pair is re-detected once 2 drift > normal margin + this x (r_a + r_b) [-]. The slack keeps
+  /// rounding drift of blocks at rest from re-detecting every exact tie (margin 0) every step; a larger one
+  /// re-detects the ties of a settling cut mass less often, at the price of up to this x (r_a + r_b) of
+  /// relative motion along a frozen normal (docs/performance/engine.md, "Normal-margin tolerance").
+  double normal_margin_tolerance = 1e-7;
   /// Joint settings per fracture (index = FractureId): [joint] with the fracture's joint-set overrides.
   /// A sub-contact whose feature on a (else on b) is a face of fracture f follows
   /// joints::make_joint_law(fracture_joint[f]), or joints::make_bridge_law(fracture_joint[f]) when that

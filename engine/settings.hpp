@@ -99,6 +99,9 @@ struct MechanicsSettings {
   /// Contact geometry is re-detected once some block has moved this far since the last detection;
   /// in between, contacts are advanced kinematically (engine/contacts.hpp) [m]. 0 = every step.
   double geometry_update_distance = 0.0;
+  /// Relative motion of a kept pair that does not count against its normal margin, as a fraction of
+  /// r_a + r_b [-] (engine::ContactModelSettings::normal_margin_tolerance).
+  double normal_margin_tolerance = 1e-7;
   /// Steps between result snapshots (results.h5) of a cut model; 0 = first and last state only.
   std::int64_t snapshot_interval = 0;
   /// In-situ stress tensor [Pa], tension positive (compression < 0), symmetric; applied to every contact

@@ -135,6 +135,7 @@ void read_mechanics(CaseTable& t, engine::MechanicsSettings& m) {
   m.history_interval = t.integer("history_interval", m.history_interval, 1, 1000000000LL);
   m.moving_velocity = t.number("moving_velocity", m.moving_velocity, kPositive);
   m.geometry_update_distance = t.number("geometry_update_distance", m.geometry_update_distance, kNonNegative);
+  m.normal_margin_tolerance = t.number("normal_margin_tolerance", m.normal_margin_tolerance, Range::closed(0.0, 1e-2));
   if (t.has("initial_stress")) m.initial_stress = stress_tensor(t, "initial_stress");
   m.snapshot_interval = t.integer("snapshot_interval", m.snapshot_interval, 0, 1000000000LL);
 }

@@ -5,3 +5,6 @@ target_link_libraries(engine_accuracy PRIVATE talus_engine talus_io)
 # Bitwise fingerprint of a few runs (A/B of changes that must keep results); run it by hand.
 add_executable(engine_state_check state_check.cpp)
 target_link_libraries(engine_state_check PRIVATE talus_engine)
+# Accuracy against cost of the normal-margin tolerance on cut masses (CSV + PNG); run it by hand.
+add_executable(engine_margin_sweep margin_sweep.cpp)
+target_link_libraries(engine_margin_sweep PRIVATE talus_engine talus_io)

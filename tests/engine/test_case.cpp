@@ -61,6 +61,8 @@ TEST(MechanicsCase, BadValuesNameTheirKey) {
   EXPECT_NE(error_of("mechanics.local_damping=1").find("mechanics.local_damping"), std::string::npos);
   EXPECT_NE(error_of("mechanics.dt=-1").find("mechanics.dt"), std::string::npos);
   EXPECT_NE(error_of("mechanics.max_steps=0").find("mechanics.max_steps"), std::string::npos);
+  EXPECT_NE(error_of("mechanics.normal_margin_tolerance=-1e-7").find("mechanics.normal_margin_tolerance"), std::string::npos);
+  EXPECT_NE(error_of("mechanics.normal_margin_tolerance=0.5").find("mechanics.normal_margin_tolerance"), std::string::npos);
   EXPECT_NE(error_of("mechanics.density_scaling=true").find("density_scaling"), std::string::npos);  // dynamic
   EXPECT_NE(error_of("block[1].size=[1.0, 0.0, 1.0]").find("size"), std::string::npos);
   EXPECT_NE(error_of("block[1].shape=cylinder").find("shape"), std::string::npos);
@@ -71,6 +73,7 @@ TEST(MechanicsCase, BadValuesNameTheirKey) {
   EXPECT_NE(flat.find("vertices"), std::string::npos) << flat;
   // Sanity: the case itself loads.
   EXPECT_EQ(error_of("mechanics.time=2.0"), "");
+  EXPECT_EQ(error_of("mechanics.normal_margin_tolerance=1e-6"), "");
 }
 
 TEST(MechanicsCase, PrismAndPolyhedronShapes) {

@@ -97,12 +97,43 @@ TEST(RockMass, UpdateDistanceGivesTheClosedFormJointStressesWithFewerPairTests) 
   EXPECT_EQ(incremental.lowest_joints, std::size_t(kEdge * kEdge));
   EXPECT_LT(exact.worst_joint_error, 0.005);
   EXPECT_LT(incremental.worst_joint_error, 0.005);
-  // The saving is real: per step, d = 1 mm tests at most a fifth of the pairs d = 0 tests (measured: 11.9
-  // against 122.6 per step; every pair of a tie moves by more than the rounding tolerance while the mass
-  // settles, then is kept).
+  // The saving is real: per step, d = 1 mm tests at most a fifth of the pairs d = 0 tests (measured: 4.4
+  // against 122.6 per step at the default normal_margin_tolerance 1e-7, 11.9 at 1e-9; a tie is re-detected
+  // while its blocks move relative to each other, then kept).
   const double per_step_exact = double(exact.pairs_tested) / double(exact.steps);
   const double per_step_incremental = double(incremental.pairs_tested) / double(incremental.steps);
   EXPECT_LT(per_step_incremental, per_step_exact / 5.0);
+}
+
+TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheDefaultMarginTolerance) {
+  // The 6^3 mass (180 free blocks), d = 1 mm, default normal_margin_tolerance, relaxed as above. Closed form:
+  // the horizontal joint with j free blocks above carries j m g. Measured with bench/engine/margin_sweep.cpp
+  // (docs/performance/engine.md, "Normal-margin tolerance"): worst lowest joint 1.7e-5 (1e-7), but 3.0e-2
+  // with the earlier 1e-9, whose re-detection of every tie at every step kept the mass from settling
+  // cleanly, and 0.61 when the ties are never revisited (1e-4). Bound 1e-3: 60x the measured error, 30x
+  // below the 1e-9 one.
+  constexpr int n = 6;
+  bench::RockMassScene scene = bench::rock_mass_scene(n, kDensity);
+  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  ASSERT_EQ(cs.normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
+  ContactModel* contacts = install_contacts(scene.world, cs);
+  MechanicsSettings m;
+  m.ratio_max = 2e-5;
+  m.ratio_mean = 2e-6;
+  m.max_steps = 20000;
+  ASSERT_TRUE(run(scene.world, m).converged);
+  const double mg = kDensity * 9.81;
+  double closed_form = 0.0;
+  for (int j = 1; j < n; ++j) closed_form += (j * mg) * (j * mg) / (2.0 * cs.joint.normal_stiffness);
+  closed_form *= n * n;
+  EXPECT_NEAR(contacts->elastic_energy(), closed_form, 1e-3 * closed_form);
+  const SubContactArrays& sc = contacts->sub_contacts();
+  std::map<std::pair<BodyId, BodyId>, double> joint_force;
+  for (std::size_t s = 0; s < sc.size(); ++s)
+    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 && std::abs(sc.point[s].z() - 1.0) < 1e-3)
+      joint_force[{sc.a[s], sc.b[s]}] += std::abs(sc.force[s].z());
+  ASSERT_EQ(joint_force.size(), std::size_t(n * n));
+  for (const auto& [pair, f] : joint_force) EXPECT_NEAR(f, (n - 1) * mg, 1e-3 * (n - 1) * mg);
 }
 
 /// The 3^3 mass with d = 1 mm, stepped by hand (no run loop) with the relax defaults.
