@@ -3,15 +3,14 @@
 // kn = 1e10 Pa/m, phi 30 deg) relaxing under gravity with the geometry update distance d = 1 mm to the
 // unbalanced-force ratios 2e-5 / 2e-6. Closed form (as in tests/engine/test_geometry_update.cpp): each
 // horizontal joint with j free blocks above carries F = j m g on 1 m^2 and stores F^2 / (2 kn); vertical
-// joints and the edge and corner contacts carry nothing. Writes margin_tolerance.csv and .png to the folder
+// joints and the edge and corner contacts carry nothing (bench::rock_mass_closed_form_energy). Writes margin_tolerance.csv and .png to the folder
 // given as the first argument (default "accuracy_out").
-//   engine_margin_sweep [out_dir] [largest n]
+//   engine_margin_sweep [out_dir] [largest n] [tolerance]   (a tolerance: only that one, only the largest mass)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,28 +42,17 @@ MarginResult relax(int n, double tolerance) {
   ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
   cs.normal_margin_tolerance = tolerance;
   ContactModel* c = install_contacts(w, cs);
-  MechanicsSettings m;  // relax, local damping 0.8
-  m.ratio_max = 2e-5;
-  m.ratio_mean = 2e-6;
-  m.max_steps = 100000;
   const auto t0 = std::chrono::steady_clock::now();
-  const RunReport rep = run(w, m);
+  const RunReport rep = run(w, bench::rock_mass_relaxation(100000));
   MarginResult r;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.steps = double(rep.steps);
   r.converged = rep.converged;
   r.pair_tests_per_step = double(c->counters().pairs_tested) / std::max(1.0, r.steps);
-  const double mg = kDensity * 9.81, kn = cs.joint.normal_stiffness;
-  double closed = 0.0;
-  for (int j = 1; j < n; ++j) closed += (j * mg) * (j * mg) / (2.0 * kn);
-  closed *= n * n;
+  const double closed = bench::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
   r.energy_error = std::abs(c->elastic_energy() - closed) / closed;
-  const SubContactArrays& sc = c->sub_contacts();
-  std::map<std::pair<BodyId, BodyId>, double> joint_force;
-  for (std::size_t s = 0; s < sc.size(); ++s)
-    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 && std::abs(sc.point[s].z() - 1.0) < 1e-3)
-      joint_force[{sc.a[s], sc.b[s]}] += std::abs(sc.force[s].z());
-  const double expected = (n - 1) * mg;
+  const auto joint_force = bench::lowest_joint_forces(c->sub_contacts());
+  const double expected = (n - 1) * kDensity * 9.81;
   r.joint_error = joint_force.size() == std::size_t(n * n) ? 0.0 : 1.0;  // a missing joint is a 100 % error
   for (const auto& [pair, f] : joint_force) r.joint_error = std::max(r.joint_error, std::abs(f - expected) / expected);
   return r;
@@ -79,9 +67,10 @@ int main(int argc, char** argv) {
   io::CsvTable t({"n", "tolerance", "steps", "wall_s", "ms_per_step", "pair_tests_per_step", "energy_error", "joint_error",
                   "converged"});
   // One series per tolerance through the mass sizes: the lowest and leftmost series is the best trade.
-  const std::vector<double> tolerances = {1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
+  std::vector<double> tolerances = {1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
   std::vector<int> sizes = {3, 6};
   if (largest > 6) sizes.push_back(largest);
+  if (argc > 3) tolerances = {std::atof(argv[3])}, sizes = {largest};
   io::Chart chart;
   chart.title = "Cut masses (3^3, 6^3, " + std::to_string(sizes.back()) + "^3) relaxing, d = 1 mm: normal-margin tolerance";
   chart.x_label = "wall time to converge [s] (cost)";

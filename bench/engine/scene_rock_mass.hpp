@@ -9,10 +9,14 @@
 // The three joint sets are orthogonal (dip 0; dip 90 towards 0 and 90 deg), so the blocks are unit cubes.
 // (Oblique sets were tried: the wedges they leave along the domain faces cut the automatic time step by
 // 12x even with sliver control, which would make the scene measure the wedges rather than the step.)
+#include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
 
 #include "blocks/cutter.hpp"
 #include "engine/contacts.hpp"
+#include "engine/run.hpp"
 #include "engine/world.hpp"
 
 namespace talus::engine::bench {
@@ -63,6 +67,35 @@ inline ContactModelSettings rock_mass_contacts(double update_distance) {
   cs.joint.friction_angle = 30.0;
   cs.geometry_update_distance = update_distance;
   return cs;
+}
+
+/// The relaxation of the accuracy checks: local damping 0.8, unbalanced-force ratios 2e-5 (max) and 2e-6 (mean).
+inline MechanicsSettings rock_mass_relaxation(std::int64_t max_steps) {
+  MechanicsSettings m;
+  m.ratio_max = 2e-5;
+  m.ratio_mean = 2e-6;
+  m.max_steps = max_steps;
+  return m;
+}
+
+/// Closed-form elastic energy of the relaxed n^3 mass of unit cubes [J]: each horizontal joint with j free
+/// blocks above carries F = j m g on 1 m^2 and stores F^2 / (2 kn); vertical joints and the edge and corner
+/// contacts carry nothing (the columns do not push sideways).
+inline double rock_mass_closed_form_energy(int n, double density, double normal_stiffness) {
+  const double mg = density * 9.81;
+  double column = 0.0;
+  for (int j = 1; j < n; ++j) column += (j * mg) * (j * mg) / (2.0 * normal_stiffness);
+  return column * n * n;
+}
+
+/// Vertical force of each horizontal face-face joint above the fixed layer (normal along z, at z = 1),
+/// summed over its sub-contacts, by pair [N]. Its closed form is (n - 1) m g.
+inline std::map<std::pair<BodyId, BodyId>, double> lowest_joint_forces(const SubContactArrays& sc) {
+  std::map<std::pair<BodyId, BodyId>, double> force;
+  for (std::size_t s = 0; s < sc.size(); ++s)
+    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 && std::abs(sc.point[s].z() - 1.0) < 1e-3)
+      force[{sc.a[s], sc.b[s]}] += std::abs(sc.force[s].z());
+  return force;
 }
 
 }  // namespace talus::engine::bench

@@ -43,11 +43,7 @@ Relaxed relax(double update_distance) {
   cs.joint.friction_angle = 30.0;
   cs.geometry_update_distance = update_distance;
   ContactModel* contacts = install_contacts(w, cs);
-  MechanicsSettings m;  // relax, local damping 0.8
-  m.ratio_max = 2e-5;
-  m.ratio_mean = 2e-6;
-  m.max_steps = 20000;
-  const RunReport rep = run(w, m);
+  const RunReport rep = run(w, bench::rock_mass_relaxation(20000));
   Relaxed out;
   out.elastic = contacts->elastic_energy();
   out.pairs_tested = contacts->counters().pairs_tested;
@@ -56,11 +52,7 @@ Relaxed relax(double update_distance) {
   // Horizontal joints above the fixed layer (face-face, normal along z, at z = 1): the vertical force of
   // each, summed over its sub-contacts. Edge and corner contacts taking load would show as a shortfall
   // (the total across z = 1 is the weight above whatever carries it, so only the face-face part tells).
-  const SubContactArrays& sc = contacts->sub_contacts();
-  std::map<std::pair<BodyId, BodyId>, double> joint_force;
-  for (std::size_t s = 0; s < sc.size(); ++s)
-    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 && std::abs(sc.point[s].z() - 1.0) < 1e-3)
-      joint_force[{sc.a[s], sc.b[s]}] += std::abs(sc.force[s].z());
+  const auto joint_force = bench::lowest_joint_forces(contacts->sub_contacts());
   out.lowest_joints = joint_force.size();
   const double expected = (kEdge - 1) * kDensity * 9.81;
   for (const auto& [pair, f] : joint_force) out.worst_joint_error = std::max(out.worst_joint_error, std::abs(f - expected) / expected);
@@ -71,10 +63,7 @@ TEST(RockMass, UpdateDistanceGivesTheClosedFormJointStressesWithFewerPairTests) 
   // Closed form: each column of kEdge cubes (mass rho a^3 = 2600 kg) on a fixed cube. The horizontal
   // joint with j free blocks above carries F_j = j m g on A = 1 m^2 and stores F_j^2 / (2 kn A); vertical
   // joints and the edge and corner contacts carry nothing (the columns do not push sideways).
-  const double mg = kDensity * 9.81;
-  double column = 0.0;
-  for (int j = 1; j < kEdge; ++j) column += (j * mg) * (j * mg) / (2.0 * kNormalStiffness);
-  const double closed_form = column * kEdge * kEdge;
+  const double closed_form = bench::rock_mass_closed_form_energy(kEdge, kDensity, kNormalStiffness);
 
   const Relaxed exact = relax(0.0);
   const Relaxed incremental = relax(1e-3);
@@ -117,21 +106,11 @@ TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheDefaultMarginTolerance) {
   ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
   ASSERT_EQ(cs.normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
   ContactModel* contacts = install_contacts(scene.world, cs);
-  MechanicsSettings m;
-  m.ratio_max = 2e-5;
-  m.ratio_mean = 2e-6;
-  m.max_steps = 20000;
-  ASSERT_TRUE(run(scene.world, m).converged);
+  ASSERT_TRUE(run(scene.world, bench::rock_mass_relaxation(20000)).converged);
   const double mg = kDensity * 9.81;
-  double closed_form = 0.0;
-  for (int j = 1; j < n; ++j) closed_form += (j * mg) * (j * mg) / (2.0 * cs.joint.normal_stiffness);
-  closed_form *= n * n;
+  const double closed_form = bench::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
   EXPECT_NEAR(contacts->elastic_energy(), closed_form, 1e-3 * closed_form);
-  const SubContactArrays& sc = contacts->sub_contacts();
-  std::map<std::pair<BodyId, BodyId>, double> joint_force;
-  for (std::size_t s = 0; s < sc.size(); ++s)
-    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 && std::abs(sc.point[s].z() - 1.0) < 1e-3)
-      joint_force[{sc.a[s], sc.b[s]}] += std::abs(sc.force[s].z());
+  const auto joint_force = bench::lowest_joint_forces(contacts->sub_contacts());
   ASSERT_EQ(joint_force.size(), std::size_t(n * n));
   for (const auto& [pair, f] : joint_force) EXPECT_NEAR(f, (n - 1) * mg, 1e-3 * (n - 1) * mg);
 }
