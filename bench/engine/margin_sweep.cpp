@@ -5,7 +5,8 @@
 // horizontal joint with j free blocks above carries F = j m g on 1 m^2 and stores F^2 / (2 kn); vertical
 // joints and the edge and corner contacts carry nothing (bench::rock_mass_closed_form_energy). Writes margin_tolerance.csv and .png to the folder
 // given as the first argument (default "accuracy_out").
-//   engine_margin_sweep [out_dir] [largest n] [tolerance]   (a tolerance: only that one, only the largest mass)
+//   engine_margin_sweep [out_dir] [largest n] [tolerance [d]]   (a tolerance: only that one, only the largest
+//                                                             mass; d the update distance [m], default 1e-3)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,10 +37,10 @@ struct MarginResult {
   bool converged = false;
 };
 
-MarginResult relax(int n, double tolerance) {
+MarginResult relax(int n, double tolerance, double update_distance) {
   bench::RockMassScene scene = bench::rock_mass_scene(n, kDensity);
   World& w = scene.world;
-  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  ContactModelSettings cs = bench::rock_mass_contacts(update_distance);
   cs.normal_margin_tolerance = tolerance;
   ContactModel* c = install_contacts(w, cs);
   const auto t0 = std::chrono::steady_clock::now();
@@ -71,6 +72,7 @@ int main(int argc, char** argv) {
   std::vector<int> sizes = {3, 6};
   if (largest > 6) sizes.push_back(largest);
   if (argc > 3) tolerances = {std::atof(argv[3])}, sizes = {largest};
+  const double update_distance = argc > 4 ? std::atof(argv[4]) : 1e-3;
   io::Chart chart;
   chart.title = "Cut masses (3^3, 6^3, " + std::to_string(sizes.back()) + "^3) relaxing, d = 1 mm: normal-margin tolerance";
   chart.x_label = "wall time to converge [s] (cost)";
@@ -84,13 +86,13 @@ int main(int argc, char** argv) {
   for (int n : sizes) {
     for (std::size_t i = 0; i < tolerances.size(); ++i) {
       const double tol = tolerances[i];
-      const MarginResult r = relax(n, tol);
+      const MarginResult r = relax(n, tol, update_distance);
       t.add_row({double(n), tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step, r.energy_error,
                  r.joint_error, r.converged ? 1.0 : 0.0});
       chart.series[i].x.push_back(r.wall);
       chart.series[i].y.push_back(std::max(r.joint_error, 1e-9));
-      std::printf("n %2d tol %.0e: %6.0f steps %7.2f s (%.3f ms/step) %9.1f pair tests/step, energy error %.2e, joint error %.2e%s\n",
-                  n, tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step, r.energy_error,
+      std::printf("n %2d d %.0e tol %.0e: %6.0f steps %7.2f s (%.3f ms/step) %9.1f pair tests/step, energy error %.2e, joint error %.2e%s\n",
+                  n, update_distance, tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step, r.energy_error,
                   r.joint_error, r.converged ? "" : " (not converged)");
       std::fflush(stdout);
     }
