@@ -4,6 +4,7 @@
 /// box volume within 1e-9 relative (a box is convex and has no excavation, so cutting only partitions it;
 /// sliver handling "uncut" skips a cut and "report" keeps the sliver, neither removes volume).
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -57,8 +58,11 @@ inline int run_cutter(const std::uint8_t* data, std::size_t size) {
     if (!why.empty()) fail("invalid block", std::to_string(i) + ": " + why);
     sum += m.blocks[i].volume();
   }
-  if (!(std::abs(sum - box) <= 1e-9 * box))
-    fail("volume not conserved", std::to_string(sum) + " vs " + std::to_string(box));
+  if (!(std::abs(sum - box) <= 1e-9 * box)) {
+    char why[160];
+    std::snprintf(why, sizeof why, "%.17g vs %.17g (relative %.3g, %zu blocks)", sum, box, (sum - box) / box, m.blocks.size());
+    fail("volume not conserved", why);
+  }
   return 0;
 }
 
