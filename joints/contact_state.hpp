@@ -89,6 +89,8 @@ struct alignas(64) ContactHistory {
   /// ContinuouslyYielding: unit direction of the last non-zero shear increment (reversal test) [-].
   std::array<double, 3> last_direction{};
 };
+static_assert(std::is_trivially_copyable_v<ContactHistory>);
+static_assert(std::is_standard_layout_v<ContactHistory>);
 static_assert(sizeof(ContactHistory) == 128);
 static_assert(offsetof(ContactHistory, normal_stress) == 64);
 
@@ -180,14 +182,9 @@ inline Vec3 rotate_with_plane(const Vec3& v, const Vec3& n_old, const Vec3& n_ne
 inline void rotate_history(ContactHistory& h, const ContactKinematics& k) {
   if (k.normal_old == k.normal && k.twist == 0.0) return;
   const PlaneRotation rot(k.normal_old, k.normal, k.twist);
-  // A zero vector is left unwritten (it rotates to itself): the default law never sets last_direction,
-  // which lies in the second cache line of the record, so a non-slipping sub-contact dirties one line.
-  const auto rotate = [&rot](std::array<double, 3>& a) {
-    if (a[0] != 0.0 || a[1] != 0.0 || a[2] != 0.0) a = rot(a);
-  };
-  rotate(h.shear);
-  rotate(h.shear_displacement);
-  rotate(h.last_direction);
+  h.shear = rot(h.shear);
+  h.shear_displacement = rot(h.shear_displacement);
+  h.last_direction = rot(h.last_direction);
 }
 
 /// Energy dissipated per unit area [J/m^2] (per unit of "area" for the sphere laws, whose stiffness is

@@ -10,6 +10,7 @@
 // RockMass: the dense 10,000-block jointed rock mass of issue #5 (scene_rock_mass.hpp), see RockMass().
 //
 //   bench_engine --benchmark_filter='CubeBed|RockMass'
+#include <algorithm>
 #include <benchmark/benchmark.h>
 
 #include <omp.h>
@@ -44,7 +45,7 @@ Bed make_bed(int nx, int ny, int nz, double phi_deg, double update_distance, int
 
 /// Counters of the timed steps: rate, stage shares (wall time), sub-contacts, detections.
 void report(benchmark::State& state, const World& w, const ContactModel& contacts, int free_blocks, const StageTimes& before,
-            std::uint64_t detections_before, std::uint64_t rebuilds_before) {
+            std::uint64_t detections_before, std::uint64_t rebuilds_before, std::uint64_t lanes_before) {
   double total = 0;
   auto delta = [&](const std::string& name, double sec) { return sec - (before.seconds().count(name) ? before.seconds().at(name) : 0.0); };
   for (const auto& [name, sec] : w.stage_times().seconds())
@@ -58,6 +59,9 @@ void report(benchmark::State& state, const World& w, const ContactModel& contact
   state.counters["sub_contacts_per_body"] = double(contacts.sub_contacts().size()) / bodies;
   state.counters["detections_per_step"] = double(contacts.detections() - detections_before) / steps;
   state.counters["broad_rebuilds_per_step"] = double(contacts.broad_phase_rebuilds() - rebuilds_before) / steps;
+  // Sub-contact steps of the vector law kernel per sub-contact of the last step and per step [-].
+  state.counters["vector_lane_share"] =
+      double(contacts.vector_lanes() - lanes_before) / (steps * std::max<double>(1.0, double(contacts.sub_contacts().size())));
   state.counters["threads"] = omp_get_max_threads();
   double vmean = 0;
   for (BodyId i = 0; i < w.body_count(); ++i)
@@ -73,10 +77,10 @@ void CubeBed(benchmark::State& state) {
   const int settle = static_cast<int>(state.range(5));
   Bed b = make_bed(nx, ny, nz, phi, update, settle);
   World& w = b.scene.world;
-  const std::uint64_t det0 = b.contacts->detections(), reb0 = b.contacts->broad_phase_rebuilds();
+  const std::uint64_t det0 = b.contacts->detections(), reb0 = b.contacts->broad_phase_rebuilds(), lanes0 = b.contacts->vector_lanes();
   const StageTimes before = w.stage_times();
   for (auto _ : state) w.step(1.5e-3);
-  report(state, w, *b.contacts, b.scene.blocks, before, det0, reb0);
+  report(state, w, *b.contacts, b.scene.blocks, before, det0, reb0, lanes0);
 }
 
 /// The jointed rock mass of scene_rock_mass.hpp relaxing from the unloaded state: LinearCoulomb joints
@@ -92,11 +96,11 @@ void RockMass(benchmark::State& state) {
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);
   for (int k = 0; k < state.range(2); ++k) w.step(dt);
-  const std::uint64_t det0 = contacts->detections(), reb0 = contacts->broad_phase_rebuilds();
+  const std::uint64_t det0 = contacts->detections(), reb0 = contacts->broad_phase_rebuilds(), lanes0 = contacts->vector_lanes();
   const std::uint64_t tests0 = contacts->counters().pairs_tested;
   const StageTimes before = w.stage_times();
   for (auto _ : state) w.step(dt);
-  report(state, w, *contacts, scene.free_blocks, before, det0, reb0);
+  report(state, w, *contacts, scene.free_blocks, before, det0, reb0, lanes0);
   state.counters["dt"] = dt;
   state.counters["pair_tests_per_step"] = double(contacts->counters().pairs_tested - tests0) / double(state.iterations());
 }

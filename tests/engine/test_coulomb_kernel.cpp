@@ -3,7 +3,8 @@
 // are cut rock masses relaxing with the geometry update distance d = 1 mm (so most sub-contacts are kept,
 // the kernel's case) and joints that stay elastic, open, slide at the residual strength, lose a peak
 // strength (scalar fallback) or dilate (scalar fallback). Each scene also asserts that both paths were
-// taken, so that a kernel that silently handed every lane back to the scalar path would fail.
+// taken, so that a kernel that silently handed every lane back to the scalar path would fail. On a CPU
+// without AVX2 the same runs check that the setting leaves the scalar path alone.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -72,23 +73,21 @@ void expect_identical(const Outcome& v, const Outcome& s) {
   EXPECT_EQ(v.state.friction, s.state.friction);
 }
 
-joints::JointSettings coulomb() {
-  joints::JointSettings j;
-  j.normal_stiffness = 1e10;
-  j.shear_stiffness = 1e9;
-  j.friction_angle = 30.0;
-  j.residual_friction_angle = 30.0;
-  return j;
-}
+/// The rock mass's joints (LinearCoulomb kn 1e10, ks 1e9 Pa/m, phi 30 deg, no cohesion).
+joints::JointSettings coulomb() { return bench::rock_mass_contacts(1e-3).joint; }
 
 // The steps of the runs: 60 steps of a 4^3 mass (48 free blocks, about 1,100 sub-contacts).
 constexpr int kSteps = 60;
 
 TEST(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
-  if (!detail::kept_coulomb_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
   const Outcome v = relax(coulomb(), true, kSteps), s = relax(coulomb(), false, kSteps);
   expect_identical(v, s);
   EXPECT_EQ(s.vector_lanes, 0u);
+  if (!detail::kept_coulomb_kernel_available()) {
+    // Without AVX2 the setting must leave the scalar path alone: nothing done by the kernel.
+    EXPECT_EQ(v.vector_lanes, 0u);
+    return;
+  }
   // Most law evaluations of a relaxing mass at d = 1 mm are kept sub-contacts: the kernel must do them.
   EXPECT_GT(v.vector_lanes, v.law_steps / 2);
   // The vertical joints and the edge and corner contacts of the cut mass open or slide at zero strength.
@@ -97,7 +96,7 @@ TEST(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
 }
 
 TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
-  if (!detail::kept_coulomb_kernel_available()) GTEST_SKIP() << "no AVX2 on this CPU";
+  const bool kernel = detail::kept_coulomb_kernel_available();
   // Cohesion and tensile strength drop to residual on failure (the scalar path's step), then sliding at the
   // residual strength (the kernel's); with dilation every sliding lane goes back to the scalar path.
   for (double dilation : {0.0, 5.0}) {
@@ -110,8 +109,12 @@ TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
     const Outcome v = relax(j, true, kSteps), s = relax(j, false, kSteps);
     SCOPED_TRACE(dilation);
     expect_identical(v, s);
-    EXPECT_GT(v.vector_lanes, 0u);
-    EXPECT_LT(v.vector_lanes, v.law_steps);
+    if (kernel) {
+      EXPECT_GT(v.vector_lanes, 0u);
+      EXPECT_LT(v.vector_lanes, v.law_steps);
+    } else {
+      EXPECT_EQ(v.vector_lanes, 0u);  // without AVX2: the scalar path only
+    }
     EXPECT_GT(v.residual, 0u);  // some joints lost their peak strength
     EXPECT_GT(v.slipping + v.separated, 0u);
   }
