@@ -27,6 +27,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// exactly touching bodies) [-].
 constexpr double kTouchTolerance = 1e-12;
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+/// Separation of a and b along the unit axis u (from a to b) from their supports: min over b of u.v minus
+/// max over a of u.v. A lower bound of the distance for any axis (the separating axis theorem).
+double projected_separation(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Vec3& u) {
+  double hi_a = -kInf, lo_b = kInf;
+  for (const Vec3& v : a.vertices) hi_a = std::max(hi_a, u.dot(v));
+  for (const Vec3& v : b.vertices) lo_b = std::min(lo_b, u.dot(v));
+  return lo_b - hi_a;
+}
 /// (k + 1) mod m and (k - 1) mod m for 0 <= k < m, without an integer division (a polygon loop does
 /// dozens per pair).
 int next_index(int k, int m) { return k + 1 == m ? 0 : k + 1; }
@@ -692,9 +700,21 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
     if (exceeds(sn, len2, range)) return false;
     if (exceeds(sn, len2, best + margin)) {
       const double len = std::sqrt(len2);
-      if (track && (n / len).dot(best_n) < same) runner_up = std::max(runner_up, best);
-      best = sn / len;
-      best_n = n / len;
+      const Vec3 u = n / len;
+      // The edge formula is the separation along u only if the two edges support the bodies along u,
+      // which the Gauss-map test decides. For nearly parallel edges whose arcs meet at an end (the edges
+      // of two faces that are parallel within the blocks' rotation, as in a cut mass) that decision is
+      // rounding, and the axis, tilted by the rounding, can then bring a separation of millimetres the
+      // bodies do not have: it became the normal of a vertex contact between diagonal neighbours, and a
+      // large normal margin froze it (docs/contact.md, "Edge axes"). The supports decide instead.
+      const double sep = std::min(sn / len, projected_separation(a, b, u));
+      if (sep > best + margin) {
+        if (track && u.dot(best_n) < same) runner_up = std::max(runner_up, best);
+        best = sep;
+        best_n = u;
+      } else if (track && sep > runner_up && u.dot(best_n) < same) {
+        runner_up = sep;
+      }
     } else if (track && exceeds(sn, len2, runner_up)) {
       // Only an axis that would raise the runner-up pays for the square root.
       const double len = std::sqrt(len2);

@@ -94,25 +94,42 @@ TEST(RockMass, UpdateDistanceGivesTheClosedFormJointStressesWithFewerPairTests) 
   EXPECT_LT(per_step_incremental, per_step_exact / 5.0);
 }
 
-TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheDefaultMarginTolerance) {
-  // The 6^3 mass (180 free blocks), d = 1 mm, default normal_margin_tolerance, relaxed as above. Closed form:
-  // the horizontal joint with j free blocks above carries j m g. Measured with bench/engine/margin_sweep.cpp
-  // (docs/performance/engine.md, "Normal-margin tolerance"): worst lowest joint 1.7e-5 (1e-7), but 3.0e-2
-  // with the earlier 1e-9, whose re-detection of every tie at every step kept the mass from settling
-  // cleanly, and 0.61 when the ties are never revisited (1e-4). Bound 1e-3: 60x the measured error, 30x
-  // below the 1e-9 one.
+/// The 6^3 mass (180 free blocks), d = 1 mm, relaxed as above at the given normal_margin_tolerance; asserts
+/// the closed form (the horizontal joint with j free blocks above carries j m g) within `bound` and the
+/// energy balance.
+void six_cubed_mass_matches_the_closed_form(double tolerance, double bound) {
   constexpr int n = 6;
   bench::RockMassScene scene = bench::rock_mass_scene(n, kDensity);
   ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
-  ASSERT_EQ(cs.normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
+  cs.normal_margin_tolerance = tolerance;
   ContactModel* contacts = install_contacts(scene.world, cs);
-  ASSERT_TRUE(run(scene.world, bench::rock_mass_relaxation(20000)).converged);
+  const RunReport rep = run(scene.world, bench::rock_mass_relaxation(20000));
+  EXPECT_TRUE(rep.converged);
   const double mg = kDensity * 9.81;
   const double closed_form = bench::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
-  EXPECT_NEAR(contacts->elastic_energy(), closed_form, 1e-3 * closed_form);
+  EXPECT_NEAR(contacts->elastic_energy(), closed_form, bound * closed_form);
   const auto joint_force = bench::lowest_joint_forces(contacts->sub_contacts());
-  ASSERT_EQ(joint_force.size(), std::size_t(n * n));
-  for (const auto& [pair, f] : joint_force) EXPECT_NEAR(f, (n - 1) * mg, 1e-3 * (n - 1) * mg);
+  EXPECT_EQ(joint_force.size(), std::size_t(n * n));
+  for (const auto& [pair, f] : joint_force) EXPECT_NEAR(f, (n - 1) * mg, bound * (n - 1) * mg);
+  // Energy balance. Measured: -2.6e-5 at the default tolerance and -1.1e-6 at 1e-9 (the kept sub-contacts'
+  // rigid-motion overlap update is first order in the rotation); bound 1e-4.
+  EXPECT_LT(std::abs(scene.world.energy().balance_error()), 1e-4);
+}
+
+TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheDefaultMarginTolerance) {
+  // Measured with bench/engine/margin_sweep.cpp (docs/performance/engine.md, "Normal-margin tolerance"):
+  // worst lowest joint 1.7e-5 at the default 1e-7, 0.61 when the ties are never revisited (1e-4). Bound
+  // 1e-3: 60x the measured error.
+  ASSERT_EQ(bench::rock_mass_contacts(1e-3).normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
+  six_cubed_mass_matches_the_closed_form(ContactModelSettings{}.normal_margin_tolerance, 1e-3);
+}
+
+TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheSmallestMarginTolerance) {
+  // At t = 1e-9 every tie is re-detected at every step while the mass settles. The worst lowest joint was
+  // 3.0e-2 off (2,040 steps) while the common-plane search could take a rounding-tilted edge axis of two
+  // nearly parallel edges (NormalMargin.NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave); with the
+  // supports checking it, 1.1e-5 in 860 steps. Bound 1e-3 as above.
+  six_cubed_mass_matches_the_closed_form(1e-9, 1e-3);
 }
 
 /// The 3^3 mass with d = 1 mm, stepped by hand (no run loop) with the relax defaults.
