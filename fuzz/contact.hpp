@@ -21,7 +21,7 @@ namespace contact_detail {
 inline blocks::Polyhedron make_block(Input& in) {
   if (in.integer(0, 1) == 0) {
     const Vec3 lo = in.vec3();
-    return blocks::Polyhedron::box(lo, lo + Vec3(0.1 + in.unit(), 0.1 + in.unit(), 0.1 + in.unit()));
+    return blocks::Polyhedron::box(lo, lo + (Vec3::Constant(0.1) + in.vec3_of([&] { return in.unit(); })));
   }
   std::vector<Vec3> pts;
   const int n = in.integer(4, 10);
@@ -62,8 +62,8 @@ inline int run_contact(const std::uint8_t* data, std::size_t size) {
   }
   contact::Pose pa, pb;
   pa.position = a.mass_properties().centroid;
-  pb.position = b.mass_properties().centroid + Vec3(in.number(), in.number(), in.number()) * 0.01;
-  const Vec3 axis(in.unit() - 0.5, in.unit() - 0.5, in.unit() - 0.5);
+  pb.position = b.mass_properties().centroid + in.vec3_of([&] { return in.number(); }) * 0.01;
+  const Vec3 axis = in.vec3_of([&] { return in.unit() - 0.5; });
   if (axis.norm() > 1e-6) pb.orientation = Quat(Eigen::AngleAxisd(6.283185307179586 * in.unit(), axis.normalized()));
   const contact::Shape wa = contact::posed(sa, pa), wb = contact::posed(sb, pb);
   const double range = std::array<double, 4>{0.0, 1e-3, 0.1, 1.0}[in.integer(0, 3)];

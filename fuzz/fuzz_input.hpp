@@ -22,7 +22,20 @@ class Input {
   /// Integer in [lo, hi].
   int integer(int lo, int hi) { return lo + int(byte() % unsigned(hi - lo + 1)); }
   /// Value in [0, 1] from two bytes.
-  double unit() { return double(byte() | (unsigned(byte()) << 8)) / 65535.0; }
+  double unit() {
+    const unsigned lo = byte(), hi = byte();  // two statements' worth of order: low byte first
+    return double(lo | (hi << 8)) / 65535.0;
+  }
+  /// Three draws in the order x, y, z. Function arguments and the operands of | have no evaluation
+  /// order in C++ (GCC took them right to left, clang left to right), so an input decoded with
+  /// Vec3(draw(), draw(), draw()) was another case in the GCC replay than in the clang fuzzer.
+  template <class Draw>
+  Vec3 vec3_of(Draw draw) {
+    const double x = draw();
+    const double y = draw();
+    const double z = draw();
+    return {x, y, z};
+  }
   /// Any double: grid value, raw bits or a hostile constant.
   double number() {
     const std::uint8_t sel = byte();
