@@ -367,10 +367,28 @@ SplitResult split(const Polyhedron& poly, const Plane& plane, double tol) {
     const bool swap = std::lexicographical_compare(V[b].data(), V[b].data() + 3, V[a].data(), V[a].data() + 3);
     const int u = swap ? b : a, w = swap ? a : b;
     const double t = dist[u] / (dist[u] - dist[w]);
-    P.push_back(V[u] + t * (V[w] - V[u]));
+    const Vec3 x = V[u] + t * (V[w] - V[u]);
+    // A crossing within the tolerance of a vertex already on the plane (an original one, or the
+    // crossing of another edge) is that vertex: two crossed edges nearly meeting at the plane (of two
+    // planes nearly parallel to each other, like a joint 0.001 deg off a box face) would otherwise leave
+    // an edge shorter than the tolerance, two vertices that validate() takes as one.
+    for (int c = 0; c < int(P.size()); ++c)
+      if (on[c] == 0 && (P[c] - x).norm() <= tol) {
+        made.emplace_back(key, c);
+        return c;
+      }
+    P.push_back(x);
     on.push_back(0);
     made.emplace_back(key, int(P.size()) - 1);
     return int(P.size()) - 1;
+  };
+  // A loop that met such a merged vertex twice in a row keeps it once.
+  auto drop_repeats = [](std::vector<int>& loop) {
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < loop.size(); ++k)
+      if (n == 0 || loop[n - 1] != loop[k]) loop[n++] = loop[k];
+    while (n > 1 && loop[n - 1] == loop[0]) --n;
+    loop.resize(n);
   };
 
   std::vector<Face> fb, fa;
@@ -393,6 +411,8 @@ SplitResult split(const Polyhedron& poly, const Plane& plane, double tol) {
         loop_a.push_back(x);
       }
     }
+    drop_repeats(loop_b);
+    drop_repeats(loop_a);
     if (has_b && loop_b.size() >= 3) { fb.push_back(f); fb.back().loop = loop_b; }
     if (has_a && loop_a.size() >= 3) { fa.push_back(f); fa.back().loop = loop_a; }
   }
@@ -430,6 +450,8 @@ SplitResult split(const Polyhedron& poly, const Plane& plane, double tol) {
   fa.push_back(cap_a);
   r.below = compact(P, std::move(fb));
   r.above = compact(P, std::move(fa));
+  // A side left flat by merged crossings (all of it within the tolerance of the plane) is no block.
+  if (!(r.below.volume() > 0.0) || !(r.above.volume() > 0.0)) return degenerate_split(poly, dist);
   r.below_cap = int(r.below.faces().size()) - 1;
   r.above_cap = int(r.above.faces().size()) - 1;
   return r;

@@ -117,7 +117,8 @@ int classify(const Vec3& p, const Plane& plane, double tolerance);
 /// Cuts `poly` by `plane`. Vertices within `tolerance` of the plane are taken as on it, so a plane
 /// through a vertex, edge or face gives no zero-thickness face and no duplicate vertex.
 /// Intersection points are computed from the edge in a canonical vertex order so that blocks sharing
-/// an edge get bit-identical new vertices.
+/// an edge get bit-identical new vertices; one within `tolerance` of a vertex already on the plane is
+/// that vertex (no edge shorter than the tolerance), and a side that this leaves flat is no cut.
 SplitResult split(const Polyhedron& poly, const Plane& plane, double tolerance);
 
 }  // namespace talus::blocks

@@ -203,6 +203,44 @@ TEST(Cut, NearlyParallelPlanesGiveNoSliver) {
   expect_all_valid(m3);
 }
 
+TEST(Cut, CrossingsWithinTheToleranceOfEachOtherAreOneVertex) {
+  // Fuzz finding 15 (docs/reliability.md): a plane through the bottom face dipping 0.0014 deg (it rises
+  // 0.25 mm across the box) and planes of 45 and 15 deg through the same point; slivers reported, not
+  // merged. The 15 deg plane crossed the edges that the 45 deg plane makes with the bottom face and with
+  // the nearly parallel plane 1.47e-8 m apart, inside the model tolerance (1.65e-8 m): three blocks had
+  // two vertices that validate() takes as one. Such crossings are now one vertex (blocks::split).
+  ModelSettings s;
+  s.domain.max = Vec3(10.53921568627451, 10.53921568627451, 7.179789425497825);
+  s.cut.sliver_action = SliverAction::Report;
+  const Vec3 c(3.9522058823529411, 0.65870098039215685, 0.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto plane = [&](Vec3 center, double dip, double dip_direction, double radius) {
+    FractureSettings f;
+    f.center = center;
+    f.dip = dip;
+    f.dip_direction = dip_direction;
+    f.radius = radius;
+    s.fractures.push_back(f);
+  };
+  plane(c, 0.0013733119707026778, 11.3050928377203, inf);
+  plane(c + Vec3(0, 0, 0.44873683909361406), 45.000686655985348, 120, inf);
+  plane(c, 15, 11.321572564888989, inf);
+  plane(c, 1.7592126344701304, 15, 0.05);
+  for (int k = 0; k < 4; ++k) plane(Vec3::Zero(), 0, 0, 0.05);
+  const Model m = cut(s, 1);
+  EXPECT_NEAR(m.tolerance, 1.65e-8, 0.01e-8);
+  EXPECT_EQ(m.blocks.size(), 10u);
+  expect_all_valid(m);
+  double volume = 0.0;
+  for (const Polyhedron& b : m.blocks) volume += b.volume();
+  // Faces may be off their planes by up to the tolerance (docs/blocks.md): bound tolerance x the box's
+  // surface (about 9e-6 m^3, 1.1e-8 of the box); measured -1.2e-12 relative, 10 blocks (11 before: a
+  // 3.5e-14 m^3 sliver between the bottom face and the nearly parallel plane, left flat by the merged
+  // crossing, is no cut; its volume stays with the block it was cut from).
+  const Vec3 e = s.domain.max;
+  EXPECT_NEAR(volume, e.prod(), m.tolerance * 2.0 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()));
+}
+
 TEST(Cut, SingleDiscInsideBox) {
   // Documented rule: a disc cuts every block it meets fully through along its plane; the cut faces
   // record fracture_fraction = (area of the face inside the disc) / (face area).
