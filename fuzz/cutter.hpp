@@ -17,7 +17,6 @@
 
 namespace talus::fuzz {
 
-/// One input of the target; a broken invariant goes through fail().
 /// Largest volume error [m^3] that the faces of `b` allow: sum over its faces of d_f A_f, d_f the largest
 /// distance of a vertex of face f from its plane and A_f its area. A vertex within the model tolerance
 /// of a cutting plane is on it and keeps its coordinates (docs/blocks.md), so a face may be off its plane
@@ -40,6 +39,7 @@ inline double volume_slack(const blocks::Polyhedron& b) {
   return slack;
 }
 
+/// One input of the target; a broken invariant goes through fail().
 inline int run_cutter(const std::uint8_t* data, std::size_t size) {
   Input in(data, size);
   blocks::ModelSettings s;

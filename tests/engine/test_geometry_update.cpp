@@ -128,7 +128,7 @@ TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheSmallestMarginTolerance) {
   // At t = 1e-9 every tie is re-detected at every step while the mass settles. The worst lowest joint was
   // 3.0e-2 off (2,040 steps) while the common-plane search could take a rounding-tilted edge axis of two
   // nearly parallel edges (NormalMargin.NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave); with the
-  // supports checking it, 1.1e-5 in 860 steps. Bound 1e-3 as above.
+  // supports checking it, 1.1e-5 in 840 steps. Bound 1e-3 as above.
   six_cubed_mass_matches_the_closed_form(1e-9, 1e-3);
 }
 
