@@ -4,6 +4,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "blocks/cutter.hpp"
 #include "io/read_sections.hpp"
@@ -12,7 +15,10 @@ namespace talus::io {
 namespace {
 
 std::string write_file(const std::string& name, const std::string& text) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "talus_test_read_blocks";
+  // One folder per test process: CTest runs the tests of this file in parallel, and a shared folder let
+  // one test read the case.toml another had just written (the flaky ReadBlocks failures).
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("talus_test_read_blocks_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path p = dir / name;
   std::ofstream(p) << text;

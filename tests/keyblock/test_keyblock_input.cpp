@@ -6,6 +6,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "core/error.hpp"
 #include "io/case.hpp"
 
@@ -33,7 +35,8 @@ spacing = 5.0
 )";
 
 std::string write_case(const std::string& name, const std::string& text) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "talus_keyblock_input";
+  // One folder per test process (CTest runs this file's tests in parallel).
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("talus_keyblock_input_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path p = dir / (name + ".toml");
   std::ofstream(p) << "[case]\nstages = [\"keyblock\"]\n" << text;
