@@ -25,16 +25,11 @@ namespace talus::fuzz {
 /// the blocks, the internal faces' two fans and the box faces bound the difference to the box volume.
 inline double volume_slack(const blocks::Polyhedron& b) {
   double slack = 0.0;
-  for (const blocks::Face& f : b.faces()) {
-    const Vec3& o = b.vertices()[static_cast<std::size_t>(f.loop[0])];
-    Vec3 twice_area = Vec3::Zero();
+  for (int f = 0; f < int(b.faces().size()); ++f) {
+    const blocks::Face& face = b.faces()[static_cast<std::size_t>(f)];
     double off = 0.0;
-    for (std::size_t i = 0; i < f.loop.size(); ++i) {
-      const Vec3& v = b.vertices()[static_cast<std::size_t>(f.loop[i])];
-      off = std::max(off, std::abs(f.plane.normal.dot(v) - f.plane.offset));
-      if (i + 1 < f.loop.size()) twice_area += (v - o).cross(b.vertices()[static_cast<std::size_t>(f.loop[i + 1])] - o);
-    }
-    slack += off * 0.5 * twice_area.norm();
+    for (int v : face.loop) off = std::max(off, std::abs(face.plane.signed_distance(b.vertices()[static_cast<std::size_t>(v)])));
+    slack += off * b.face_area(f);
   }
   return slack;
 }
