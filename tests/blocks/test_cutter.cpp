@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "blocks/cutter.hpp"
@@ -238,6 +239,7 @@ TEST(Cut, CrossingsWithinTheToleranceOfEachOtherAreOneVertex) {
   // 3.5e-14 m^3 sliver between the bottom face and the nearly parallel plane, left flat by the merged
   // crossing, is no cut; its volume stays with the block it was cut from).
   const Vec3 e = s.domain.max;
+  std::printf("%zu blocks, volume %.3e relative to the box\n", m.blocks.size(), (volume - e.prod()) / e.prod());
   EXPECT_NEAR(volume, e.prod(), m.tolerance * 2.0 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()));
 }
 

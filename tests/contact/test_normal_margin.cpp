@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "contact/narrow_phase.hpp"
 #include "core/rng.hpp"
@@ -91,6 +92,7 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave) {
     worst = std::max(worst, m.normal_margin);
     EXPECT_GT(m.gap, -1.1e-5) << trial;  // never deeper than the z overlap
   }
+  std::printf("worst normal margin of 2000 corner pairs: %.3e m\n", worst);
   EXPECT_LT(worst, 5e-5);
 }
 
