@@ -27,6 +27,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// exactly touching bodies) [-].
 constexpr double kTouchTolerance = 1e-12;
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
 /// Separation of a and b along the unit axis u (from a to b) from their supports: min over b of u.v minus
 /// max over a of u.v. A lower bound of the distance for any axis (the separating axis theorem).
 double projected_separation(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Vec3& u) {
@@ -301,9 +302,8 @@ Feature boundary_feature(const ConvexPolyhedron& p, int f, const Frame& fr, cons
   return {FeatureKind::Face, f};
 }
 
-/// Face-face: clip the two faces in the common plane; sub-contacts at the polygon vertices carry
-/// area weights from a fan triangulation (each triangle's area split equally among its three vertices),
-/// which reproduces the resultant and the moment of a uniform pressure exactly.
+/// Face-face: clip the two faces in the common plane; sub-contacts at the polygon vertices carry the
+/// area weights of vertex_area_weights().
 bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int fb, const Frame& fr,
                Manifold& out) {
   static thread_local std::vector<PolyVertex> subject, clip;
@@ -316,16 +316,11 @@ bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int
   const Vec3& na = a.face_normals[fa];
   const Vec3& nb = b.face_normals[fb];
   const double da = a.face_offsets[fa], db = b.face_offsets[fb];
+  static thread_local std::vector<Vec2> q;
   static thread_local std::vector<double> w;
-  w.assign(m, 0.0);
-  double area = 0;
-  for (int i = 1; i + 1 < m; ++i) {
-    const double t = 0.5 * cross2(subject[i].p - subject[0].p, subject[i + 1].p - subject[0].p);
-    area += t;
-    w[0] += t / 3;
-    w[i] += t / 3;
-    w[i + 1] += t / 3;
-  }
+  q.resize(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) q[static_cast<std::size_t>(i)] = subject[static_cast<std::size_t>(i)].p;
+  const double area = vertex_area_weights(q, w);
   const bool has_area = m >= 3 && area > 1e-12 * scale * scale;
   out.type = has_area ? ContactType::FaceFace : (m == 2 ? ContactType::EdgeFace : ContactType::VertexFace);
   out.area = has_area ? area : 0.0;
@@ -697,7 +692,6 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
     if (len2 <= 1e-24 * da.squaredNorm() * db.squaredNorm()) return true;  // parallel edges: covered by the face axes
     if (n.dot(pa - a.center) < 0) n = -n;
     const double sn = n.dot(pb - pa);
-    if (exceeds(sn, len2, range)) return false;
     if (exceeds(sn, len2, best + margin)) {
       const double len = std::sqrt(len2);
       const Vec3 u = n / len;
@@ -706,8 +700,10 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
       // of two faces that are parallel within the blocks' rotation, as in a cut mass) that decision is
       // rounding, and the axis, tilted by the rounding, can then bring a separation of millimetres the
       // bodies do not have: it became the normal of a vertex contact between diagonal neighbours, and a
-      // large normal margin froze it (docs/contact.md, "Edge axes"). The supports decide instead.
+      // large normal margin froze it (docs/contact.md, "Edge axes"); beyond the range, it declared a
+      // block sliding on a plate separated from it for a step. The supports decide instead.
       const double sep = std::min(sn / len, projected_separation(a, b, u));
+      if (sep > range) return false;
       if (sep > best + margin) {
         if (track && u.dot(best_n) < same) runner_up = std::max(runner_up, best);
         best = sep;
@@ -913,16 +909,10 @@ bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const N
     // The face looks along -n: its loop reversed is counter-clockwise about +n.
     std::vector<int> loop(m);
     for (int j = 0; j < m; ++j) loop[j] = t.face_vertex[b0 + (j == 0 ? 0 : m - j)];
-    std::vector<double> w(m, 0.0);
-    double area = 0;
-    const Vec2 q0 = fr.project(b.vertices[loop[0]]);
-    for (int i = 1; i + 1 < m; ++i) {
-      const double tri = 0.5 * cross2(fr.project(b.vertices[loop[i]]) - q0, fr.project(b.vertices[loop[i + 1]]) - q0);
-      area += tri;
-      w[0] += tri / 3;
-      w[i] += tri / 3;
-      w[i + 1] += tri / 3;
-    }
+    std::vector<Vec2> q(static_cast<std::size_t>(m));
+    for (int j = 0; j < m; ++j) q[static_cast<std::size_t>(j)] = fr.project(b.vertices[loop[static_cast<std::size_t>(j)]]);
+    std::vector<double> w;
+    const double area = vertex_area_weights(q, w);
     out.type = ContactType::FaceFace;
     out.area = area;
     for (int i = 0; i < m; ++i) {
@@ -953,6 +943,30 @@ bool halfspace_sphere(const HalfSpace& a, const Sphere& b, double range, Manifol
   out.type = ContactType::SphereFace;
   out.points.push_back({b.center - a.normal * (b.radius + 0.5 * gap), 0.0, gap, 0});
   return true;
+}
+
+double vertex_area_weights(const std::vector<Eigen::Vector2d>& polygon, std::vector<double>& weights) {
+  const std::size_t m = polygon.size();
+  weights.assign(m, 0.0);
+  if (m < 3) return 0.0;
+  double area = 0;
+  Vec2 moment = Vec2::Zero();
+  const Vec2& q0 = polygon[0];
+  for (std::size_t i = 1; i + 1 < m; ++i) {
+    const double t = 0.5 * cross2(polygon[i] - q0, polygon[i + 1] - q0);
+    area += t;
+    moment += t * (q0 + polygon[i] + polygon[i + 1]) / 3.0;
+  }
+  if (!(area > 0)) return area;
+  const Vec2 c = moment / area;
+  for (std::size_t i = 0; i < m; ++i) {
+    const std::size_t j = i + 1 == m ? 0 : i + 1;
+    // >= 0 up to rounding: the centroid is inside the convex polygon.
+    const double t = std::max(0.0, 0.5 * cross2(polygon[i] - c, polygon[j] - c));
+    weights[i] += 0.5 * t;
+    weights[j] += 0.5 * t;
+  }
+  return area;
 }
 
 NarrowPhase::NarrowPhase(NarrowPhaseSettings settings) : settings_(settings) {}

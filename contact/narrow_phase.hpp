@@ -6,6 +6,7 @@
 ///   if (np.detect(a, world_shape[a], b, world_shape[b], m)) ... // m.normal points from a to b
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "contact/manifold.hpp"
 #include "contact/settings.hpp"
@@ -59,6 +60,15 @@ bool polyhedron_polyhedron_exact(const ConvexPolyhedron& a, const ConvexPolyhedr
 /// the touching features, clips faces into the contact polygon and fills the sub-contacts.
 void build_manifold(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Vec3& normal, double gap,
                     const NarrowPhaseSettings& s, Manifold& out);
+/// Area weights of the vertices of a convex polygon (counter-clockwise, in its plane) [m^2] into `weights`;
+/// returns the area (0 for fewer than three vertices). With c the area centroid and A_i the area of the
+/// triangle (c, v_i, v_i+1), vertex i gets (A_i-1 + A_i) / 2: the weights sum to the area and their first
+/// moment is area x c, so a uniform pressure lumped at the vertices has its exact resultant and moment and
+/// a linearly varying one its exact resultant. Unlike a fan from one vertex (which has the same two sums),
+/// the weights do not depend on which vertex comes first, and a vertex that splits in two within the
+/// clipping tolerance shares its weight between the two: the weights change continuously with the polygon
+/// (docs/contact.md, "Area weights").
+double vertex_area_weights(const std::vector<Eigen::Vector2d>& polygon, std::vector<double>& weights);
 bool sphere_sphere(const Sphere& a, const Sphere& b, double range, Manifold& out);
 bool sphere_polyhedron(const Sphere& a, const ConvexPolyhedron& b, double range, Manifold& out);
 bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s,

@@ -443,5 +443,68 @@ TEST(NarrowCases, SubContactIdsAreUniqueInEveryManifoldOfACutMass) {
   }
 }
 
+// Area weights (vertex_area_weights): sum = area and first moment = area x centroid (a uniform pressure's
+// resultant and moment), independent of which vertex comes first, and continuous when a vertex splits in two
+// (blocks cut from one volume meet corner to corner, so their contact polygons gain and lose vertices within
+// the clipping tolerance from one step to the next). With the earlier fan from vertex 0, a rectangle got
+// 1/3, 1/6, 1/3, 1/6 of its area, and a start one vertex on moved each weight by 1/6 of the area.
+TEST(AreaWeights, AreSymmetricFirstMomentExactAndContinuous) {
+  using V2 = Eigen::Vector2d;
+  const std::vector<V2> pentagon = {V2(0, 0), V2(4, 0), V2(5, 2), V2(2, 4), V2(-1, 2)};
+  std::vector<double> w;
+  const double area = vertex_area_weights(pentagon, w);
+  // Shoelace area and centroid of the pentagon.
+  double a2 = 0;
+  V2 c = V2::Zero();
+  for (std::size_t i = 0; i < pentagon.size(); ++i) {
+    const V2& p = pentagon[i];
+    const V2& q = pentagon[(i + 1) % pentagon.size()];
+    const double cr = p.x() * q.y() - p.y() * q.x();
+    a2 += cr;
+    c += cr * (p + q);
+  }
+  c /= 3 * a2;
+  EXPECT_NEAR(area, 0.5 * a2, 1e-14 * area);
+  double sum = 0;
+  V2 moment = V2::Zero();
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    EXPECT_GT(w[i], 0.0);
+    sum += w[i];
+    moment += w[i] * pentagon[i];
+  }
+  EXPECT_NEAR(sum, area, 1e-14 * area);
+  EXPECT_LT((moment / area - c).norm(), 1e-14 * 5);
+  // Cyclic start: the same weight per vertex (to rounding).
+  for (std::size_t k = 1; k < pentagon.size(); ++k) {
+    std::vector<V2> turned(pentagon.begin() + static_cast<std::ptrdiff_t>(k), pentagon.end());
+    turned.insert(turned.end(), pentagon.begin(), pentagon.begin() + static_cast<std::ptrdiff_t>(k));
+    std::vector<double> wt;
+    vertex_area_weights(turned, wt);
+    for (std::size_t i = 0; i < pentagon.size(); ++i) EXPECT_NEAR(wt[i], w[(i + k) % pentagon.size()], 1e-14 * area);
+  }
+  // A rectangle: a quarter of the area at each corner.
+  std::vector<double> wr;
+  vertex_area_weights({V2(0, 0), V2(3, 0), V2(3, 1), V2(0, 1)}, wr);
+  for (double x : wr) EXPECT_NEAR(x, 0.75, 1e-15);
+  // Vertex 2 split into two 1e-12 apart: the two share its weight, the others keep theirs.
+  std::vector<V2> split = pentagon;
+  split.insert(split.begin() + 3, pentagon[2] + V2(-1e-12, 1e-12));
+  std::vector<double> ws;
+  vertex_area_weights(split, ws);
+  EXPECT_NEAR(ws[2] + ws[3], w[2], 1e-11 * area);
+  EXPECT_NEAR(ws[0], w[0], 1e-11 * area);
+  EXPECT_NEAR(ws[4], w[3], 1e-11 * area);
+  // Fewer than three vertices: no area, no weights.
+  std::vector<double> w2;
+  EXPECT_EQ(vertex_area_weights({V2(0, 0), V2(1, 0)}, w2), 0.0);
+  EXPECT_EQ(w2, std::vector<double>({0.0, 0.0}));
+}
+
+}  // namespace
+}  // namespace talus::contact
+
+namespace talus::contact {
+namespace {
+
 }  // namespace
 }  // namespace talus::contact

@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
+#include "blocks/polyhedron.hpp"
 #include "contact/narrow_phase.hpp"
 #include "core/rng.hpp"
 #include "shapes.hpp"
@@ -94,6 +96,60 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave) {
   }
   std::printf("worst normal margin of 2000 corner pairs: %.3e m\n", worst);
   EXPECT_LT(worst, 5e-5);
+}
+
+TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
+  // A pose of the engine's inclined-plane scene (tests/engine/scenes.hpp, slope_scene: a 1 m cube on an
+  // 8 x 3 x 1 m plate, both turned by 30 deg about y), taken from a run where the cube had slid 0.17 m and
+  // its orientation had drifted by about 1e-11 rad; the vertices are the posed ones, bit for bit. The
+  // cube's bottom edges are parallel to the plate's top edges within rounding, their cross product is an
+  // axis set by rounding, and the edge formula along it gives a separation of +0.36 mm where the supports
+  // give -0.95 mm (with these face planes, recomputed from the vertices). Before the supports decided such
+  // an axis also against the interaction range, the narrow phase reported the overlapping pair separated
+  // (97 times in that run): the cube lost its contact for a step, and the kick set it rocking, 65 percent
+  // short of the closed-form slide.
+  const std::vector<Vec3> plate_vertices = {
+      Vec3(-0x1.fb67ae8584cabp+1, -0x1.7ffffffffffffp+0, 0x1.224c28bd3d9a8p+0),
+      Vec3(0x1.7b67ae8584cadp+1, -0x1.7ffffffffffffp+0, -0x1.6ed9eba161329p+1),
+      Vec3(-0x1.fb67ae8584cabp+1, 0x1.7ffffffffffffp+0, 0x1.224c28bd3d9a8p+0),
+      Vec3(0x1.7b67ae8584cadp+1, 0x1.7ffffffffffffp+0, -0x1.6ed9eba161329p+1),
+      Vec3(-0x1.bb67ae8584cabp+1, -0x1.7ffffffffffffp+0, 0x1.ffffffffffffep+0),
+      Vec3(0x1.bb67ae8584cacp+1, -0x1.7ffffffffffffp+0, -0x1.ffffffffffffdp+0),
+      Vec3(-0x1.bb67ae8584cabp+1, 0x1.7ffffffffffffp+0, 0x1.ffffffffffffep+0),
+      Vec3(0x1.bb67ae8584cacp+1, 0x1.7ffffffffffffp+0, -0x1.ffffffffffffdp+0)};
+  const std::vector<Vec3> cube_vertices = {
+      Vec3(-0x1.026a9f6b3370ep+1, -0x1.fffffffffcd44p-2, 0x1.2a63b7202a918p+0),
+      Vec3(-0x1.2721ee77283ebp+0, -0x1.0000000000a3cp-1, 0x1.54c59afde0b65p-1),
+      Vec3(-0x1.026a9f6b32f58p+1, 0x1.000000000195dp-1, 0x1.2a63b7202a031p+0),
+      Vec3(-0x1.2721ee7727481p+0, 0x1.fffffffffeb86p-2, 0x1.54c59afddf997p-1),
+      Vec3(-0x1.84d455352cab5p+0, -0x1.fffffffffcd42p-2, 0x1.040b83bfb49a4p+1),
+      Vec3(-0x1.4e4209abdc108p-1, -0x1.0000000000a3bp-1, 0x1.88161dde2efe3p+0),
+      Vec3(-0x1.84d455352bb4bp+0, 0x1.000000000195ep-1, 0x1.040b83bfb453p+1),
+      Vec3(-0x1.4e4209abda234p-1, 0x1.fffffffffeb88p-2, 0x1.88161dde2e6fcp+0)};
+  const Vec3 plate_centre(-0x1.0000000000003p-2, 0x1.5555555555554p-57, -0x1.bb67ae8584ca9p-2), cube_centre(-0x1.55fb21d629f9bp+0, 0x1.e4306b3157274p-43, 0x1.593cea7f2c80ap+0);
+  const auto shape = [](const std::vector<Vec3>& vertices, const Vec3& centre) {
+    // The box topology of blocks::Polyhedron::box (vertex k at lo/hi by the bits of k); planes from the loops.
+    const blocks::Polyhedron box = blocks::Polyhedron::box(Vec3::Zero(), Vec3::Ones());
+    std::vector<blocks::Face> faces = box.faces();
+    for (blocks::Face& f : faces) {
+      const Vec3& p0 = vertices[std::size_t(f.loop[0])];
+      f.plane.normal = (vertices[std::size_t(f.loop[1])] - p0).cross(vertices[std::size_t(f.loop[3])] - p0).normalized();
+      f.plane.offset = f.plane.normal.dot(p0);
+    }
+    // World vertices as posed (reference point 0), with the posed centre.
+    ConvexPolyhedron c = ConvexPolyhedron::from_block(blocks::Polyhedron(vertices, faces), Vec3::Zero());
+    c.center = centre;
+    c.radius = 0.0;
+    for (const Vec3& v : c.vertices) c.radius = std::max(c.radius, (v - centre).norm());
+    c.update_finite();
+    return c;
+  };
+  NarrowPhase np;
+  Manifold m;
+  ASSERT_TRUE(np.detect(0, shape(plate_vertices, plate_centre), 1, shape(cube_vertices, cube_centre), m));
+  EXPECT_EQ(m.type, ContactType::FaceFace);
+  std::printf("sliding cube on its plate: gap %.3e m\n", m.gap);
+  EXPECT_LT(m.gap, 0.0);  // overlapping, as the supports say along every axis
 }
 
 TEST(NormalMargin, SpheresAndWallsHaveNoCompetingNormal) {
