@@ -8,3 +8,6 @@ target_link_libraries(engine_state_check PRIVATE talus_engine)
 # Accuracy against cost of the normal-margin tolerance on cut masses (CSV + PNG); run it by hand.
 add_executable(engine_margin_sweep margin_sweep.cpp)
 target_link_libraries(engine_margin_sweep PRIVATE talus_engine talus_io)
+# Diagnosis of one case relaxation (worst block and its sub-contacts); run it by hand.
+add_executable(engine_case_probe case_probe.cpp)
+target_link_libraries(engine_case_probe PRIVATE talus_engine talus_io)

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -193,8 +195,16 @@ TEST_F(Cli, DefaultCaseRunsAndWritesResults) {
   EXPECT_NE(r.out.find("results in out/default/"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
   EXPECT_EQ(j["status"], "ok");
-  EXPECT_EQ(j["stages"], nlohmann::json::array({"cut"}));
+  EXPECT_EQ(j["stages"], nlohmann::json::array({"cut", "mechanics"}));
   EXPECT_GT(j["blocks"]["count"].get<int>(), 27);  // three joint sets through a 20 m cube: many blocks
+  // The cut mass relaxes under gravity to the case's ratios (1e-5 max, 1e-6 mean), and the energy balance
+  // closes: its error is rounding plus the step's O(dt) of the damping work, measured 5.6e-6 of the
+  // gravity work; bound 1e-4.
+  const auto& m = j["mechanics"];
+  EXPECT_TRUE(m["converged"].get<bool>());
+  EXPECT_LE(m["unbalanced_ratio_max"].get<double>(), 1e-5);
+  EXPECT_LE(m["unbalanced_ratio_mean"].get<double>(), 1e-6);
+  EXPECT_LT(std::abs(m["energy"]["balance_error"].get<double>()), 1e-4 * m["energy"]["gravity"].get<double>());
   // Cutting conserves volume: the blocks fill the 20 m cube (8000 m^3). The cutter works to a relative
   // tolerance of ~1e-9 of the domain size, so 1e-6 relative is a safe bound.
   EXPECT_NEAR(j["blocks"]["volume_total"].get<double>(), 8000.0, 8000.0 * 1e-6);
@@ -211,6 +221,21 @@ TEST_F(Cli, DefaultCaseRunsAndWritesResults) {
   EXPECT_NEAR(sum, 8000.0, 8000.0 * 1e-6);
   EXPECT_EQ(h5.attribute_string("case"), "default");
   EXPECT_EQ(r.err, "");  // --quiet: nothing on stderr
+}
+
+// The default mass with the cross joints made persistent (no rock bridges). Until the contact polygon's area
+// weights were made independent of the vertex order (docs/contact.md, "Area weights"), a face contact whose
+// polygon gained or lost a vertex within the clipping tolerance moved its resultant for one step, and this
+// relaxation kicked itself into a limit cycle (unbalanced ratio 1.4e-3 after 200,000 steps). It now
+// converges in 4,050 steps; the step limit 20,000 keeps a failure short.
+TEST_F(Cli, DefaultMassWithPersistentJointsRelaxes) {
+  const Result r = talus("run " TALUS_SOURCE_DIR "/cases/default.toml --quiet --out p --set joint_set[2].persistence=1 "
+                         "--set mechanics.max_steps=20000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir_ / "p" / "summary.json"));
+  const auto& m = j["mechanics"];
+  EXPECT_TRUE(m["converged"].get<bool>()) << m["unbalanced_ratio_max"];
+  EXPECT_LT(std::abs(m["energy"]["balance_error"].get<double>()), 1e-4 * m["energy"]["gravity"].get<double>());
 }
 
 TEST_F(Cli, SetOverridesKeyInsideArrayOfTables) {
