@@ -27,7 +27,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// exactly touching bodies) [-].
 constexpr double kTouchTolerance = 1e-12;
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
 /// Separation of a and b along the unit axis u (from a to b) from their supports: min over b of u.v minus
 /// max over a of u.v. A lower bound of the distance for any axis (the separating axis theorem).
 double projected_separation(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Vec3& u) {

@@ -4,7 +4,8 @@
 // distance D [m] for S steps, prints the block with the largest unbalanced force and then, for K more steps,
 // every sub-contact of that block (type, normal, area, overlap, force), so that a contact that flips or
 // chatters can be seen. With PROBE_STATS=1 it prints instead, per step, the sub-contacts with a key that is
-// new, and at the end the counts of residual and broken-bridge sub-contacts.
+// new, and at the end the counts of residual and broken-bridge sub-contacts; with PROBE_DUMP=1, every
+// sub-contact after S steps (to diff two runs).
 //   engine_case_probe CASE D S [K]
 #include <cstdio>
 #include <cstdlib>
@@ -42,6 +43,15 @@ int main(int argc, char** argv) {
   MechanicsSettings m = c.mechanics;
   m.max_steps = steps;
   const RunReport rep = run(w, m);
+  if (std::getenv("PROBE_DUMP")) {
+    // Every sub-contact after S steps (to diff two runs): key, type, normal, area, overlap, elastic energy.
+    const SubContactArrays& s = contacts->sub_contacts();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      std::printf("%3d-%3d %016llx type %d n (%+.9f %+.9f %+.9f) area %.6e overlap %+.6e elastic %.6e\n", s.a[i], s.b[i],
+                  static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]), s.normal[i].x(), s.normal[i].y(),
+                  s.normal[i].z(), s.area[i], s.overlap[i], s.elastic[i]);
+    return 0;
+  }
   const World::UnbalancedRatios r = w.unbalanced_ratios();
   std::printf("%ld steps, ratio max %.3e mean %.3e, worst block %d (|F| %.3e N, |T| %.3e N m, v %.3e m/s, w %.3e rad/s)\n",
               static_cast<long>(rep.steps), r.max, r.mean, r.worst, w.unbalanced_force(r.worst).norm(),
