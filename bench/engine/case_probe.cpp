@@ -47,9 +47,9 @@ int main(int argc, char** argv) {
     // Every sub-contact after S steps (to diff two runs): key, type, normal, area, overlap, elastic energy.
     const SubContactArrays& s = contacts->sub_contacts();
     for (std::size_t i = 0; i < s.size(); ++i)
-      std::printf("%3d-%3d %016llx type %d n (%+.9f %+.9f %+.9f) area %.6e overlap %+.6e elastic %.6e\n", s.a[i], s.b[i],
-                  static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]), s.normal[i].x(), s.normal[i].y(),
-                  s.normal[i].z(), s.area[i], s.overlap[i], s.elastic[i]);
+      std::printf("%3d-%3d %016llx type %d n (%+.9f %+.9f %+.9f) area %.6e overlap %+.6e margin %.3e elastic %.6e\n", s.a[i],
+                  s.b[i], static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]), s.normal[i].x(),
+                  s.normal[i].y(), s.normal[i].z(), s.area[i], s.overlap[i], s.normal_margin[i], s.elastic[i]);
     return 0;
   }
   const World::UnbalancedRatios r = w.unbalanced_ratios();
