@@ -502,9 +502,3 @@ TEST(AreaWeights, AreSymmetricFirstMomentExactAndContinuous) {
 
 }  // namespace
 }  // namespace talus::contact
-
-namespace talus::contact {
-namespace {
-
-}  // namespace
-}  // namespace talus::contact

@@ -126,7 +126,8 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
       Vec3(-0x1.4e4209abdc108p-1, -0x1.0000000000a3bp-1, 0x1.88161dde2efe3p+0),
       Vec3(-0x1.84d455352bb4bp+0, 0x1.000000000195ep-1, 0x1.040b83bfb453p+1),
       Vec3(-0x1.4e4209abda234p-1, 0x1.fffffffffeb88p-2, 0x1.88161dde2e6fcp+0)};
-  const Vec3 plate_centre(-0x1.0000000000003p-2, 0x1.5555555555554p-57, -0x1.bb67ae8584ca9p-2), cube_centre(-0x1.55fb21d629f9bp+0, 0x1.e4306b3157274p-43, 0x1.593cea7f2c80ap+0);
+  const Vec3 plate_centre(-0x1.0000000000003p-2, 0x1.5555555555554p-57, -0x1.bb67ae8584ca9p-2);
+  const Vec3 cube_centre(-0x1.55fb21d629f9bp+0, 0x1.e4306b3157274p-43, 0x1.593cea7f2c80ap+0);
   const auto shape = [](const std::vector<Vec3>& vertices, const Vec3& centre) {
     // The box topology of blocks::Polyhedron::box (vertex k at lo/hi by the bits of k); planes from the loops.
     const blocks::Polyhedron box = blocks::Polyhedron::box(Vec3::Zero(), Vec3::Ones());
