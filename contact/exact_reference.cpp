@@ -171,7 +171,8 @@ ExactResult exact_reference(const ConvexPolyhedron& a, const ConvexPolyhedron& b
     // double arithmetic cannot resolve; their neighbours bound the depth, so they are skipped for it (the
     // exact inside test and the distance to the triangle still use them).
     const bool sliver = !(len > 1e-10 * edge2);
-    if (!(len > 0)) continue;
+    // A facet whose cross product overflows (corners beyond about 1e154 m) has no usable plane in double.
+    if (!(len > 0) || !std::isfinite(len)) continue;
     n /= len;
     const double h = n.dot(p[0]);  // distance of the facet plane from the origin, positive when outside-facing
     // The origin is on the inner side of this facet when h >= 0 (facets are oriented outward by CGAL).
