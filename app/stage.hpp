@@ -14,6 +14,7 @@
 
 #include "blocks/model.hpp"
 #include "core/timer.hpp"
+#include "engine/contacts.hpp"
 #include "io/case.hpp"
 #include "io/results.hpp"
 
@@ -72,5 +73,9 @@ StageFunction find_stage(const std::string& name);
 void run_cut(RunContext& ctx);
 void run_keyblock(RunContext& ctx);
 void run_mechanics(RunContext& ctx);
+/// The contact settings of the mechanics stage for case `c`: [contact], [joint] and the contact keys of
+/// [mechanics]; for a cut `model` (else nullptr) one joint law per fracture, the joint set's strength
+/// overrides over [joint] (docs/engine.md, "Laws per joint set and rock bridges").
+engine::ContactModelSettings contact_settings(const io::Case& c, const blocks::Model* model);
 
 }  // namespace talus::app

@@ -107,6 +107,18 @@ void write_history(RunContext& ctx, const engine::RunReport& rep) {
 
 }  // namespace
 
+engine::ContactModelSettings contact_settings(const io::Case& c, const blocks::Model* model) {
+  engine::ContactModelSettings cs;
+  cs.detection = c.contact;
+  cs.joint = c.joint;
+  cs.contact_damping = c.mechanics.contact_damping;
+  cs.geometry_update_distance = c.mechanics.geometry_update_distance;
+  cs.normal_margin_tolerance = c.mechanics.normal_margin_tolerance;
+  cs.initial_stress = c.mechanics.initial_stress;
+  if (model) cs.fracture_joint = fracture_joints(*model, c);
+  return cs;
+}
+
 void run_mechanics(RunContext& ctx) {
   const io::Case& c = ctx.kase;
   const engine::MechanicsSettings& m = c.mechanics;
@@ -115,15 +127,7 @@ void run_mechanics(RunContext& ctx) {
                      "stage 'mechanics' needs blocks: run the 'cut' stage first or give [[block]] tables");
   engine::World world = ctx.model ? engine::build_world(*ctx.model, c.rock, m.gravity)
                                   : engine::build_world(m.blocks, c.rock, m.gravity);
-  engine::ContactModelSettings cs;
-  cs.detection = c.contact;
-  cs.joint = c.joint;
-  cs.contact_damping = m.contact_damping;
-  cs.geometry_update_distance = m.geometry_update_distance;
-  cs.normal_margin_tolerance = m.normal_margin_tolerance;
-  cs.initial_stress = m.initial_stress;
-  if (ctx.model) cs.fracture_joint = fracture_joints(*ctx.model, c);
-  engine::ContactModel* contacts = engine::install_contacts(world, cs);
+  engine::ContactModel* contacts = engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
 
   const bool snapshots = ctx.results.has_value() && ctx.model && world.body_count() == int(ctx.model->blocks.size());
   std::vector<io::SnapshotRecord> snapshot_log;  // every snapshot written, kept for checkpoints

@@ -10,4 +10,4 @@ add_executable(engine_margin_sweep margin_sweep.cpp)
 target_link_libraries(engine_margin_sweep PRIVATE talus_engine talus_io)
 # Diagnosis of one case relaxation (worst block and its sub-contacts); run it by hand.
 add_executable(engine_case_probe case_probe.cpp)
-target_link_libraries(engine_case_probe PRIVATE talus_engine talus_io)
+target_link_libraries(engine_case_probe PRIVATE talus_app)

@@ -1,8 +1,8 @@
 // Diagnosis of a case's relaxation (docs/contact.md, "Area weights"; docs/engine.md, "Limitation: masses
-// with rock bridges"): cuts the case's model, relaxes it with the case's [mechanics] and [joint] settings
-// (every fracture follows [joint]: joint-set strength overrides are not applied) and the geometry update
-// distance D [m] for S steps, prints the block with the largest unbalanced force and then, for K more steps,
-// every sub-contact of that block (type, normal, area, overlap, force), so that a contact that flips or
+// with rock bridges"): cuts the case's model, relaxes it with the mechanics stage's contact settings
+// (app::contact_settings) and [mechanics], but with the geometry update distance D [m], for S steps,
+// prints the block with the largest unbalanced force and then, for K more steps, every sub-contact of
+// that block (type, normal, area, overlap, force), so that a contact that flips or
 // chatters can be seen. With PROBE_STATS=1 it prints instead, per step, the sub-contacts with a key that is
 // new, and at the end the counts of residual and broken-bridge sub-contacts; with PROBE_DUMP=1, every
 // sub-contact after S steps (to diff two runs).
@@ -13,6 +13,7 @@
 #include <string>
 #include <tuple>
 
+#include "app/stage.hpp"
 #include "blocks/cutter.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
@@ -29,16 +30,8 @@ int main(int argc, char** argv) {
   const long steps = std::atol(argv[3]), more = argc > 4 ? std::atol(argv[4]) : 5;
   const blocks::Model model = blocks::cut(c.model, c.seed);
   World w = build_world(model, c.rock, c.mechanics.gravity);
-  ContactModelSettings cs;
-  cs.detection = c.contact;
-  cs.joint = c.joint;
+  ContactModelSettings cs = app::contact_settings(c, &model);
   cs.geometry_update_distance = d;
-  if (model.fractures.size() > 0) {
-    // [joint] with the joint sets' overrides, as the mechanics stage builds it (app/stage_mechanics.cpp).
-    FractureId top = -1;
-    for (const blocks::Fracture& f : model.fractures) top = std::max(top, f.id);
-    cs.fracture_joint.assign(static_cast<std::size_t>(top + 1), c.joint);
-  }
   ContactModel* contacts = install_contacts(w, cs);
   MechanicsSettings m = c.mechanics;
   m.max_steps = steps;
