@@ -145,12 +145,18 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
     c.update_finite();
     return c;
   };
+  const ConvexPolyhedron plate = shape(plate_vertices, plate_centre), cube = shape(cube_vertices, cube_centre);
   NarrowPhase np;
   Manifold m;
-  ASSERT_TRUE(np.detect(0, shape(plate_vertices, plate_centre), 1, shape(cube_vertices, cube_centre), m));
+  ASSERT_TRUE(np.detect(0, plate, 1, cube, m));
   EXPECT_EQ(m.type, ContactType::FaceFace);
-  std::printf("sliding cube on its plate: gap %.3e m\n", m.gap);
+  // The exact reference (CGAL hull of the Minkowski difference) gives the penetration depth; the common
+  // plane must agree to rounding (1e-12 of the 4 m coordinates, with margin).
+  Manifold exact;
+  ASSERT_TRUE(polyhedron_polyhedron_exact(plate, cube, NarrowPhaseSettings{}, exact));
+  std::printf("sliding cube on its plate: gap %.3e m, exact %.3e m\n", m.gap, exact.gap);
   EXPECT_LT(m.gap, 0.0);  // overlapping, as the supports say along every axis
+  EXPECT_NEAR(m.gap, exact.gap, 1e-11);
 }
 
 TEST(NormalMargin, SpheresAndWallsHaveNoCompetingNormal) {
