@@ -16,6 +16,7 @@ namespace talus::engine {
 namespace {
 
 constexpr std::size_t kChunk = 1024;  // fixed chunk of the deterministic energy sums
+constexpr std::size_t kHistoryAhead = 16;  // prefetch distance of the history records [slots]
 /// Loops shorter than this run on one thread: a parallel region costs more than it saves, and on a
 /// loaded machine a barrier can wait for a descheduled thread for a whole time slice.
 constexpr std::ptrdiff_t kParallelMin = 256;
@@ -853,6 +854,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
+          __builtin_prefetch(history + s + kHistoryAhead, 1);
           lane_slot[lanes] = s, lane_at[lanes] = q;
           if (++lanes == 4) run_lanes(true);
         } else {

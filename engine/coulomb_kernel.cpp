@@ -8,6 +8,10 @@
 
 namespace talus::engine::detail {
 
+// The kernel gathers the first line of a history record as doubles 0..7.
+static_assert(offsetof(joints::ContactHistory, shear) == 0 && offsetof(joints::ContactHistory, shear_displacement) == 24);
+static_assert(offsetof(joints::ContactHistory, normal_shift) == 48 && offsetof(joints::ContactHistory, state) == 56);
+
 CoulombTable::CoulombTable(const std::vector<joints::JointLaw>& laws) {
   const std::size_t n = laws.size();
   for (auto* v : {&kn, &ks, &tan_phi, &tan_phi_residual, &cohesion, &cohesion_residual, &tensile, &tensile_residual})
@@ -70,8 +74,15 @@ TALUS_AVX2 __m256d gather(const double* base, __m256i index) {
 TALUS_AVX2 V3 gather3(const double* base, __m256i index3) {
   return {gather(base, index3), gather(base + 1, index3), gather(base + 2, index3)};
 }
-TALUS_AVX2 __m256d law_gather(__m128i law, const std::vector<double>& table) {
-  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), table.data(), law, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+// The law indices of the four lanes; most batches have one law for all four, read with a broadcast.
+struct Laws {
+  __m128i index;
+  int first;
+  bool same;
+};
+TALUS_AVX2 __m256d law_gather(const Laws& law, const std::vector<double>& table) {
+  if (law.same) return _mm256_broadcast_sd(table.data() + law.first);
+  return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), table.data(), law.index, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
 }
 TALUS_AVX2 __m256d nonzero(const V3& a) {
   const __m256d zero = _mm256_setzero_pd();
@@ -91,43 +102,38 @@ TALUS_AVX2 V3 spin(const V3& v, const V3& n, __m256d cos_t, __m256d sin_t, __m25
 }  // namespace
 
 __attribute__((target("avx2"))) unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t slots[4], double slip[4]) {
-  alignas(32) long long ia[4], ib[4], ra[4], rb[4], is3[4], is[4], ih[4];
-  alignas(32) int law[4];
-  for (int l = 0; l < 4; ++l) {
-    const std::size_t s = slots[l];
-    ra[l] = g.a[s];
-    rb[l] = g.b[s];
-    ia[l] = 3LL * ra[l];
-    ib[l] = 3LL * rb[l];
-    is3[l] = 3LL * static_cast<long long>(s);
-    is[l] = static_cast<long long>(s);
-    ih[l] = static_cast<long long>(s) * static_cast<long long>(sizeof(joints::ContactHistory) / sizeof(double));
-    law[l] = g.law_of[s];
-  }
-  const __m256i va_i = _mm256_load_si256(reinterpret_cast<const __m256i*>(ia));
-  const __m256i vb_i = _mm256_load_si256(reinterpret_cast<const __m256i*>(ib));
-  const __m256i s3 = _mm256_load_si256(reinterpret_cast<const __m256i*>(is3));
-  const __m256i s1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(is));
-  const __m256i hi = _mm256_load_si256(reinterpret_cast<const __m256i*>(ih));
-  const __m128i li = _mm_load_si128(reinterpret_cast<const __m128i*>(law));
+  // The indices are built in registers from scalar loads: the caller has just stored `slots` one by one,
+  // and a 32-byte load of them would wait for the stores (a failed store forwarding, 8 % of the kernel).
+  const std::size_t s0 = slots[0], s1 = slots[1], s2 = slots[2], s3 = slots[3];
+  const long long a0 = g.a[s0], a1 = g.a[s1], a2 = g.a[s2], a3 = g.a[s3];
+  const long long b0 = g.b[s0], b1 = g.b[s1], b2 = g.b[s2], b3 = g.b[s3];
+  const auto ll = [](std::size_t v) { return static_cast<long long>(v); };
+  const long long record = static_cast<long long>(sizeof(joints::ContactHistory) / sizeof(double));
+  const __m256i va_i = _mm256_set_epi64x(3 * a3, 3 * a2, 3 * a1, 3 * a0);
+  const __m256i vb_i = _mm256_set_epi64x(3 * b3, 3 * b2, 3 * b1, 3 * b0);
+  const __m256i slot3 = _mm256_set_epi64x(3 * ll(s3), 3 * ll(s2), 3 * ll(s1), 3 * ll(s0));
+  const __m256i slot1 = _mm256_set_epi64x(ll(s3), ll(s2), ll(s1), ll(s0));
+  const __m256i hi = _mm256_set_epi64x(record * ll(s3), record * ll(s2), record * ll(s1), record * ll(s0));
+  const int l0 = g.law_of[s0], l1 = g.law_of[s1], l2 = g.law_of[s2], l3 = g.law_of[s3];
+  const Laws li{_mm_set_epi32(l3, l2, l1, l0), l0, l0 == l1 && l0 == l2 && l0 == l3};
+  const __m256i ra = _mm256_set_epi64x(a3, a2, a1, a0), rb = _mm256_set_epi64x(b3, b2, b1, b0);
   const __m256d h = _mm256_set1_pd(g.h), half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd();
 
   const V3 xa = gather3(g.position, va_i), xb = gather3(g.position, vb_i);
   const V3 ua = gather3(g.velocity, va_i), ub = gather3(g.velocity, vb_i);
   const V3 wa = gather3(g.omega, va_i), wb = gather3(g.omega, vb_i);
-  const __m256d radii = _mm256_add_pd(gather(g.radius, _mm256_load_si256(reinterpret_cast<const __m256i*>(ra))),
-                                      gather(g.radius, _mm256_load_si256(reinterpret_cast<const __m256i*>(rb))));
+  const __m256d radii = _mm256_add_pd(gather(g.radius, ra), gather(g.radius, rb));
   // (w_b - w_a).norm() * 2 * (r_a + r_b)
   const V3 dw = sub(wb, wa);
   const __m256d spin_drift = _mm256_mul_pd(_mm256_mul_pd(_mm256_sqrt_pd(dot(dw, dw)), _mm256_set1_pd(2.0)), radii);
 
-  const V3 n = gather3(g.normal, s3);
-  V3 p = gather3(g.point, s3);
+  const V3 n = gather3(g.normal, slot3);
+  V3 p = gather3(g.point, slot3);
   // Rigid-motion advance of the geometry.
   const V3 va = add(ua, cross(wa, sub(p, xa))), vb = add(ub, cross(wb, sub(p, xb)));
   const V3 dv = sub(vb, va);
-  const __m256d overlap = _mm256_sub_pd(gather(g.overlap, s1), _mm256_mul_pd(dot(dv, n), h));
-  const __m256d drift = _mm256_add_pd(gather(g.drift, s1), _mm256_mul_pd(_mm256_add_pd(_mm256_sqrt_pd(dot(dv, dv)), spin_drift), h));
+  const __m256d overlap = _mm256_sub_pd(gather(g.overlap, slot1), _mm256_mul_pd(dot(dv, n), h));
+  const __m256d drift = _mm256_add_pd(gather(g.drift, slot1), _mm256_mul_pd(_mm256_add_pd(_mm256_sqrt_pd(dot(dv, dv)), spin_drift), h));
   p = add(p, scale(h, scale(half, add(va, vb))));
   const V3 v_rel = sub(add(ub, cross(wb, sub(p, xb))), add(ua, cross(wa, sub(p, xa))));
   const __m256d twist = _mm256_mul_pd(_mm256_mul_pd(half, h), dot(n, add(wa, wb)));
@@ -153,7 +159,7 @@ __attribute__((target("avx2"))) unsigned kept_coulomb_avx2(const KeptCoulombArgs
   const V3 si = scale(h, v_rel);
   const V3 du = sub(si, scale(dot(n, si), n));
   const V3 us_new = add(us_old, du);
-  const __m256d area = gather(g.area, s1);
+  const __m256d area = gather(g.area, slot1);
   const __m256d kn = law_gather(li, g.table->kn), ks = law_gather(li, g.table->ks);
   const __m256d tensile = _mm256_blendv_pd(law_gather(li, g.table->tensile), law_gather(li, g.table->tensile_residual), residual);
   const __m256d cohesion = _mm256_blendv_pd(law_gather(li, g.table->cohesion), law_gather(li, g.table->cohesion_residual), residual);
