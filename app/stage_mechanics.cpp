@@ -4,8 +4,10 @@
 /// snapshots in results.h5.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "app/stage.hpp"
 #include "engine/contacts.hpp"
@@ -25,6 +27,12 @@ namespace {
 using nlohmann::json;
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
 
 /// Rotation since the start as three angles about x, then y, then z (fixed axes) [deg] — the convention
 /// of [[block]] rotation.
@@ -128,6 +136,18 @@ void run_mechanics(RunContext& ctx) {
   engine::World world = ctx.model ? engine::build_world(*ctx.model, c.rock, m.gravity)
                                   : engine::build_world(m.blocks, c.rock, m.gravity);
   engine::ContactModel* contacts = engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
+  if (m.geometry_update_distance > 0.0 && ctx.model) {
+    std::size_t bridges = 0;
+    for (const blocks::Polyhedron& b : ctx.model->blocks)
+      for (const blocks::Face& f : b.faces()) bridges += f.fracture >= 0 && f.fracture_fraction < 1.0 ? 1 : 0;
+    if (bridges > 0)
+      io::add_warning(ctx.summary,
+                      "[mechanics] geometry_update_distance = " + number(m.geometry_update_distance) + " m with " +
+                          std::to_string(bridges) +
+                          " block faces on bonded rock bridges: the incremental contact update is not verified there "
+                          "(the default case ends 19 % below d = 0 in elastic energy with d = 1e-4 m or more, and does "
+                          "not converge with d = 1e-5 m); use 0 (docs/engine.md, \"Limitation: masses with rock bridges\")");
+  }
 
   const bool snapshots = ctx.results.has_value() && ctx.model && world.body_count() == int(ctx.model->blocks.size());
   std::vector<io::SnapshotRecord> snapshot_log;  // every snapshot written, kept for checkpoints
@@ -236,7 +256,7 @@ void run_mechanics(RunContext& ctx) {
   const engine::EnergyLedger& e = world.energy();
   s["energy"] = {{"kinetic", e.kinetic},   {"elastic", e.elastic}, {"friction", e.friction},
                  {"damping", e.damping},   {"gravity", e.gravity}, {"applied", e.applied},
-                 {"balance_error", e.balance_error()}};
+                 {"contact_geometry", e.contact_geometry}, {"balance_error", e.balance_error()}};
   s["contacts"] = {{"sub_contacts", contacts->sub_contacts().size()},
                    {"slipping", contacts->slipping_count()},
                    {"detections", contacts->detections()},

@@ -332,20 +332,26 @@ std::size_t ContactModel::write_detected(const contact::Manifold& m, const Slots
     current_.b[s] = m.b;
     current_.feature[s] = sc.feature;
     write_sub_contact_geometry(m, sc, s);
-    while (j < old.count && old.feature[j] < sc.feature) ++j;
+    // The springs of old features that are gone take their energy with them.
+    for (; j < old.count && old.feature[j] < sc.feature; ++j) geometry_step_ -= old.elastic[j];
     if (j < old.count && old.feature[j] == sc.feature) {
       current_.history[s] = old.history[j];
       normal_old_[s] = old.normal[j];
+      area_old_[s] = old.area[j];
+      elastic_old_[s] = old.elastic[j];
       fresh_[s] = 0;
       ++j;
     } else {
       current_.history[s] = joints::ContactHistory{};
       normal_old_[s] = m.normal;
+      area_old_[s] = 0.0;
+      elastic_old_[s] = 0.0;
       fresh_[s] = 1;
     }
     keep_[s] = 0;
     ++s;
   }
+  for (; j < old.count; ++j) geometry_step_ -= old.elastic[j];
   return s;
 }
 
@@ -365,6 +371,8 @@ void ContactModel::write_geometry(const contact::Manifold& m, std::size_t s) {
   for (int idx : detected_order_) {
     const contact::SubContact& sc = m.points[static_cast<std::size_t>(idx)];
     normal_old_[s] = current_.normal[s];
+    area_old_[s] = current_.area[s];
+    elastic_old_[s] = current_.elastic[s];
     write_sub_contact_geometry(m, sc, s);
     fresh_[s] = 0;
     keep_[s] = 0;
@@ -531,11 +539,21 @@ void ContactModel::detect(World& world, bool full) {
   }
   current_.resize(count);
   normal_old_.resize(count);
+  area_old_.resize(count);
+  elastic_old_.resize(count);
   fresh_.assign(count, 0);
   keep_.assign(count, 0);
   pair_begin_.resize(pairs.size());
   pair_count_.resize(pairs.size());
   touched_.clear();
+  // The springs of old pairs that left the pair list take their energy with them, booked first and in key
+  // order as reindex_pairs() does, so that both paths book the same sum bit for bit (checkpoint restarts
+  // take this path at their first detection, the uninterrupted run write_pairs()).
+  for (std::size_t q = 0, k = 0; q < previous_.size(); ++q) {
+    const contact::BodyPair old_pair{previous_.a[q], previous_.b[q]};
+    while (k < pairs.size() && pairs[k] < old_pair) ++k;
+    if (k == pairs.size() || !(pairs[k] == old_pair)) geometry_step_ -= previous_.elastic[q];
+  }
   std::size_t s = 0, j = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     pair_begin_[k] = s;
@@ -551,14 +569,23 @@ void ContactModel::detect(World& world, bool full) {
       j = e;
       continue;
     }
-    if (!hit_[k]) continue;
+    if (!hit_[k]) {
+      // A pair that separated: its springs take their energy with them (as write_pairs() books it).
+      const std::size_t e = previous_range(j, pairs[k]);
+      for (std::size_t q = j; q < e; ++q) geometry_step_ -= previous_.elastic[q];
+      j = e;
+      continue;
+    }
     const contact::Manifold& m = manifolds_[k];
     // The previous sub-contacts of this pair (the merge cursor skips those of pairs that are gone).
     while (j < previous_.size() && (previous_.a[j] < m.a || (previous_.a[j] == m.a && previous_.b[j] < m.b))) ++j;
     std::size_t e = j;
     while (e < previous_.size() && previous_.a[e] == m.a && previous_.b[e] == m.b) ++e;
     const std::size_t first = s;
-    s = write_detected(m, Slots{previous_.feature.data() + j, previous_.normal.data() + j, previous_.history.data() + j, e - j}, s);
+    s = write_detected(m,
+                       Slots{previous_.feature.data() + j, previous_.normal.data() + j, previous_.history.data() + j,
+                             previous_.area.data() + j, previous_.elastic.data() + j, e - j},
+                       s);
     pair_count_[k] = static_cast<std::uint32_t>(s - first);
     touched_.push_back({first, s});
     j = e;
@@ -622,6 +649,8 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
     const std::size_t size = tail + grow;
     current_.resize(size);
     normal_old_.resize(size);
+    area_old_.resize(size);
+    elastic_old_.resize(size);
     law_of_.resize(size);
     effective_mass_.resize(size);
     fresh_.resize(size);
@@ -640,14 +669,20 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
     old_feature_.assign(at(current_.feature), at(current_.feature) + static_cast<std::ptrdiff_t>(old));
     old_normal_.assign(at(current_.normal), at(current_.normal) + static_cast<std::ptrdiff_t>(old));
     old_history_.assign(at(current_.history), at(current_.history) + static_cast<std::ptrdiff_t>(old));
+    old_area_.assign(at(current_.area), at(current_.area) + static_cast<std::ptrdiff_t>(old));
+    old_elastic_.assign(at(current_.elastic), at(current_.elastic) + static_cast<std::ptrdiff_t>(old));
     const std::size_t first = count > old ? tail : begin;
     if (count != old) compact_ = false;
     live_ = live_ - old + count;
     pair_begin_[k] = first;
     pair_count_[k] = static_cast<std::uint32_t>(count);
-    if (count == 0) continue;
-    const std::size_t last =
-        write_detected(manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), old}, first);
+    if (count == 0) {
+      for (double e : old_elastic_) geometry_step_ -= e;  // the pair separated
+      continue;
+    }
+    const std::size_t last = write_detected(
+        manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), old_area_.data(), old_elastic_.data(), old},
+        first);
     const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
     for (std::size_t s = first; s < last; ++s) {
       law_of_[s] = law_index(current_.a[s], current_.b[s], current_.feature[s]);
@@ -662,12 +697,18 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
 
 void ContactModel::reindex_pairs(const World& world) {
   const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  // A pair the broad phase dropped leaves a hole; its springs take their energy with them.
+  const auto drop_pair = [&](std::size_t j) {
+    for (std::size_t s = pair_begin_[j]; s < pair_begin_[j] + pair_count_[j]; ++s) geometry_step_ -= current_.elastic[s];
+    live_ -= pair_count_[j];
+    compact_ = false;
+  };
   std::vector<std::size_t> begin(pairs.size(), 0);
   std::vector<std::uint32_t> count(pairs.size(), 0);
   std::size_t j = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     for (; j < indexed_pairs_.size() && indexed_pairs_[j] < pairs[k]; ++j)
-      if (pair_count_[j] > 0) live_ -= pair_count_[j], compact_ = false;  // dropped pair
+      if (pair_count_[j] > 0) drop_pair(j);
     if (j < indexed_pairs_.size() && indexed_pairs_[j] == pairs[k]) {
       begin[k] = pair_begin_[j];
       count[k] = pair_count_[j];
@@ -675,7 +716,7 @@ void ContactModel::reindex_pairs(const World& world) {
     }
   }
   for (; j < indexed_pairs_.size(); ++j)
-    if (pair_count_[j] > 0) live_ -= pair_count_[j], compact_ = false;
+    if (pair_count_[j] > 0) drop_pair(j);
   pair_begin_.swap(begin);
   pair_count_.swap(count);
   indexed_pairs_ = pairs;
@@ -740,6 +781,12 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const std::uint8_t* keep = keep_.data();
   const std::uint8_t* fresh_flag = fresh_.data();
   const Vec3* normal_old = normal_old_.data();
+  if (area_old_.size() < m) area_old_.resize(m, 0.0), elastic_old_.resize(m, 0.0);
+  const double* area_old = area_old_.data();
+  const double* elastic_old = elastic_old_.data();
+  // The first law pass sets the initial elastic energy (World's ledger); later ones book what a detection
+  // changed (geometry_energy()).
+  const bool book_geometry = !first_evaluation_;
   const int* law_of = law_of_.data();
   const double* effective_mass = effective_mass_.data();
   const joints::JointLaw* laws = laws_.data();
@@ -762,7 +809,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
 #pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
     // Per position in the chunk (sub-contact order): the energies, summed in that order at the end.
-    std::array<double, kChunk> elastic_at, slip_at, viscous_at;
+    std::array<double, kChunk> elastic_at, slip_at, viscous_at, geometry_at;
     // One sub-contact by the scalar path: rigid-motion update of the kept geometry (overlap change =
     // relative normal velocity x the last step, point moved with the mean motion, at the point before the
     // move), then the law at the moved point.
@@ -815,8 +862,13 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         const double cn = 2.0 * zeta * std::sqrt(kt.normal * k.effective_mass);
         const double cs = 2.0 * zeta * std::sqrt(kt.shear * k.effective_mass);
         // No shear dashpot on a slipping contact: its shear force is the Coulomb limit, and a dashpot
-        // would add a rate-dependent resistance to sliding.
-        const Vec3 vt = (r.events & joints::kSlipping) ? Vec3::Zero() : Vec3(v_rel - n * v_rel.dot(n));
+        // would add a rate-dependent resistance to sliding. Nor on a new one: its first step has no shear
+        // increment, so the law cannot tell whether it slips, and a dashpot on the whole tangential velocity
+        // brakes a block that lands sliding in one step (a frictionless cube spinning at 0.05 rad/s on a
+        // pedestal turned 0.435 rad instead of 0.8 in 16 s, and the dashpot's dissipation estimate c v^2 dt,
+        // wrong for a force that large, broke the energy balance: test_verification.cpp, EnergyLedger).
+        const bool shear_dashpot = !fresh && !(r.events & joints::kSlipping);
+        const Vec3 vt = shear_dashpot ? Vec3(v_rel - n * v_rel.dot(n)) : Vec3::Zero();
         const Vec3 fd = cn * k.closing_velocity * n - cs * vt;
         f += fd;
         dissipated += (cn * k.closing_velocity * k.closing_velocity + cs * vt.squaredNorm()) * dt;
@@ -828,6 +880,19 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       elastic_at[q] = r.elastic_energy;
       slip_at[q] = r.slip_dissipation;
       viscous_at[q] = dissipated;
+      // A detected sub-contact's springs hold the stresses of the law on the new area: the change of area
+      // (all of it for a new sub-contact) changed their energy without work. The sphere laws' stiffness
+      // does not depend on the area.
+      double geometry = 0.0;
+      if (!advanced && book_geometry) {
+        const double a_old = area_old[s];
+        if (a_old == 0.0)
+          geometry = r.elastic_energy;
+        else if (joints::uses_area(law) && k.area > 0.0)
+          // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt)
+          geometry = (k.area - a_old) * 0.5 * (r.elastic_energy / k.area + elastic_old[s] / a_old);
+      }
+      geometry_at[q] = geometry;
     };
     std::size_t lane_slot[4], lane_at[4];
     int lanes = 0;
@@ -840,6 +905,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           elastic_at[lane_at[l]] = elastic[lane_slot[l]];
           slip_at[lane_at[l]] = slip[l];
           viscous_at[lane_at[l]] = 0.0;
+          geometry_at[lane_at[l]] = 0.0;
         } else {
           scalar(lane_slot[l], lane_at[l]);
         }
@@ -863,25 +929,30 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       }
     }
     run_lanes(false);  // fewer than four left: scalar
-    double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0;
+    double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0, geometry_sum = 0.0;
     for (std::size_t i = 0; i < q; ++i) {
       elastic_sum += elastic_at[i];
       slip_sum += slip_at[i];
       viscous_sum += viscous_at[i];
+      geometry_sum += geometry_at[i];
     }
-    chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum};
+    chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum, geometry_sum};
   }
   vector_lanes_ += vector_lanes;
   first_evaluation_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
-  for (const std::array<double, 3>& cs : chunk_sums_) {
+  double geometry_total = geometry_step_;
+  for (const std::array<double, 4>& cs : chunk_sums_) {
     elastic_total += cs[0];
     slip_total += cs[1];
     viscous_total += cs[2];
+    geometry_total += cs[3];
   }
   elastic_ = elastic_total;
   friction_ += slip_total;
   viscous_ += viscous_total;
+  if (book_geometry) geometry_ += geometry_total;
+  geometry_step_ = 0.0;
 }
 
 void ContactModel::gather(World& world) {
@@ -954,6 +1025,7 @@ ContactModelState ContactModel::export_state() const {
   s.last_dt = last_dt_;
   s.elastic = elastic_;
   s.friction = friction_;
+  s.geometry = geometry_;
   s.viscous = viscous_;
   return s;
 }
@@ -1000,6 +1072,7 @@ void ContactModel::import_state(const ContactModelState& s) {
   last_dt_ = s.last_dt;
   elastic_ = s.elastic;
   friction_ = s.friction;
+  geometry_ = s.geometry;
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
   if (!build_pair_index())

@@ -109,6 +109,7 @@ class ContactModel : public Interactions {
   double elastic_energy() const override { return elastic_; }
   double friction_dissipation() const override { return friction_; }
   double viscous_dissipation() const override { return viscous_; }
+  double geometry_energy() const override { return geometry_; }
   double stiffness_scale() const override { return stiffness_scale_; }
 
   /// Every sub-contact, sorted by key (a copy in key order while the storage has holes, see pair_begin_).
@@ -151,11 +152,14 @@ class ContactModel : public Interactions {
     const std::uint64_t* feature;
     const Vec3* normal;
     const joints::ContactHistory* history;
+    const double* area;     ///< [m^2]
+    const double* elastic;  ///< elastic energy of the last step [J]
     std::size_t count;
   };
   /// Writes the sub-contacts of manifold `m` in feature order at slots s, s + 1, ... (geometry, fresh
-  /// history or the one of the same feature in `old`, previous normal, fresh and keep flags); returns the
-  /// slot after the last.
+  /// history or the one of the same feature in `old`, previous normal and area, fresh and keep flags);
+  /// returns the slot after the last. The elastic energy of the old sub-contacts whose feature is gone
+  /// is taken out of the springs (geometry_step_).
   std::size_t write_detected(const contact::Manifold& m, const Slots& old, std::size_t s);
   /// Area of a new sub-contact [m^2]: its own, or joints::point_contact_area for a point-like one.
   double sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const;
@@ -193,6 +197,9 @@ class ContactModel : public Interactions {
   std::vector<std::uint8_t> hit_;
   SubContactArrays current_, previous_;
   std::vector<Vec3> normal_old_;       // normal of the previous step, per sub-contact
+  // Area and elastic energy of the previous step, per sub-contact, valid for the slots written by this
+  // step's detection (0 for a new one): the law pass books the energy a change of area puts into the springs.
+  std::vector<double> area_old_, elastic_old_;  // [m^2], [J]
   std::vector<std::uint8_t> fresh_;    // 1 = new this step (no shear increment yet)
   std::vector<std::uint8_t> keep_;     // 1 = kept from the previous step without re-detection
   std::vector<std::uint8_t> moved_;    // per block: moved beyond the update distance (re-detect its pairs)
@@ -224,6 +231,7 @@ class ContactModel : public Interactions {
   std::vector<std::uint64_t> old_feature_;
   std::vector<Vec3> old_normal_;
   std::vector<joints::ContactHistory> old_history_;
+  std::vector<double> old_area_, old_elastic_;
   std::vector<std::uint8_t> previous_fresh_, previous_keep_;
   std::vector<double> point_area_;  // per block: point-contact area against an equal block [m^2] (0 = compute)
   // Derived from the sub-contact list, valid while layout_changed_ is false (set by detect() and at
@@ -234,7 +242,7 @@ class ContactModel : public Interactions {
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;
   bool layout_changed_ = true;
-  std::vector<std::array<double, 3>> chunk_sums_;  // elastic, slip, viscous energy per fixed chunk [J]
+  std::vector<std::array<double, 4>> chunk_sums_;  // elastic, slip, viscous, geometry energy per fixed chunk [J]
   // detection bookkeeping
   std::vector<Vec3> detected_position_;
   std::vector<Quat> detected_orientation_;
@@ -244,6 +252,9 @@ class ContactModel : public Interactions {
   std::uint64_t vector_lanes_ = 0;
   double last_dt_ = 0.0;
   double elastic_ = 0.0, friction_ = 0.0, viscous_ = 0.0;
+  /// Cumulative energy changes of the springs by geometry rather than work [J] (geometry_energy()), and
+  /// the part of this step's detection booked before the law pass (sub-contacts that vanished loaded).
+  double geometry_ = 0.0, geometry_step_ = 0.0;
 
  public:
   // ---- checkpoint / restart (docs/reliability.md) ----
@@ -278,6 +289,7 @@ struct ContactModelState {
   std::uint64_t detections = 0;
   double last_dt = 0.0;                     ///< [s]
   double elastic = 0.0, friction = 0.0, viscous = 0.0;  ///< [J]
+  double geometry = 0.0;                    ///< ContactModel::geometry_energy() [J]
 };
 
 /// Builds a ContactModel for `world` and installs it (World::set_interactions); returns a pointer to it

@@ -21,9 +21,13 @@ struct EnergyLedger {
   double friction = 0.0;          ///< cumulative frictional (plastic slip) dissipation, >= 0 [J]
   double damping = 0.0;           ///< cumulative dissipation by local and contact viscous damping, >= 0 [J]
   double contact_work = 0.0;      ///< cumulative work of contact forces on the free blocks [J]
+  /// Cumulative elastic energy the contact geometry put into the springs without work (Interactions::
+  /// geometry_energy(); negative when it took energy out) [J].
+  double contact_geometry = 0.0;
 
-  /// Energy put in: initial kinetic and elastic energy plus the work of gravity and of applied loads [J].
-  double input() const { return kinetic_initial + elastic_initial + gravity + applied; }
+  /// Energy put in: initial kinetic and elastic energy, the work of gravity and of applied loads, and the
+  /// energy the contact geometry put into the springs [J].
+  double input() const { return kinetic_initial + elastic_initial + gravity + applied + contact_geometry; }
   /// Energy accounted for: kinetic + elastic + dissipated [J].
   double accounted() const { return kinetic + elastic + friction + damping; }
   /// (accounted - input) / max(|input|, |accounted|, tiny) [-].

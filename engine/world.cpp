@@ -241,6 +241,7 @@ void World::step(double dt) {
     energy_.elastic = interactions_->elastic_energy();
     energy_.friction = interactions_->friction_dissipation();
     energy_.damping = local_dissipation_ + interactions_->viscous_dissipation();
+    energy_.contact_geometry = interactions_->geometry_energy();
   }
   time_ += dt;
   ++steps_;

@@ -70,6 +70,13 @@ class Interactions {
   virtual double friction_dissipation() const = 0;
   /// Cumulative viscous (contact damping) dissipation [J].
   virtual double viscous_dissipation() const = 0;
+  /// Cumulative elastic energy put into the contact springs (negative: taken out) by changes of the
+  /// contact geometry rather than by the work of the contact forces [J]: a sub-contact whose area changes
+  /// at a detection (the stress of a joint law acts on the new area), one that appears already loaded,
+  /// one that vanishes loaded. Penalty contact with area-weighted springs is not conservative in these
+  /// events (the force has no term for the change of area); the ledger books them so that the balance
+  /// error measures only the time integration (docs/engine.md, "Energy").
+  virtual double geometry_energy() const { return 0.0; }
   /// Largest stiffness per unit area any contact can have [Pa/m] (critical time step estimate).
   virtual double stiffness_scale() const = 0;
 };

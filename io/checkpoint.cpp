@@ -89,9 +89,9 @@ std::vector<T> get_as(const h5::Group& g, const std::string& name) {
   return out;
 }
 
-constexpr int kEnergyTerms = 9;
+constexpr int kEnergyTerms = 10;
 std::vector<double> energy_terms(const engine::EnergyLedger& e) {
-  return {e.kinetic, e.kinetic_initial, e.elastic, e.elastic_initial, e.gravity, e.applied, e.friction, e.damping, e.contact_work};
+  return {e.kinetic, e.kinetic_initial, e.elastic, e.elastic_initial, e.gravity, e.applied, e.friction, e.damping, e.contact_work, e.contact_geometry};
 }
 
 constexpr int kHistoryColumns = 10;  // HistoryRecord without `step`
@@ -177,7 +177,7 @@ engine::WorldState read_world(const h5::Group& g) {
   w.gravity = Vec3(gr[0], gr[1], gr[2]);
   const std::vector<double> e = get_doubles(g, "energy");
   if (e.size() != kEnergyTerms) bad(g, "energy", "expected " + std::to_string(kEnergyTerms) + " values");
-  w.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8]};
+  w.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], e[9]};
   const std::int64_t kind = g.attribute_int("damping_kind");
   if (kind < 0 || kind > static_cast<std::int64_t>(engine::DampingKind::Combined)) bad(g, "damping_kind", "unknown damping kind");
   w.damping = static_cast<engine::DampingKind>(kind);
@@ -250,6 +250,7 @@ void write_contacts(const h5::Group& g, const engine::ContactModelState& s) {
   g.set_attribute("elastic", s.elastic);
   g.set_attribute("friction", s.friction);
   g.set_attribute("viscous", s.viscous);
+  g.set_attribute("geometry", s.geometry);
 }
 
 engine::ContactModelState read_contacts(const h5::Group& g) {
@@ -301,6 +302,7 @@ engine::ContactModelState read_contacts(const h5::Group& g) {
   s.elastic = g.attribute_double("elastic");
   s.friction = g.attribute_double("friction");
   s.viscous = g.attribute_double("viscous");
+  s.geometry = g.attribute_double("geometry");
   return s;
 }
 

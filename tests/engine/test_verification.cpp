@@ -318,3 +318,81 @@ TEST(JointSetLaw, RockBridgeHoldsInTensionUntilItsStrength) {
   EXPECT_NEAR(held, 5e-6, 1e-6);
   EXPECT_NEAR(broken, 1.5e5 * 0.01 / (2.0 * 2600.0), 0.02 * 0.2885);
 }
+
+namespace {
+
+/// Area of the intersection of two squares centred at the origin, half-sides h1 (axis-aligned) and h2
+/// (turned by phi about z) [m^2]: Sutherland-Hodgman clipping of the second by the first.
+double square_intersection_area(double h1, double h2, double phi) {
+  std::vector<Eigen::Vector2d> poly;
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(h2, h2), Eigen::Vector2d(-h2, h2), Eigen::Vector2d(-h2, -h2), Eigen::Vector2d(h2, -h2)})
+    poly.push_back(Eigen::Rotation2Dd(phi) * c);
+  for (int axis = 0; axis < 2; ++axis)
+    for (double sign : {1.0, -1.0}) {
+      std::vector<Eigen::Vector2d> out;
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const Eigen::Vector2d &p = poly[i], &q = poly[(i + 1) % poly.size()];
+        const double dp = h1 - sign * p[axis], dq = h1 - sign * q[axis];  // >= 0 inside
+        if (dp >= 0) out.push_back(p);
+        if ((dp >= 0) != (dq >= 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
+      }
+      poly = out;
+    }
+  double area = 0.0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d &p = poly[i], &q = poly[(i + 1) % poly.size()];
+    area += 0.5 * (p.x() * q.y() - q.x() * p.y());
+  }
+  return area;
+}
+
+}  // namespace
+
+TEST(EnergyLedger, AreaChangeOfASpinningBlockIsBookedAsContactGeometry) {
+  // A frictionless 1 m cube spins at 0.05 rad/s about the vertical on a fixed 0.8 m square pedestal, both
+  // centred on one axis. After 17.1 deg the pedestal's corners leave the cube's base and the contact
+  // polygon becomes an octagon whose area falls from 0.64 to 0.6227 m^2 at 45 deg. Area-weighted springs
+  // (force = stress x area) have no force for a change of area: the springs on the area that is lost take
+  // their energy away without any work, and new polygon vertices start loaded. The ledger books both as
+  // contact_geometry; without it the balance does not close. By symmetry the pressure stays uniform and the
+  // base level, so quasi-statically (the vertical period, 0.04 s, is far below the 16 s of the run)
+  //   E = W^2 / (2 kn A),  the weight W does work W du = W^2/kn d(1/A),  so  G = -W^2 / (2 kn) (1/A_end - 1/A_0).
+  // Tolerances: G within 0.1 % (the damped vertical response to the area change lags the quasi-static
+  // state by about 2 zeta / omega_n = 6 ms of a 16 s change, 4e-4); the remaining imbalance (time
+  // integration) below 0.1 % of |G|. Measured: 1.2e-4 and 1e-5 of |G|.
+  // Both contact updates: every step (d = 0) and kept between detections (d = 1 mm, areas frozen in between).
+  const double kn = 1e8, rho = 2600.0, g = 9.81, omega = 0.05, t_end = 16.0;
+  for (double d : {0.0, 1e-3}) {
+    SCOPED_TRACE(d);
+    World w(Vec3(0, 0, -g));
+    BodyDefinition pedestal;
+    pedestal.shape = blocks::Polyhedron::box(Vec3(-0.4, -0.4, -1), Vec3(0.4, 0.4, 0));
+    pedestal.fixed = true;
+    w.add_body(pedestal);
+    const double weight = rho * g, a0 = 0.64;
+    const double u0 = weight / (kn * a0);
+    BodyDefinition cube;
+    cube.shape = blocks::Polyhedron::box(Vec3(-0.5, -0.5, -u0), Vec3(0.5, 0.5, 1 - u0));
+    cube.density = rho;
+    cube.angular_velocity = Vec3(0, 0, omega);
+    const BodyId b = w.add_body(cube);
+    ContactModelSettings cs = contact_settings(kn, kn, 0.0);
+    cs.contact_damping = 0.5;
+    cs.geometry_update_distance = d;
+    ContactModel* c = install_contacts(w, cs);
+    const RunReport rep = run(w, dynamic_run(t_end));
+    ASSERT_TRUE(rep.converged);
+    const double phi = w.rotation_angle(b);
+    ASSERT_NEAR(phi, omega * t_end, 1e-3 * omega * t_end);  // frictionless and centred: no torque about z
+    const double a_end = square_intersection_area(0.5, 0.4, phi);
+    const double G = -weight * weight / (2.0 * kn) * (1.0 / a_end - 1.0 / a0);
+    const EnergyLedger& e = w.energy();
+    const double imbalance = e.accounted() - e.input();
+    std::printf("spinning block, d = %g m: area %.5f -> %.5f m^2, contact_geometry %.6e J, closed form %.6e J; imbalance %.3e J "
+                "(without the term %.3e J)\n",
+                d, a0, a_end, e.contact_geometry, G, imbalance, imbalance + e.contact_geometry);
+    EXPECT_NEAR(e.contact_geometry, G, 1e-3 * std::abs(G));
+    EXPECT_LT(std::abs(imbalance), 1e-3 * std::abs(G));
+    EXPECT_NEAR(c->geometry_energy(), e.contact_geometry, 1e-12 * std::abs(G));
+  }
+}
