@@ -138,6 +138,7 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     laws_.push_back(joints::make_bridge_law(j));
   }
   coulomb_table_ = detail::CoulombTable(laws_);
+  for (const joints::JointLaw& l : laws_) law_uses_area_.push_back(joints::uses_area(l) ? 1 : 0);
   const int fractures = static_cast<int>(settings.fracture_joint.size());
   face_law_.resize(static_cast<std::size_t>(n));
   for (BodyId i = 0; i < n; ++i)
@@ -888,7 +889,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         const double a_old = area_old[s];
         if (a_old == 0.0)
           geometry = r.elastic_energy;
-        else if (joints::uses_area(law) && k.area > 0.0)
+        else if (law_uses_area_[static_cast<std::size_t>(law_of[s])] && k.area > 0.0)
           // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt)
           geometry = (k.area - a_old) * 0.5 * (r.elastic_energy / k.area + elastic_old[s] / a_old);
       }

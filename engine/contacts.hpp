@@ -182,6 +182,7 @@ class ContactModel : public Interactions {
   joints::JointLaw law_;
   std::vector<joints::JointLaw> laws_;        // [0] = law_, then per fracture: joint law, bridge law
   detail::CoulombTable coulomb_table_{{}};    // LinearCoulomb parameters of laws_ (the vector kernel)
+  std::vector<std::uint8_t> law_uses_area_;  // per law of laws_: joints::uses_area
   std::vector<std::vector<int>> face_law_;    // per block, per face: index into laws_
   int law_index(BodyId a, BodyId b, std::uint64_t feature) const;
   double stiffness_scale_ = 0.0;  // largest stiffness per area of the law [Pa/m]
