@@ -11,7 +11,10 @@ function(talus_add_test name)
     target_compile_options(${name} PRIVATE -Wno-maybe-uninitialized)
   endif()
   target_compile_definitions(${name} PRIVATE TALUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TALUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  # ctest -j2 runs two tests at once, each with an OpenMP thread per core. With libgomp's default wait policy
+  # a step's barriers then wait for descheduled threads: two such runs took 24 s each instead of 0.8 s;
+  # with OMP_WAIT_POLICY=active 2.3 s (docs/performance/engine.md, "Several runs on the same cores").
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=active")
 endfunction()
 foreach(d core blocks joints contact engine keyblock flow io app cli reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)

@@ -40,7 +40,9 @@ namespace {
 
 /// A 6 m cube cut into 27 blocks by three slightly inclined joint sets; the blocks on the bottom and the
 /// sides are fixed, the top-centre and the centre block are free, so the top block settles with friction
-/// and slip on inclined joints. `steps` relaxation steps (never converges that fast), snapshots every 50.
+/// and slip on inclined joints. `steps` relaxation steps, snapshots every 50. The ratios 1e-11 are a few
+/// times the round-off floor of this mass (3e-12): it converges after about 800 steps (session 7; with
+/// 1e-12 it had converged at step 880 by luck, and ran to the step limit once the floor moved).
 std::string small_case(int steps) {
   return "seed = 7\n"
          "[case]\nname = \"ckpt\"\nstages = [\"cut\", \"mechanics\"]\n"
@@ -50,7 +52,7 @@ std::string small_case(int steps) {
          "[[joint_set]]\ndip = 88.0\ndip_direction = 0.0\nspacing = 2.0\norigin = [3.0, 3.0, 3.0]\n"
          "[joint]\nnormal_stiffness = 1e9\nshear_stiffness = 1e9\nfriction_angle = 10.0\n"
          "[mechanics]\nmode = \"relax\"\nmax_steps = " + std::to_string(steps) +
-         "\nratio_max = 1e-12\nratio_mean = 1e-12\nhistory_interval = 10\nsnapshot_interval = 50\n"
+         "\nratio_max = 1e-11\nratio_mean = 1e-11\nhistory_interval = 10\nsnapshot_interval = 50\n"
          "contact_damping = 0.1\n";
 }
 
@@ -193,7 +195,7 @@ class StopSignal : public Checkpoint, public ::testing::WithParamInterface<int> 
 
 TEST_P(StopSignal, WritesFinalCheckpointExitsCleanlyAndRestartMatches) {
   const int signo = GetParam();
-  // Relaxation stops (converges) after about 1100 steps; the signal follows the first checkpoint (step 20).
+  // Relaxation stops (converges) after about 800 steps; the signal follows the first checkpoint (step 20).
   constexpr int kSteps = 20000;
   write("case.toml", small_case(kSteps));
   const pid_t pid = spawn(dir_, {"run", "case.toml", "--quiet", "--out", "stopped", "--threads", "1", "--checkpoint-every", "20"});
