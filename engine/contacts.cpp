@@ -774,6 +774,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const double* area = current_.area.data();
   double* overlap = current_.overlap.data();
   joints::ContactHistory* history = current_.history.data();
+  const std::size_t storage = current_.history.size();  // slots, holes included
   Vec3* force = current_.force.data();
   double* normal_force = current_.normal_force.data();
   double* elastic = current_.elastic.data();
@@ -921,7 +922,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
-          __builtin_prefetch(history + s + kHistoryAhead, 1);
+          if (s + kHistoryAhead < storage) __builtin_prefetch(history + s + kHistoryAhead, 1);
           lane_slot[lanes] = s, lane_at[lanes] = q;
           if (++lanes == 4) run_lanes(true);
         } else {
