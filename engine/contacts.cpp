@@ -783,7 +783,9 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const std::uint8_t* keep = keep_.data();
   const std::uint8_t* fresh_flag = fresh_.data();
   const Vec3* normal_old = normal_old_.data();
-  if (area_old_.size() < m) area_old_.resize(m, 0.0), elastic_old_.resize(m, 0.0);
+  // Slots index the storage (holes included), not the list: every detection sizes these to it; a model
+  // restored from a checkpoint has them empty until its first detection.
+  if (area_old_.size() < storage) area_old_.resize(storage, 0.0), elastic_old_.resize(storage, 0.0);
   const double* area_old = area_old_.data();
   const double* elastic_old = elastic_old_.data();
   // The first law pass sets the initial elastic energy (World's ledger); later ones book what a detection
