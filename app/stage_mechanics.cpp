@@ -145,8 +145,7 @@ void run_mechanics(RunContext& ctx) {
                       "[mechanics] geometry_update_distance = " + number(m.geometry_update_distance) + " m with " +
                           std::to_string(bridges) +
                           " block faces on bonded rock bridges: the incremental contact update is not verified there "
-                          "(the default case ends 19 % below d = 0 in elastic energy with d = 1e-4 m or more, and does "
-                          "not converge with d = 1e-5 m); use 0 (docs/engine.md, \"Limitation: masses with rock bridges\")");
+                          "(the default case ends 21 % below d = 0 in elastic energy with d = 1e-4 m or more); use 0 (docs/engine.md, \"Limitation: masses with rock bridges\")");
   }
 
   const bool snapshots = ctx.results.has_value() && ctx.model && world.body_count() == int(ctx.model->blocks.size());

@@ -58,6 +58,11 @@ struct Manifold {
   double area = 0.0;            ///< polygon area = sum of sub-contact area weights [m^2]
   std::vector<SubContact> points;
   bool fallback = false;        ///< produced by the fallback method (see NarrowPhaseCounters)
+  /// The sub-contacts come from two (nearly) coplanar faces: their area weights are the whole of their area,
+  /// and vanish with the polygon when it degenerates to a segment or a point (faces side by side). False for
+  /// point-like contacts by nature (a vertex, an edge or a ridge against a face, two crossing edges), which
+  /// have no area weight and get an equivalent area (docs/joints.md, "Point-like contacts").
+  bool coplanar = false;
   /// How decisive the normal is [m]: the separation of the chosen axis minus the largest separation of
   /// an axis with another normal (beyond the face angle tolerance). The two bodies must move relative to
   /// each other by at least normal_margin / 2 (largest displacement of a point of one body in the frame
@@ -66,7 +71,10 @@ struct Manifold {
   /// NarrowPhaseSettings::track_normal_margin); infinity where the
   /// normal cannot jump (sphere and half-space contacts).
   double normal_margin = 0.0;
-  void clear() { polygon.clear(); points.clear(); type = ContactType::None; area = 0; gap = 0; fallback = false; normal_margin = 0; }
+  void clear() {
+    polygon.clear(), points.clear();
+    type = ContactType::None, area = 0, gap = 0, fallback = false, coplanar = false, normal_margin = 0;
+  }
 };
 
 }  // namespace talus::contact

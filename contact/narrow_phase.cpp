@@ -323,6 +323,7 @@ bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int
   const bool has_area = m >= 3 && area > 1e-12 * scale * scale;
   out.type = has_area ? ContactType::FaceFace : (m == 2 ? ContactType::EdgeFace : ContactType::VertexFace);
   out.area = has_area ? area : 0.0;
+  out.coplanar = true;  // a degenerate polygon keeps area 0: the limit of a strip that narrows to a line
   for (int i = 0; i < m; ++i) {
     const Vec2& q = subject[i].p;
     const double ha = fr.height(q, na, da), hb = fr.height(q, nb, db);

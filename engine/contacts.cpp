@@ -303,7 +303,9 @@ void ContactModel::pose(const World& world, BodyId i) {
 }
 
 double ContactModel::sub_contact_area(const contact::Manifold& m, const contact::SubContact& sc) const {
-  if (sc.area > 0.0) return sc.area;
+  // Coplanar faces: the weight is the area, 0 where the polygon degenerated (continuous with the narrowing
+  // strip it came from; an equivalent area there jumped the stiffness by orders of magnitude).
+  if (sc.area > 0.0 || m.coplanar) return sc.area;
   const double pa = point_area_[static_cast<std::size_t>(m.a)], pb = point_area_[static_cast<std::size_t>(m.b)];
   // point_contact_area(V_a, V_b) is that of the smaller block (std::min: a unless V_b < V_a).
   if (pa > 0.0 && pb > 0.0) return volume_[m.b] < volume_[m.a] ? pb : pa;
@@ -892,9 +894,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         const double a_old = area_old[s];
         if (a_old == 0.0)
           geometry = r.elastic_energy;
-        else if (law_uses_area_[static_cast<std::size_t>(law_of[s])] && k.area > 0.0)
-          // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt)
-          geometry = (k.area - a_old) * 0.5 * (r.elastic_energy / k.area + elastic_old[s] / a_old);
+        else if (law_uses_area_[static_cast<std::size_t>(law_of[s])])
+          // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt);
+          // a polygon that degenerated to area 0 holds nothing any more
+          geometry = k.area == 0.0 ? -elastic_old[s]
+                                   : (k.area - a_old) * 0.5 * (r.elastic_energy / k.area + elastic_old[s] / a_old);
       }
       geometry_at[q] = geometry;
     };

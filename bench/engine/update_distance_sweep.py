@@ -51,9 +51,11 @@ with open(dat, 'w') as f:
     for i, (name, _) in enumerate(VARIANTS):
         for conv in (1, 0):
             f.write(f'# {name}, converged {conv}\n')
-            for r in rows:
-                if r['variant'] == name and r['converged'] == conv:
-                    f.write(f"{r['mechanics_s']} {max(r['elastic_error'], 1e-6)} {r['d_m']:g}\n")
+            block = [r for r in rows if r['variant'] == name and r['converged'] == conv]
+            for r in block:
+                f.write(f"{r['mechanics_s']} {max(r['elastic_error'], 1e-6)} {r['d_m']:g}\n")
+            if not block:  # gnuplot merges empty blocks, which would shift the indices below
+                f.write('NaN NaN -\n')
             f.write('\n\n')
 gp = os.path.join(out, 'update_distance.gp')
 with open(gp, 'w') as f:
@@ -69,7 +71,8 @@ plot '{dat}' index 0 using 1:2 with points pt 7 ps 1.5 title '{VARIANTS[0][0]}',
      '{dat}' index 0 using 1:2:3 with labels offset 0,1 font ',8' textcolor rgb '#9400d3' notitle, \\
      '{dat}' index 1 using 1:2 with points pt 6 ps 2.5 title '{VARIANTS[0][0]}: not converged (200,000 steps)', \\
      '{dat}' index 2 using 1:2 with points pt 5 ps 1.2 title '{VARIANTS[1][0]}', \\
-     '{dat}' index 2 using 1:2:3 with labels offset 0,-1 font ',8' textcolor rgb '#e69f00' notitle
+     '{dat}' index 2 using 1:2:3 with labels offset 0,-1 font ',8' textcolor rgb '#e69f00' notitle, \\
+     '{dat}' index 3 using 1:2 with points pt 4 ps 2.5 title '{VARIANTS[1][0]}: not converged (200,000 steps)'
 """)
 subprocess.run(['gnuplot', gp], check=True)
 print('wrote', os.path.join(out, 'update_distance.csv'), 'and', os.path.join(out, 'update_distance.png'))

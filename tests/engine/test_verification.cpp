@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "core/error.hpp"
 #include "scenes.hpp"
@@ -149,6 +150,57 @@ TEST(CornerDrop, StopsOnTheFaceAndSettles) {
   EXPECT_LT(z[3] - z[0], 1e-3);  // resting on a face
   EXPECT_NEAR(z[0], 0.0, 1e-3);
   EXPECT_LT(w.velocity(1).norm(), 1e-3);
+}
+
+TEST(PointContact, AreaVanishesWithACoplanarStripAndPointContactsKeepTheEquivalentArea) {
+  // A unit cube on a fixed unit cube, (a) touching its top face (gap 0) on a strip of width w (x in
+  // [1 - w, 1]), down to the segment of w = 0 (an edge of each, side by side) and the slivers below the
+  // polygon's area threshold (1e-12 of the squared size); (b) pressed by delta = 0.1 um on such strips
+  // (w >= 10 delta, so that z stays the axis of least penetration); (c) turned 45 deg about y, a ridge
+  // pressed into the face (EdgeFace, two ends); (d) a corner pressed into it (VertexFace). A contact of two
+  // coplanar faces carries its polygon's area, w, and nothing once it is a segment: the limit of the strip.
+  // Until session 8 the slivers and the segment got the point-contact area A_eq = 0.1 V^(2/3) = 0.1 m^2 at
+  // each vertex, a stiffness jump of 11 orders of magnitude at the threshold. The ridge and the corner are
+  // point-like by nature and keep A_eq per sub-contact, so a corner cannot pass through a face.
+  // Tolerances: areas 1e-12 relative (sums of 2-4 weights) plus 2e-11 m^2 (the strip's width is 1 - (1 - w)
+  // in doubles, 1e-16 m, and polygons below the area threshold or within the common plane's tie tolerance
+  // report 0); forces 1e-7 relative (rounding of unit coordinates, 1e-16 m, against delta).
+  const double kn = 1e10, delta = 1e-7, a_eq = 0.1;
+  const auto contact = [&](const blocks::Polyhedron& shape, double overlap) {
+    World w(Vec3::Zero());
+    BodyDefinition base;
+    base.shape = blocks::Polyhedron::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+    base.fixed = true;
+    w.add_body(base);
+    BodyDefinition top;
+    top.shape = shape.transformed(Mat3::Identity(), Vec3(0, 0, 1 - overlap - shape.bounds().min.z()));
+    w.add_body(top);
+    ContactModel* contacts = install_contacts(w, contact_settings(kn, kn, 30.0));
+    contacts->compute(w, 1e-4);
+    const SubContactArrays& sc = contacts->sub_contacts();
+    std::pair<double, double> area_force{0.0, 0.0};
+    for (std::size_t s = 0; s < sc.size(); ++s) area_force.first += sc.area[s], area_force.second += sc.normal_force[s];
+    EXPECT_GT(sc.size(), 0u);
+    return area_force;
+  };
+  const auto strip = [](double w) { return blocks::Polyhedron::box(Vec3(1 - w, 0, 0), Vec3(2 - w, 1, 1)); };
+  for (const double w : {0.5, 1e-3, 1e-6, 1e-9, 1e-11, 1e-13, 0.0}) {
+    const auto [area, force] = contact(strip(w), 0.0);
+    EXPECT_NEAR(area, w, 1e-12 * w + 2e-11) << "touching strip " << w;
+    EXPECT_NEAR(force, 0.0, kn * 1e-15 * w) << "touching strip " << w;  // overlap: rounding, < 1e-15 m
+  }
+  for (const double w : {0.5, 0.05, 1e-3, 1e-5, 1e-6}) {
+    const auto [area, force] = contact(strip(w), delta);
+    EXPECT_NEAR(area, w, 1e-12 * w + 2e-11) << "pressed strip " << w;
+    EXPECT_NEAR(force, kn * delta * w, 1e-7 * kn * delta * w) << "pressed strip " << w;
+  }
+  const blocks::Polyhedron cube = blocks::Polyhedron::box(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  const auto [ridge_area, ridge_force] = contact(cube.transformed(rotation_xyz_deg(Vec3(0, 45, 0)), Vec3(0.5, 0.5, 0)), delta);
+  EXPECT_NEAR(ridge_area, 2 * a_eq, 1e-12);
+  EXPECT_NEAR(ridge_force, kn * delta * 2 * a_eq, 1e-7 * kn * delta * 2 * a_eq);
+  const auto [corner_area, corner_force] = contact(cube.transformed(rotation_xyz_deg(Vec3(40, 30, 10)), Vec3(0.5, 0.5, 0)), delta);
+  EXPECT_NEAR(corner_area, a_eq, 1e-12);
+  EXPECT_NEAR(corner_force, kn * delta * a_eq, 1e-7 * kn * delta * a_eq);
 }
 
 TEST(Stability, StepBeyondTheLimitIsDetectedAndNamed) {
