@@ -895,13 +895,39 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         if (a_old == 0.0)
           geometry = r.elastic_energy;
         else if (law_uses_area_[static_cast<std::size_t>(law_of[s])])
-          // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt);
-          // a polygon that degenerated to area 0 holds nothing any more
-          geometry = k.area == 0.0 ? -elastic_old[s]
-                                   : (k.area - a_old) * 0.5 * (r.elastic_energy / k.area + elastic_old[s] / a_old);
+          // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt;
+          // a sub-contact of area 0 is inert, above)
+          geometry = (k.area - a_old) * 0.5 * (r.elastic_energy / k.area + elastic_old[s] / a_old);
       }
       geometry_at[q] = geometry;
     };
+    // A sub-contact without area (a polygon of coplanar faces that degenerated to a segment or a point,
+    // docs/joints.md) carries nothing whatever its overlap: no law, force 0, its history kept as it is, its
+    // geometry as detected until the pair is re-detected. Only its drift advances, so that the margin rule
+    // re-detects the pair once it could have an area again; the bound is any point's, so one value per pair
+    // (`pair_drift`, computed at its first such sub-contact of the chunk) serves all of them.
+    const auto inert = [&](std::size_t s, std::size_t q, double& pair_drift) {
+      const bool advanced = advance_all || keep[s] != 0;
+      const BodyId a = A[s], b = B[s];
+      if (advanced) {
+        if (pair_drift < 0.0) {
+          const Vec3 xa = world.position(a), xb = world.position(b);
+          const Vec3 wa = world.angular_velocity(a), wb = world.angular_velocity(b);
+          const Vec3 va = world.velocity(a) + wa.cross(point[s] - xa), vb = world.velocity(b) + wb.cross(point[s] - xb);
+          pair_drift = ((vb - va).norm() + (wb - wa).norm() * 2.0 * (world.radius(a) + world.radius(b))) * h;
+        }
+        drift[s] += pair_drift;
+      } else if (fresh_flag[s] != 0 && overlap[s] < -1e-12 * (world.radius(a) + world.radius(b))) {
+        history[s].state |= joints::kResidual | joints::kBrokenBridge;  // never in contact: not bonded (as in scalar)
+      }
+      force[s] = Vec3::Zero();
+      normal_force[s] = 0.0;
+      elastic[s] = 0.0;
+      events[s] = 0;
+      elastic_at[q] = slip_at[q] = viscous_at[q] = 0.0;
+      geometry_at[q] = !advanced && book_geometry && area_old[s] != 0.0 ? -elastic_old[s] : 0.0;
+    };
+    const std::uint8_t* uses_area = law_uses_area_.data();
     std::size_t lane_slot[4], lane_at[4];
     int lanes = 0;
     const auto run_lanes = [&](bool full) {
@@ -926,8 +952,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     for (; left > 0; ++pair, offset = 0) {
       if (pair >= pair_total) break;
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
+      double pair_drift = -1.0;
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
-        if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
+        if (area[s] == 0.0 && uses_area[law_of[s]]) {
+          inert(s, q, pair_drift);
+        } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
           if (s + kHistoryAhead < storage) __builtin_prefetch(history + s + kHistoryAhead, 1);
           lane_slot[lanes] = s, lane_at[lanes] = q;
           if (++lanes == 4) run_lanes(true);

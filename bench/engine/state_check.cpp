@@ -134,7 +134,7 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
 void time_rock_mass(int n, double update_distance, int steps) {
   bench::RockMassScene scene = bench::rock_mass_scene(n);
   World& w = scene.world;
-  install_contacts(w, bench::rock_mass_contacts(update_distance));
+  ContactModel* contacts = install_contacts(w, bench::rock_mass_contacts(update_distance));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);
@@ -159,6 +159,19 @@ void time_rock_mass(int n, double update_distance, int steps) {
       for (const auto& [name, v] : per_stage) std::printf(" %s %.6e", name.c_str(), v[static_cast<std::size_t>(k)]);
       std::printf("\n");
     }
+  {  // what the last step's list holds: sub-contacts per block, those without area, by contact type
+    const SubContactArrays& sc = contacts->sub_contacts();
+    std::map<int, std::pair<std::size_t, std::size_t>> by_type;  // type -> (count, of them area 0)
+    for (std::size_t k = 0; k < sc.size(); ++k) {
+      auto& t = by_type[static_cast<int>(sc.type[k])];
+      ++t.first;
+      t.second += sc.area[k] == 0.0 ? 1 : 0;
+    }
+    std::printf("sub-contacts %zu (%.2f per free block); by type (count, area 0):", sc.size(),
+                double(sc.size()) / scene.free_blocks);
+    for (const auto& [type, c] : by_type) std::printf(" %d: %zu, %zu;", type, c.first, c.second);
+    std::printf("\n");
+  }
   std::sort(step_time.begin(), step_time.end());
   std::printf("RockMass n %d d %g m, %d free blocks, %d steps: block-steps/s %.0f (min step) %.0f (median step)\n", n,
               update_distance, scene.free_blocks, steps, scene.free_blocks / step_time.front(),
