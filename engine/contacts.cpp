@@ -1001,6 +1001,9 @@ void ContactModel::gather(World& world) {
   const std::size_t* pair_begin = pair_begin_.data();
   const std::uint32_t* pair_count = pair_count_.data();
   const contact::BodyPair* pairs = broad_->pairs().data();
+  const double* area = current_.area.data();
+  const int* law_of = law_of_.data();
+  const std::uint8_t* uses_area = law_uses_area_.data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
@@ -1008,6 +1011,12 @@ void ContactModel::gather(World& world) {
     double magnitude = 0.0;
     for (int q = begin[i]; q < begin[i + 1]; ++q) {
       const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
+      // A pair whose sub-contacts are all inert (area 0: a degenerate polygon of coplanar faces, see
+      // evaluate_laws) has force 0 at every point: its points and forces are not read.
+      bool inert = true;
+      for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k] && inert; ++s)
+        inert = area[s] == 0.0 && uses_area[law_of[s]];
+      if (inert) continue;
       // Torque about the centroid of the force at the sub-contact point (b receives +F, a receives -F).
       if (pairs[k].b == i) {
         for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
