@@ -205,16 +205,30 @@ std::size_t ContactModel::slipping_count() const {
       std::count_if(events.begin(), events.end(), [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
 }
 
+template <class Copy>
+void ContactModel::for_each_run(Copy&& copy) const {
+  // Consecutive pairs whose ranges follow each other in the storage (most of them: only the pairs moved to
+  // the end and the holes break the runs) are one copy: per pair, 20 small copies cost more than the bytes.
+  std::size_t from = 0, count = 0, to = 0;
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) {
+    if (pair_count_[k] == 0) continue;
+    if (count > 0 && pair_begin_[k] != from + count) {
+      copy(from, count, to);
+      to += count;
+      count = 0;
+    }
+    if (count == 0) from = pair_begin_[k];
+    count += pair_count_[k];
+  }
+  if (count > 0) copy(from, count, to);
+}
+
 const SubContactArrays& ContactModel::sub_contacts() const {
   if (compact_) return current_;
   if (!view_valid_) {
     view_ = SubContactArrays{};
     view_.resize(live_);
-    std::size_t to = 0;
-    for (std::size_t k = 0; k < pair_count_.size(); ++k) {
-      copy_slots(current_, pair_begin_[k], pair_count_[k], view_, to, true);
-      to += pair_count_[k];
-    }
+    for_each_run([&](std::size_t from, std::size_t count, std::size_t to) { copy_slots(current_, from, count, view_, to, true); });
     view_valid_ = true;
   }
   return view_;
@@ -431,18 +445,15 @@ void ContactModel::compact() {
   previous_fresh_.resize(live_);
   previous_keep_.resize(live_);
   const auto at = [](auto& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
-  std::size_t to = 0;
-  for (std::size_t k = 0; k < pair_count_.size(); ++k) {
-    const std::size_t from = pair_begin_[k], n = pair_count_[k];
+  for_each_run([&](std::size_t from, std::size_t n, std::size_t to) {
     copy_slots(current_, from, n, previous_, to, true);
     std::copy(at(normal_old_, from), at(normal_old_, from + n), at(previous_normal_old_, to));
     std::copy(at(law_of_, from), at(law_of_, from + n), at(previous_law_of_, to));
     std::copy(at(effective_mass_, from), at(effective_mass_, from + n), at(previous_effective_mass_, to));
     std::copy(at(fresh_, from), at(fresh_, from + n), at(previous_fresh_, to));
     std::copy(at(keep_, from), at(keep_, from + n), at(previous_keep_, to));
-    pair_begin_[k] = to;
-    to += n;
-  }
+  });
+  for (std::size_t k = 0, to = 0; k < pair_count_.size(); to += pair_count_[k], ++k) pair_begin_[k] = to;
   std::swap(previous_, current_);
   std::swap(previous_normal_old_, normal_old_);
   std::swap(previous_law_of_, law_of_);

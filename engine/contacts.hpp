@@ -170,6 +170,10 @@ class ContactModel : public Interactions {
   /// pair is not a candidate pair.
   bool build_pair_index();
   void pose(const World& world, BodyId i);  // posed_ and bounds_ of block i at its current pose
+  /// Calls copy(from, count, to) for the runs of storage slots that hold consecutive pairs' ranges, in pair
+  /// order; `to` is the run's first position in the list in key order.
+  template <class Copy>
+  void for_each_run(Copy&& copy) const;
   /// Per-sub-contact constants (law index, reduced mass) and the per-body gather lists of the current
   /// sub-contact list; rebuilt only when the list changed (layout_changed_).
   void index_sub_contacts(const World& world);
