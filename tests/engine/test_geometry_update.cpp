@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -179,6 +180,67 @@ TEST(RockMass, RestartWithTheMarginStateIsBitIdentical) {
   control.contacts->import_state(no_drift);
   control.steps(60);
   EXPECT_NE(control.contacts->counters().pairs_tested, straight.contacts->counters().pairs_tested);
+}
+
+TEST(InertTie, CarriesNothingWhileKeptAndIsRevisitedWhenItCouldHaveAnArea) {
+  // Two unit cubes, diagonal neighbours touching along the edge x = 1, z = 1 (coplanar faces side by side:
+  // area 0, an inert pair, docs/engine.md), d = 1 mm, no gravity. The upper one moves at v (-1, 0, -1) into
+  // the lower one's corner, so the strip in which their faces overlap widens from 0. While the pair is kept
+  // its sub-contacts carry exactly nothing and keep their history; the normal-margin rule must re-detect
+  // it before the blocks have moved by t (r_a + r_b) / 2 (drift bound of a tie, margin 0) plus two steps
+  // (a step's drift is added in its law pass and checked at the start of the next step), and then it has
+  // an area and pushes back. Without the drift of inert sub-contacts the pair would keep
+  // area 0 for good (the blocks move far less than d).
+  World w(Vec3::Zero());
+  BodyDefinition base;
+  base.shape = blocks::Polyhedron::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  base.fixed = true;
+  w.add_body(base);
+  BodyDefinition top;
+  top.shape = blocks::Polyhedron::box(Vec3(1, 0, 1), Vec3(2, 1, 2));
+  const double v = 1e-5;  // [m/s] per axis
+  top.velocity = Vec3(-v, 0, -v);
+  w.add_body(top);
+  ContactModelSettings cs;
+  cs.joint.normal_stiffness = 1e10;
+  cs.joint.shear_stiffness = 1e9;
+  cs.joint.friction_angle = 30.0;
+  cs.geometry_update_distance = 1e-3;
+  ContactModel* contacts = install_contacts(w, cs);
+  w.set_damping(DampingKind::None, 0.0);
+  const double dt = 1e-4, radii = 2.0 * std::sqrt(3.0) / 2.0;
+  const double bound = 0.5 * cs.normal_margin_tolerance * radii + 2.0 * std::sqrt(2.0) * v * dt;  // [m]
+  std::uint64_t tests0 = 0;
+  int kept_steps = 0;
+  for (int k = 0; k < 2000; ++k) {
+    w.step(dt);
+    const SubContactArrays& sc = contacts->sub_contacts();
+    ASSERT_GT(sc.size(), 0u) << "step " << k;
+    double area = 0.0, force = 0.0;
+    for (std::size_t s = 0; s < sc.size(); ++s) {
+      area += sc.area[s];
+      force += sc.force[s].norm();
+      if (sc.area[s] == 0.0) {
+        EXPECT_EQ(sc.normal_force[s], 0.0);
+        EXPECT_EQ(sc.elastic[s], 0.0);
+        EXPECT_EQ(sc.history[s].shear, (std::array<double, 3>{0.0, 0.0, 0.0}));  // a new contact has none, and it is kept
+      }
+    }
+    const double moved = std::sqrt(2.0) * v * dt * (k + 1);  // relative displacement [m]
+    if (area == 0.0) {
+      EXPECT_EQ(force, 0.0) << "step " << k;
+      EXPECT_LE(moved, bound) << "the inert tie was not revisited in time, step " << k;
+      if (k > 0 && contacts->counters().pairs_tested == tests0) ++kept_steps;
+    } else {
+      EXPECT_GT(force, 0.0) << "step " << k;
+      std::printf("inert tie: area %.3e m^2 after %d steps (%.3e m moved, bound %.3e m), %d kept steps\n", area, k + 1,
+                  moved, bound, kept_steps);
+      EXPECT_GT(kept_steps, 10);  // it was kept (not re-detected every step) while inert
+      return;
+    }
+    tests0 = contacts->counters().pairs_tested;
+  }
+  ADD_FAILURE() << "the pair never had an area";
 }
 
 TEST(RockMass, StorageWithHolesStepsAsACompactList) {
