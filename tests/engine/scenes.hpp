@@ -67,6 +67,21 @@ inline SlopeScene slope_scene(double psi_deg, double phi_deg, double b, double h
   return s;
 }
 
+/// A fixed unit cube [0, 1]^3 (body 0) and a free block of shape `top` (body 1) moving at `velocity`, no
+/// gravity: the contact tests of a face, a strip, an edge or a corner against a face.
+inline World block_on_unit_cube(const blocks::Polyhedron& top, const Vec3& velocity = Vec3::Zero()) {
+  World w(Vec3::Zero());
+  BodyDefinition base;
+  base.shape = blocks::Polyhedron::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  base.fixed = true;
+  w.add_body(base);
+  BodyDefinition block;
+  block.shape = top;
+  block.velocity = velocity;
+  w.add_body(block);
+  return w;
+}
+
 /// Three 1 m cubes of density rho stacked on a fixed 2 x 2 x 1 m base, joints kn = ks, friction 30 deg.
 struct ColumnScene {
   World world;

@@ -18,6 +18,7 @@
 #include "bench/engine/scene_rock_mass.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
+#include "scenes.hpp"
 
 namespace talus::engine {
 namespace {
@@ -191,16 +192,8 @@ TEST(InertTie, CarriesNothingWhileKeptAndIsRevisitedWhenItCouldHaveAnArea) {
   // (a step's drift is added in its law pass and checked at the start of the next step), and then it has
   // an area and pushes back. Without the drift of inert sub-contacts the pair would keep
   // area 0 for good (the blocks move far less than d).
-  World w(Vec3::Zero());
-  BodyDefinition base;
-  base.shape = blocks::Polyhedron::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
-  base.fixed = true;
-  w.add_body(base);
-  BodyDefinition top;
-  top.shape = blocks::Polyhedron::box(Vec3(1, 0, 1), Vec3(2, 1, 2));
   const double v = 1e-5;  // [m/s] per axis
-  top.velocity = Vec3(-v, 0, -v);
-  w.add_body(top);
+  World w = testing::block_on_unit_cube(blocks::Polyhedron::box(Vec3(1, 0, 1), Vec3(2, 1, 2)), Vec3(-v, 0, -v));
   ContactModelSettings cs;
   cs.joint.normal_stiffness = 1e10;
   cs.joint.shear_stiffness = 1e9;

@@ -167,14 +167,7 @@ TEST(PointContact, AreaVanishesWithACoplanarStripAndPointContactsKeepTheEquivale
   // report 0); forces 1e-7 relative (rounding of unit coordinates, 1e-16 m, against delta).
   const double kn = 1e10, delta = 1e-7, a_eq = 0.1;
   const auto contact = [&](const blocks::Polyhedron& shape, double overlap) {
-    World w(Vec3::Zero());
-    BodyDefinition base;
-    base.shape = blocks::Polyhedron::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
-    base.fixed = true;
-    w.add_body(base);
-    BodyDefinition top;
-    top.shape = shape.transformed(Mat3::Identity(), Vec3(0, 0, 1 - overlap - shape.bounds().min.z()));
-    w.add_body(top);
+    World w = block_on_unit_cube(shape.transformed(Mat3::Identity(), Vec3(0, 0, 1 - overlap - shape.bounds().min.z())));
     ContactModel* contacts = install_contacts(w, contact_settings(kn, kn, 30.0));
     contacts->compute(w, 1e-4);
     const SubContactArrays& sc = contacts->sub_contacts();
