@@ -12,6 +12,7 @@
 /// and the energy error stays bounded (O(h^2), no drift).
 #include <cmath>
 
+#include "core/small_angle.hpp"
 #include "core/types.hpp"
 
 namespace talus::engine {
@@ -24,13 +25,15 @@ inline void rotate_free_body(Quat& q, const Vec3& angular_momentum, const Vec3& 
     const double theta = t * pi[k] / inertia[k];
     if (theta == 0.0) return;
     const int a = (k + 1) % 3, b = (k + 2) % 3;
-    const double c = std::cos(theta), s = std::sin(theta);
+    double c, s, c_half, s_half;
+    small_angle_cos_sin(theta, c, s);
+    small_angle_cos_sin(0.5 * theta, c_half, s_half);
     // The body turns by +theta about axis k, so a world-fixed vector seen from the body turns by -theta.
     const double pa = pi[a], pb = pi[b];
     pi[a] = c * pa + s * pb;
     pi[b] = -s * pa + c * pb;
-    Quat dq(std::cos(0.5 * theta), 0.0, 0.0, 0.0);
-    dq.vec()[k] = std::sin(0.5 * theta);
+    Quat dq(c_half, 0.0, 0.0, 0.0);
+    dq.vec()[k] = s_half;
     q = q * dq;
   };
   sub_rotation(0, 0.5 * h);

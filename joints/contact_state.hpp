@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "core/small_angle.hpp"
 #include "core/types.hpp"
 
 namespace talus::joints {
@@ -133,19 +134,8 @@ class PlaneRotation {
       flipped_ = c_ <= -1.0 + 1e-12;
       inv_ = flipped_ ? 0.0 : 1.0 / (1.0 + c_);
     }
-    if (twist != 0.0) {
-      // A step turns a contact by far less than 1e-3 rad: there the Taylor polynomials below are exact to
-      // double precision (first omitted terms t^6/720 and t^7/5040, < 1.4e-21 relative) and several times
-      // cheaper than std::cos and std::sin, which were a quarter of a relaxation step.
-      if (std::abs(twist) < 1e-3) {
-        const double t2 = twist * twist;
-        cos_t_ = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0));
-        sin_t_ = twist * (1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0)));
-      } else {
-        cos_t_ = std::cos(twist);
-        sin_t_ = std::sin(twist);
-      }
-    }
+    // std::cos and std::sin of the twist were a quarter of a relaxation step; a step's twist is small.
+    if (twist != 0.0) small_angle_cos_sin(twist, cos_t_, sin_t_);
   }
   // Always inlined: called out of line, the vector goes through memory in two 8-byte stores and one
   // 16-byte load (a store-forwarding stall per call, a seventh of a relaxation step). Inlining changes no
