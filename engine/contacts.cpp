@@ -25,6 +25,15 @@ constexpr std::ptrdiff_t kParallelMin = 256;
 
 namespace {
 
+/// A sub-contact of area 0 under a law that scales with the area carries nothing (evaluate_laws): the law
+/// pass skips its law and the gather its force. One definition for both, so that they cannot disagree.
+inline bool is_inert(double area, std::uint8_t law_uses_area) { return area == 0.0 && law_uses_area != 0; }
+
+/// A new sub-contact first detected across a gap (interaction range > 0) was never in contact [overlap m,
+/// radii r_a + r_b m]: it is not bonded and carries no in-situ stress.
+inline bool born_across_gap(double overlap, double radii) { return overlap < -1e-12 * radii; }
+constexpr std::uint32_t kNeverBonded = joints::kResidual | joints::kBrokenBridge;
+
 /// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
 double pair_effective_mass(const World& world, BodyId a, BodyId b) {
   const double ma = world.fixed(a) ? 0.0 : world.inertial_mass(a), mb = world.fixed(b) ? 0.0 : world.inertial_mass(b);
@@ -865,8 +874,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const joints::JointLaw& law = laws[law_of[s]];
       // A sub-contact first detected across a gap (interaction range > 0) was never in contact: it is not
       // bonded (no peak tensile strength or cohesion, no intact bridge) and carries no in-situ stress.
-      const bool gap = (fresh || initial_stress) && k.overlap < -1e-12 * radii;
-      if (fresh && gap) history[s].state |= joints::kResidual | joints::kBrokenBridge;
+      const bool gap = (fresh || initial_stress) && born_across_gap(k.overlap, radii);
+      if (fresh && gap) history[s].state |= kNeverBonded;
       if (initial_stress && !gap) {
         const joints::JointStress js = joints::joint_stress_from_tensor(*settings_.initial_stress, n);
         joints::set_initial_stress(law, k, js.sigma_n, js.tau, history[s]);
@@ -928,8 +937,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           pair_drift = ((vb - va).norm() + (wb - wa).norm() * 2.0 * (world.radius(a) + world.radius(b))) * h;
         }
         drift[s] += pair_drift;
-      } else if (fresh_flag[s] != 0 && overlap[s] < -1e-12 * (world.radius(a) + world.radius(b))) {
-        history[s].state |= joints::kResidual | joints::kBrokenBridge;  // never in contact: not bonded (as in scalar)
+      } else if (fresh_flag[s] != 0 && born_across_gap(overlap[s], world.radius(a) + world.radius(b))) {
+        history[s].state |= kNeverBonded;
       }
       force[s] = Vec3::Zero();
       normal_force[s] = 0.0;
@@ -965,7 +974,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
       double pair_drift = -1.0;
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
-        if (area[s] == 0.0 && uses_area[law_of[s]]) {
+        if (is_inert(area[s], uses_area[law_of[s]])) {
           inert(s, q, pair_drift);
         } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
           if (s + kHistoryAhead < storage) __builtin_prefetch(history + s + kHistoryAhead, 1);
@@ -1026,7 +1035,7 @@ void ContactModel::gather(World& world) {
       // evaluate_laws) has force 0 at every point: its points and forces are not read.
       bool inert = true;
       for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k] && inert; ++s)
-        inert = area[s] == 0.0 && uses_area[law_of[s]];
+        inert = is_inert(area[s], uses_area[law_of[s]]);
       if (inert) continue;
       // Torque about the centroid of the force at the sub-contact point (b receives +F, a receives -F).
       if (pairs[k].b == i) {
