@@ -139,7 +139,7 @@ void run_mechanics(RunContext& ctx) {
   if (m.geometry_update_distance > 0.0 && ctx.model) {
     std::size_t bridges = 0;
     for (const blocks::Polyhedron& b : ctx.model->blocks)
-      for (const blocks::Face& f : b.faces()) bridges += f.fracture >= 0 && f.fracture_fraction < 1.0 ? 1 : 0;
+      for (const blocks::Face& f : b.faces()) bridges += f.on_rock_bridge() ? 1 : 0;
     if (bridges > 0)
       io::add_warning(ctx.summary,
                       "[mechanics] geometry_update_distance = " + number(m.geometry_update_distance) + " m with " +

@@ -31,6 +31,8 @@ struct Face {
   FractureId fracture = -1;
   /// Fraction of the face area that is real (open) fracture; the rest is bonded rock bridge [-].
   double fracture_fraction = 1.0;
+  /// The face lies on a fracture that is partly bonded rock bridge (fracture_fraction < 1).
+  bool on_rock_bridge() const { return fracture >= 0 && fracture_fraction < 1.0; }
 };
 
 struct Aabb {

@@ -110,7 +110,7 @@ double tension_interaction_range(const World& world, const ContactModelSettings&
   // Bridge laws apply only to faces with fracture_fraction < 1.
   for (BodyId i = 0; i < world.body_count(); ++i)
     for (const blocks::Face& f : world.local_shape(i).faces()) {
-      if (f.fracture < 0 || f.fracture >= static_cast<int>(s.fracture_joint.size()) || !(f.fracture_fraction < 1.0)) continue;
+      if (!f.on_rock_bridge() || f.fracture >= static_cast<int>(s.fracture_joint.size())) continue;
       const joints::JointSettings& j = s.fracture_joint[static_cast<std::size_t>(f.fracture)];
       if (j.bridge_tensile_strength > 0)
         opening = std::max(opening, (j.bridge_tensile_strength + sigma0) / j.bridge_normal_stiffness.value_or(j.normal_stiffness));
@@ -153,7 +153,7 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
   for (BodyId i = 0; i < n; ++i)
     for (const blocks::Face& f : world.local_shape(i).faces())
       face_law_[static_cast<std::size_t>(i)].push_back(
-          f.fracture >= 0 && f.fracture < fractures ? 1 + 2 * f.fracture + (f.fracture_fraction < 1.0 ? 1 : 0) : 0);
+          f.fracture >= 0 && f.fracture < fractures ? 1 + 2 * f.fracture + (f.on_rock_bridge() ? 1 : 0) : 0);
   // Stiffness per unit area at zero overlap and the nominal [joint] stiffnesses: the largest is the scale
   // of the critical time step.
   joints::ContactKinematics unit;
