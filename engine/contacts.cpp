@@ -128,6 +128,8 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     throw InputError("geometry update distance must be finite and >= 0");
   if (!(settings.normal_margin_tolerance >= 0.0 && settings.normal_margin_tolerance <= 1e-2))
     throw InputError("normal margin tolerance must be in [0, 1e-2]");
+  if (settings.simd_lanes != 0 && settings.simd_lanes != 4 && settings.simd_lanes != 8)
+    throw InputError("simd lanes must be 0 (the widest), 4 or 8, got " + std::to_string(settings.simd_lanes));
   const double range = std::max({settings.detection.narrow.interaction_range, 2.0 * settings.geometry_update_distance,
                                   tension_interaction_range(world, settings)});
   settings_.detection.narrow.interaction_range = range;
@@ -823,13 +825,15 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   // One pass over the sub-contacts; energies are summed per fixed chunk in sub-contact order (thread-count
   // independent). The vector kernel steps kept LinearCoulomb sub-contacts four at a time, bitwise as the scalar path
   // (engine/coulomb_kernel.hpp); it has no dashpot and no in-situ stress.
-  const bool vector_kernel =
-      settings_.simd && zeta == 0.0 && !initial_stress && detail::kept_coulomb_kernel_available();
+  int width = 0;
+  const detail::KeptCoulombKernel step_lanes =
+      settings_.simd && zeta == 0.0 && !initial_stress ? detail::kept_coulomb_kernel(settings_.simd_lanes, width) : nullptr;
+  const bool vector_kernel = step_lanes != nullptr;
   detail::KeptCoulombArgs kernel{};
   if (vector_kernel && m > 0)
     kernel = {A, B, world.position(0).data(), world.velocity(0).data(), world.angular_velocity(0).data(),
-              world.radius_data(), point->data(), normal->data(), area, overlap, drift, history, force->data(),
-              normal_force, elastic, events, law_of, &coulomb_table_, h};
+              world.radius_data(), point->data(), normal->data(), area, overlap, drift, reinterpret_cast<double*>(history),
+              force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
   std::uint64_t vector_lanes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
@@ -948,11 +952,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       geometry_at[q] = !advanced && book_geometry && area_old[s] != 0.0 ? -elastic_old[s] : 0.0;
     };
     const std::uint8_t* uses_area = law_uses_area_.data();
-    std::size_t lane_slot[4], lane_at[4];
+    std::size_t lane_slot[8], lane_at[8];
     int lanes = 0;
-    const auto run_lanes = [&](bool full) {
-      double slip[4];
-      const unsigned done = full ? detail::kept_coulomb_avx2(kernel, lane_slot, slip) : 0u;
+    const auto run_lanes = [&]() {
+      double slip[8];
+      const unsigned done = lanes > 0 ? step_lanes(kernel, lane_slot, lanes, slip) : 0u;
       vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
       for (int l = 0; l < lanes; ++l) {
         if (done >> l & 1u) {
@@ -979,13 +983,13 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
           if (s + kHistoryAhead < storage) __builtin_prefetch(history + s + kHistoryAhead, 1);
           lane_slot[lanes] = s, lane_at[lanes] = q;
-          if (++lanes == 4) run_lanes(true);
+          if (++lanes == width) run_lanes();
         } else {
           scalar(s, q);
         }
       }
     }
-    run_lanes(false);  // fewer than four left: scalar
+    run_lanes();  // fewer than a full batch left
     double elastic_sum = 0.0, slip_sum = 0.0, viscous_sum = 0.0, geometry_sum = 0.0;
     for (std::size_t i = 0; i < q; ++i) {
       elastic_sum += elastic_at[i];

@@ -69,9 +69,12 @@ struct ContactModelSettings {
   /// exists at the first force evaluation starts with the joint stresses this tensor induces on its plane
   /// (joints::joint_stress_from_tensor, joints::set_initial_stress), instead of an unloaded spring.
   std::optional<Mat3> initial_stress;
-  /// Step kept LinearCoulomb sub-contacts with the AVX2 kernel where the CPU has it (engine/coulomb_kernel.hpp;
+  /// Step kept LinearCoulomb sub-contacts with the vector kernel where the CPU has one (engine/coulomb_kernel.hpp;
   /// bitwise the results of the scalar path); false forces the scalar path.
   bool simd = true;
+  /// Lanes of that kernel: 0 = the widest the CPU runs (8 with AVX-512, else 4 with AVX2); 4 or 8 = that one
+  /// only (the scalar path where the CPU lacks it). The results do not depend on it.
+  int simd_lanes = 0;
 };
 
 /// State of the sub-contacts after the last compute(), one entry per sub-contact, sorted by key.

@@ -3,16 +3,18 @@
 /// (advanced by the rigid motion of its blocks, not re-detected this step) following joints::LinearCoulomb
 /// whose strength is already residual or that stays elastic in the step, without contact damping or in-situ
 /// stress: elastic, open (tension cut-off) or sliding without dilation.
-/// Four such sub-contacts are stepped at once with AVX2, each lane doing the scalar path's operations in the
-/// same order (no FMA), so the results are bitwise those of the scalar path; a lane that leaves the common
+/// Four (AVX2) or eight (AVX-512) such sub-contacts are stepped at once, each lane doing the scalar path's
+/// operations in the same order (no FMA), so the results are bitwise those of the scalar path; a lane that leaves the common
 /// case (a strength drop from the peak, slip with dilation, a plane spin of 1e-3 rad or more) is left untouched
 /// and reported, and the caller steps it with the scalar path. Why: the scalar law pass runs at an IPC near the machine's limit, so its
-/// cost is its instruction count, which four lanes divide (docs/performance/engine.md, "Session 4").
+/// cost is its instruction count, which the lanes divide (docs/performance/engine.md, "Session 4" and "Session 9").
+/// The body is written once over the lane type (engine/coulomb_kernel_lanes.hpp); each width has its own
+/// translation unit compiled for its instruction set.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "joints/contact_state.hpp"
+#include "engine/coulomb_kernel_args.hpp"
 #include "joints/joint_law.hpp"
 
 namespace talus::engine::detail {
@@ -28,35 +30,14 @@ struct CoulombTable {
   explicit CoulombTable(const std::vector<joints::JointLaw>& laws);
 };
 
-/// Everything the kernel reads and writes; the Vec3 arrays are read as 3 doubles per element.
-struct KeptCoulombArgs {
-  const int* a;                ///< body a per slot
-  const int* b;                ///< body b per slot
-  const double* position;      ///< per body [m]
-  const double* velocity;      ///< per body [m/s]
-  const double* omega;         ///< per body [rad/s]
-  const double* radius;        ///< per body [m]
-  double* point;               ///< per slot [m], advanced
-  const double* normal;        ///< per slot [-]
-  const double* area;          ///< per slot [m^2]
-  double* overlap;             ///< per slot [m], advanced
-  double* drift;               ///< per slot [m], advanced
-  joints::ContactHistory* history;  ///< per slot
-  double* force;               ///< per slot [N]
-  double* normal_force;        ///< per slot [N]
-  double* elastic;             ///< per slot [J]
-  std::uint8_t* events;        ///< per slot
-  const int* law_of;           ///< law index per slot
-  const CoulombTable* table;
-  double h;                    ///< the last step [s] (the motion that advances the geometry)
-};
+/// The CoulombTable's arrays as the kernels read them (valid while the table lives).
+CoulombLaws view(const CoulombTable& table);
 
-/// True if this CPU runs the AVX2 kernel.
+/// The widest kernel this CPU runs (8 lanes with AVX-512 F and DQ, else 4 with AVX2), or, for `lanes` 4 or
+/// 8, that one if the CPU runs it; nullptr if none. `lanes_out` receives its width (0 for none).
+KeptCoulombKernel kept_coulomb_kernel(int lanes, int& lanes_out);
+
+/// True if this CPU runs a kernel (AVX2 at least).
 bool kept_coulomb_kernel_available();
-
-/// Steps the four sub-contacts `slots` (kept, LinearCoulomb); returns the mask of the lanes it completed
-/// (bit i for slots[i]) and in `slip` the slip dissipation of each completed lane [J]. A lane not completed has
-/// not been written.
-unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t slots[4], double slip[4]);
 
 }  // namespace talus::engine::detail

@@ -1,16 +1,19 @@
-// The AVX2 law kernel (engine/coulomb_kernel.hpp) against the scalar law path: the same scene stepped with
-// ContactModelSettings::simd on and off must end in a bitwise identical world and contact state. The scenes
+// The law kernels (engine/coulomb_kernel.hpp: 4 lanes with AVX2, 8 with AVX-512) against the scalar law path:
+// the same scene stepped with ContactModelSettings::simd on (each width the CPU runs) and off must end in a
+// bitwise identical world and contact state. The scenes
 // are cut rock masses relaxing with the geometry update distance d = 1 mm (so most sub-contacts are kept,
 // the kernel's case) and joints that stay elastic, open, slide at the residual strength, lose a peak
 // strength (scalar fallback) or dilate (scalar fallback). Each scene also asserts that both paths were
 // taken, so that a kernel that silently handed every lane back to the scalar path would fail. On a CPU
-// without AVX2 the same runs check that the setting leaves the scalar path alone.
+// without a width the same runs check that the setting leaves the scalar path alone.
 #include <gtest/gtest.h>
 
 #include <cstdint>
 #include <cstring>
+#include <string>
 
 #include "bench/engine/scene_rock_mass.hpp"
+#include "core/error.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
 
@@ -25,12 +28,14 @@ struct Outcome {
   std::size_t separated = 0, slipping = 0, residual = 0;
 };
 
-Outcome relax(const joints::JointSettings& joint, bool simd, int steps) {
+/// simd_lanes: 0 = the scalar path, else ContactModelSettings::simd_lanes.
+Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
   bench::RockMassScene scene = bench::rock_mass_scene(4, 2600.0);
   World& w = scene.world;
   ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
   cs.joint = joint;
-  cs.simd = simd;
+  cs.simd = simd_lanes != 0;
+  cs.simd_lanes = simd_lanes;
   ContactModel* c = install_contacts(w, cs);
   MechanicsSettings m;  // relax, local damping 0.8
   m.max_steps = 1;
@@ -79,24 +84,33 @@ joints::JointSettings coulomb() { return bench::rock_mass_contacts(1e-3).joint; 
 // The steps of the runs: 60 steps of a 4^3 mass (48 free blocks, about 1,100 sub-contacts).
 constexpr int kSteps = 60;
 
+/// Whether this CPU runs the kernel of `lanes` lanes.
+bool runs(int lanes) {
+  int width = 0;
+  return detail::kept_coulomb_kernel(lanes, width) != nullptr;
+}
+
 TEST(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
-  const Outcome v = relax(coulomb(), true, kSteps), s = relax(coulomb(), false, kSteps);
-  expect_identical(v, s);
+  const Outcome s = relax(coulomb(), 0, kSteps);
   EXPECT_EQ(s.vector_lanes, 0u);
-  if (!detail::kept_coulomb_kernel_available()) {
-    // Without AVX2 the setting must leave the scalar path alone: nothing done by the kernel.
-    EXPECT_EQ(v.vector_lanes, 0u);
-    return;
+  for (int lanes : {4, 8}) {
+    SCOPED_TRACE(lanes);
+    const Outcome v = relax(coulomb(), lanes, kSteps);
+    expect_identical(v, s);
+    if (!runs(lanes)) {
+      // Without that width the setting must leave the scalar path alone: nothing done by the kernel.
+      EXPECT_EQ(v.vector_lanes, 0u);
+      continue;
+    }
+    // Most law evaluations of a relaxing mass at d = 1 mm are kept sub-contacts: the kernel must do them.
+    EXPECT_GT(v.vector_lanes, v.law_steps / 2);
+    // The vertical joints and the edge and corner contacts of the cut mass open or slide at zero strength.
+    EXPECT_GT(v.separated, 0u);
+    EXPECT_GT(v.slipping, 0u);
   }
-  // Most law evaluations of a relaxing mass at d = 1 mm are kept sub-contacts: the kernel must do them.
-  EXPECT_GT(v.vector_lanes, v.law_steps / 2);
-  // The vertical joints and the edge and corner contacts of the cut mass open or slide at zero strength.
-  EXPECT_GT(v.separated, 0u);
-  EXPECT_GT(v.slipping, 0u);
 }
 
 TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
-  const bool kernel = detail::kept_coulomb_kernel_available();
   // Cohesion and tensile strength drop to residual on failure (the scalar path's step), then sliding at the
   // residual strength (the kernel's); with dilation every sliding lane goes back to the scalar path.
   for (double dilation : {0.0, 5.0}) {
@@ -106,17 +120,32 @@ TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
     j.residual_cohesion = 0.0;
     j.residual_tensile_strength = 0.0;
     j.dilation_angle = dilation;
-    const Outcome v = relax(j, true, kSteps), s = relax(j, false, kSteps);
-    SCOPED_TRACE(dilation);
-    expect_identical(v, s);
-    if (kernel) {
-      EXPECT_GT(v.vector_lanes, 0u);
-      EXPECT_LT(v.vector_lanes, v.law_steps);
-    } else {
-      EXPECT_EQ(v.vector_lanes, 0u);  // without AVX2: the scalar path only
+    const Outcome s = relax(j, 0, kSteps);
+    EXPECT_GT(s.residual, 0u);  // some joints lost their peak strength
+    EXPECT_GT(s.slipping + s.separated, 0u);
+    for (int lanes : {4, 8}) {
+      SCOPED_TRACE(std::to_string(lanes) + " lanes, dilation " + std::to_string(dilation));
+      const Outcome v = relax(j, lanes, kSteps);
+      expect_identical(v, s);
+      if (runs(lanes)) {
+        EXPECT_GT(v.vector_lanes, 0u);
+        EXPECT_LT(v.vector_lanes, v.law_steps);
+      } else {
+        EXPECT_EQ(v.vector_lanes, 0u);  // without that width: the scalar path only
+      }
     }
-    EXPECT_GT(v.residual, 0u);  // some joints lost their peak strength
-    EXPECT_GT(v.slipping + v.separated, 0u);
+  }
+}
+
+TEST(CoulombKernel, LaneWidthOtherThanZeroFourOrEightIsRejected) {
+  bench::RockMassScene scene = bench::rock_mass_scene(2, 2600.0);
+  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  cs.simd_lanes = 2;
+  try {
+    ContactModel model(scene.world, cs);
+    FAIL() << "simd_lanes = 2 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("simd lanes must be 0 (the widest), 4 or 8, got 2"), std::string::npos) << e.what();
   }
 }
 

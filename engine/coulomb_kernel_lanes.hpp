@@ -1,0 +1,196 @@
+#pragma once
+/// The vector law kernel of engine/coulomb_kernel.hpp, written once over a lane type S (4 lanes with AVX2 in
+/// coulomb_kernel_avx2.cpp, 8 with AVX-512 in coulomb_kernel_avx512.cpp). Included only by those two units;
+/// it includes nothing but the plain argument header (see there why).
+///
+/// S provides: W (lanes), D (W doubles), M (a lane mask), I (W 64-bit indices); set1, add, sub, mul, div,
+/// sqrt, max, min; lt, gt (ordered), neq (unordered); mand, mor, mandnot (~a & b); blend(a, b, m) = m ? b : a;
+/// zero_where(m, x) = m ? +0 : x; keep_where(m, x) = m ? x : +0; bits(m); index(long long[W]); gather(base, I);
+/// law(table, laws[W], same); residual(state); ones(x) (lanes with all bits set); store(p, x).
+/// Every lane does the scalar path's operations in the same order (no FMA: the units are compiled with
+/// -ffp-contract=off), so each width is bitwise the scalar path.
+#include "engine/coulomb_kernel_args.hpp"
+
+namespace talus::engine::detail::lanes {
+
+template <class S>
+struct V3 {
+  typename S::D x, y, z;
+};
+
+// Each helper does, per lane, the operations of the Eigen expression it stands for in the same order:
+// cross (a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0), dot ((a0 b0 + a1 b1) + a2 b2).
+template <class S>
+inline V3<S> add(const V3<S>& a, const V3<S>& b) { return {S::add(a.x, b.x), S::add(a.y, b.y), S::add(a.z, b.z)}; }
+template <class S>
+inline V3<S> sub(const V3<S>& a, const V3<S>& b) { return {S::sub(a.x, b.x), S::sub(a.y, b.y), S::sub(a.z, b.z)}; }
+template <class S>
+inline V3<S> scale(typename S::D s, const V3<S>& a) { return {S::mul(s, a.x), S::mul(s, a.y), S::mul(s, a.z)}; }
+template <class S>
+inline V3<S> cross(const V3<S>& a, const V3<S>& b) {
+  return {S::sub(S::mul(a.y, b.z), S::mul(a.z, b.y)), S::sub(S::mul(a.z, b.x), S::mul(a.x, b.z)),
+          S::sub(S::mul(a.x, b.y), S::mul(a.y, b.x))};
+}
+template <class S>
+inline typename S::D dot(const V3<S>& a, const V3<S>& b) {
+  return S::add(S::add(S::mul(a.x, b.x), S::mul(a.y, b.y)), S::mul(a.z, b.z));
+}
+template <class S>
+inline V3<S> blend(const V3<S>& a, const V3<S>& b, typename S::M m) {  // m ? b : a
+  return {S::blend(a.x, b.x, m), S::blend(a.y, b.y, m), S::blend(a.z, b.z, m)};
+}
+template <class S>
+inline V3<S> zero_where(typename S::M m, const V3<S>& a) {
+  return {S::zero_where(m, a.x), S::zero_where(m, a.y), S::zero_where(m, a.z)};
+}
+template <class S>
+inline V3<S> gather3(const double* base, typename S::I index3) {
+  return {S::gather(base, index3), S::gather(base + 1, index3), S::gather(base + 2, index3)};
+}
+template <class S>
+inline typename S::M nonzero(const V3<S>& a) {
+  const typename S::D zero = S::set1(0.0);
+  return S::mor(S::mor(S::neq(a.x, zero), S::neq(a.y, zero)), S::neq(a.z, zero));
+}
+// joints::PlaneRotation for an unchanged normal n and a spin with Taylor cos_t, sin_t, applied where `apply`.
+template <class S>
+inline V3<S> spin(const V3<S>& v, const V3<S>& n, typename S::D cos_t, typename S::D sin_t, typename S::M apply) {
+  const typename S::D one = S::set1(1.0), zero = S::set1(0.0);
+  const typename S::M turn = S::mor(S::neq(sin_t, zero), S::neq(cos_t, one));
+  V3<S> r = blend<S>(v, add<S>(scale<S>(cos_t, v), scale<S>(sin_t, cross<S>(n, v))), turn);
+  const typename S::D d = dot<S>(n, r);
+  r = sub<S>(r, scale<S>(d, n));
+  return blend<S>(v, r, S::mand(apply, nonzero<S>(v)));
+}
+
+template <class S>
+inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
+  using D = typename S::D;
+  using M = typename S::M;
+  constexpr int W = S::W;
+  // Lanes past `count` repeat the last slot (read, never written). The indices are built in registers from
+  // scalar loads: the caller has just stored `slots` one by one, and a vector load of them would wait for
+  // the stores (a failed store forwarding, 8 % of the kernel).
+  std::size_t s[W];
+  for (int l = 0; l < W; ++l) s[l] = slots[l < count ? l : count - 1];
+  long long ia[W], ib[W], i3a[W], i3b[W], i3s[W], i1s[W], ih[W];
+  int law[W];
+  bool same = true;
+  for (int l = 0; l < W; ++l) {
+    ia[l] = g.a[s[l]], ib[l] = g.b[s[l]];
+    i3a[l] = 3 * ia[l], i3b[l] = 3 * ib[l];
+    i1s[l] = static_cast<long long>(s[l]);
+    i3s[l] = 3 * i1s[l];
+    ih[l] = kHistoryDoubles * i1s[l];
+    law[l] = g.law_of[s[l]];
+    same = same && law[l] == law[0];
+  }
+  const typename S::I va_i = S::index(i3a), vb_i = S::index(i3b), slot3 = S::index(i3s), slot1 = S::index(i1s);
+  const typename S::I hi = S::index(ih), ra = S::index(ia), rb = S::index(ib);
+  const D h = S::set1(g.h), half = S::set1(0.5), zero = S::set1(0.0);
+  const auto table = [&](const double* t) { return S::law(t, law, same); };
+
+  const V3<S> xa = gather3<S>(g.position, va_i), xb = gather3<S>(g.position, vb_i);
+  const V3<S> ua = gather3<S>(g.velocity, va_i), ub = gather3<S>(g.velocity, vb_i);
+  const V3<S> wa = gather3<S>(g.omega, va_i), wb = gather3<S>(g.omega, vb_i);
+  const D radii = S::add(S::gather(g.radius, ra), S::gather(g.radius, rb));
+  // (w_b - w_a).norm() * 2 * (r_a + r_b)
+  const V3<S> dw = sub<S>(wb, wa);
+  const D spin_drift = S::mul(S::mul(S::sqrt(dot<S>(dw, dw)), S::set1(2.0)), radii);
+
+  const V3<S> n = gather3<S>(g.normal, slot3);
+  V3<S> p = gather3<S>(g.point, slot3);
+  // Rigid-motion advance of the geometry.
+  const V3<S> va = add<S>(ua, cross<S>(wa, sub<S>(p, xa))), vb = add<S>(ub, cross<S>(wb, sub<S>(p, xb)));
+  const V3<S> dv = sub<S>(vb, va);
+  const D overlap = S::sub(S::gather(g.overlap, slot1), S::mul(dot<S>(dv, n), h));
+  const D drift = S::add(S::gather(g.drift, slot1), S::mul(S::add(S::sqrt(dot<S>(dv, dv)), spin_drift), h));
+  p = add<S>(p, scale<S>(h, scale<S>(half, add<S>(va, vb))));
+  const V3<S> v_rel = sub<S>(add<S>(ub, cross<S>(wb, sub<S>(p, xb))), add<S>(ua, cross<S>(wa, sub<S>(p, xa))));
+  const D twist = S::mul(S::mul(half, h), dot<S>(n, add<S>(wa, wb)));
+
+  // LinearCoulomb::evaluate with normal_old == normal: rotate (a spin about n) when twist != 0.
+  const V3<S> tau_stored = gather3<S>(g.history + kHistoryShear, hi);
+  const V3<S> us_stored = gather3<S>(g.history + kHistoryShearDisplacement, hi);
+  const D shift = S::gather(g.history + kHistoryNormalShift, hi);
+  const M residual = S::residual(S::gather(g.history + kHistoryState, hi));
+  const D abs_twist = S::abs(twist);
+  const M turned = S::neq(twist, zero);
+  M done = S::lt(abs_twist, S::set1(1e-3));  // else std::cos/std::sin: scalar
+  const D t2 = S::mul(twist, twist);
+  const D cos_t = S::sub(S::set1(1.0), S::mul(t2, S::sub(half, S::mul(t2, S::set1(1.0 / 24.0)))));
+  const D sin_t =
+      S::mul(twist, S::sub(S::set1(1.0), S::mul(t2, S::sub(S::set1(1.0 / 6.0), S::mul(t2, S::set1(1.0 / 120.0))))));
+  const V3<S> tau_old = spin<S>(tau_stored, n, cos_t, sin_t, turned);
+  const V3<S> us_old = spin<S>(us_stored, n, cos_t, sin_t, turned);
+  // respond(): tangential increment, trial shear, strength.
+  const V3<S> si = scale<S>(h, v_rel);
+  const V3<S> du = sub<S>(si, scale<S>(dot<S>(n, si), n));
+  const V3<S> us_new = add<S>(us_old, du);
+  const D area = S::gather(g.area, slot1);
+  const D kn = table(g.laws.kn), ks = table(g.laws.ks);
+  const D tensile = S::blend(table(g.laws.tensile), table(g.laws.tensile_residual), residual);
+  const D cohesion = S::blend(table(g.laws.cohesion), table(g.laws.cohesion_residual), residual);
+  const D tan_phi = S::blend(table(g.laws.tan_phi), table(g.laws.tan_phi_residual), residual);
+  const D sigma = S::mul(kn, S::add(overlap, shift));
+  // Tension cut-off (sigma < -T): no force; the stored shear is released. A first opening (peak strength
+  // lost) is left to the scalar path.
+  const M open = S::lt(sigma, S::sub(zero, tensile));
+  const V3<S> trial = sub<S>(tau_old, scale<S>(ks, du));
+  const D trial2 = dot<S>(trial, trial);
+  const D a = S::sqrt(trial2);
+  // std::max(x, y) is (x < y) ? y : x, which is S::max(y, x); std::min(x, y) is S::min(y, x).
+  const D cap = S::max(S::add(cohesion, S::mul(sigma, tan_phi)), zero);
+  // Sliding at the residual strength without dilation: radial return to the cap.
+  const M slide = S::mandnot(open, S::gt(a, cap));
+  done = S::mandnot(S::mandnot(residual, S::mor(open, slide)), done);  // peak lost: scalar
+  done = S::mandnot(S::mand(slide, S::ones(table(g.laws.dilates))), done);  // dilation: scalar
+  const unsigned mask = S::bits(done) & ((1u << count) - 1u);
+  if (mask == 0) return 0;
+  const V3<S> tau = blend<S>(trial, scale<S>(S::div(cap, a), trial), slide);
+  const D tau2 = S::blend(trial2, dot<S>(tau, tau), slide);
+  // return_dissipation(a, cap, cap, |du|, ks) of the sliding lanes
+  const D du_len = S::sqrt(dot<S>(du, du));
+  const D slid = S::min(du_len, S::div(S::max(zero, S::sub(a, cap)), ks));
+  const D ad = S::max(cap, S::sub(a, S::mul(ks, slid)));
+  const D returned = S::add(S::mul(cap, slid), S::div(S::mul(half, S::sub(S::mul(ad, ad), S::mul(cap, cap))), ks));
+  const D slide_slip = S::mul(area, returned);
+  const D plastic = S::div(S::sub(a, cap), ks);
+  // the energy at the limit, released on opening: 0.5 A (T^2 / kn + |tau_old|^2 / ks)
+  const D open_slip =
+      S::mul(S::mul(half, area), S::add(S::div(S::mul(tensile, tensile), kn), S::div(dot<S>(tau_old, tau_old), ks)));
+  const D normal_force = S::zero_where(open, S::mul(sigma, area));
+  const V3<S> shear_force = scale<S>(area, tau);
+  const D elastic = S::zero_where(
+      open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
+  const V3<S> f = zero_where<S>(open, add<S>(scale<S>(normal_force, n), shear_force));
+  const V3<S> tau_kept = zero_where<S>(open, tau);
+  const D slip_energy = S::blend(S::keep_where(slide, slide_slip), open_slip, open);
+  const unsigned open_mask = S::bits(open), slide_mask = S::bits(slide);
+  alignas(64) double out[18][W];
+  const D rows[18] = {p.x,      p.y,      p.z,      overlap, drift, tau_kept.x,   tau_kept.y, tau_kept.z, us_new.x,
+                      us_new.y, us_new.z, f.x,      f.y,     f.z,   normal_force, elastic,    slip_energy, plastic};
+  for (int row = 0; row < 18; ++row) S::store(out[row], rows[row]);
+  for (int l = 0; l < count; ++l) {
+    if (!(mask >> l & 1u)) continue;
+    const std::size_t sl = s[l];
+    double* pt = g.point + 3 * sl;
+    pt[0] = out[0][l], pt[1] = out[1][l], pt[2] = out[2][l];
+    g.overlap[sl] = out[3][l];
+    g.drift[sl] = out[4][l];
+    double* hs = g.history + kHistoryDoubles * static_cast<long long>(sl);
+    hs[kHistoryShear] = out[5][l], hs[kHistoryShear + 1] = out[6][l], hs[kHistoryShear + 2] = out[7][l];
+    hs[kHistoryShearDisplacement] = out[8][l], hs[kHistoryShearDisplacement + 1] = out[9][l];
+    hs[kHistoryShearDisplacement + 2] = out[10][l];
+    double* fs = g.force + 3 * sl;
+    fs[0] = out[11][l], fs[1] = out[12][l], fs[2] = out[13][l];
+    g.normal_force[sl] = out[14][l];
+    g.elastic[sl] = out[15][l];
+    g.events[sl] = (open_mask >> l & 1u) ? kEventSeparated : (slide_mask >> l & 1u) ? kEventSlipping : 0;
+    if (slide_mask >> l & 1u) hs[kHistoryPlasticShear] += out[17][l];
+    slip[l] = out[16][l];
+  }
+  return mask;
+}
+
+}  // namespace talus::engine::detail::lanes
