@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/Eigenvalues>
@@ -33,6 +34,14 @@ inline bool is_inert(double area, std::uint8_t law_uses_area) { return area == 0
 /// radii r_a + r_b m]: it is not bonded and carries no in-situ stress.
 inline bool born_across_gap(double overlap, double radii) { return overlap < -1e-12 * radii; }
 constexpr std::uint32_t kNeverBonded = joints::kResidual | joints::kBrokenBridge;
+
+/// True for a law that carries no tension in any state (an inert pair of it may be kept while it separates,
+/// see ContactModel::kept_by_approach).
+bool tension_free(const joints::JointLaw& law) {
+  if (const auto* c = std::get_if<joints::LinearCoulomb>(&law))
+    return c->params().tensile_strength == 0.0 && c->params().residual_tensile_strength == 0.0;
+  return std::holds_alternative<joints::BartonBandis>(law) || std::holds_alternative<joints::ContinuouslyYielding>(law);
+}
 
 /// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
 double pair_effective_mass(const World& world, BodyId a, BodyId b) {
@@ -149,7 +158,10 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     laws_.push_back(joints::make_bridge_law(j));
   }
   coulomb_table_ = detail::CoulombTable(laws_);
-  for (const joints::JointLaw& l : laws_) law_uses_area_.push_back(joints::uses_area(l) ? 1 : 0);
+  for (const joints::JointLaw& l : laws_) {
+    law_uses_area_.push_back(joints::uses_area(l) ? 1 : 0);
+    law_tension_free_.push_back(joints::uses_area(l) && tension_free(l) ? 1 : 0);
+  }
   const int fractures = static_cast<int>(settings.fracture_joint.size());
   face_law_.resize(static_cast<std::size_t>(n));
   for (BodyId i = 0; i < n; ++i)
@@ -245,6 +257,20 @@ const SubContactArrays& ContactModel::sub_contacts() const {
   return view_;
 }
 
+bool ContactModel::kept_by_approach(const World& world, std::size_t k, bool law_indexed) const {
+  const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
+  if (begin == end) return false;
+  const contact::BodyPair& p = broad_->pairs()[k];
+  const double reach = 0.25 * settings_.normal_margin_tolerance * (world.radius(p.a) + world.radius(p.b));
+  for (std::size_t s = begin; s < end; ++s) {
+    const int law = law_indexed ? law_of_[s] : law_index(current_.a[s], current_.b[s], current_.feature[s]);
+    if (!is_inert(current_.area[s], law_uses_area_[static_cast<std::size_t>(law)]) ||
+        !law_tension_free_[static_cast<std::size_t>(law)] || current_.overlap[s] > reach)
+      return false;
+  }
+  return true;
+}
+
 void ContactModel::compute(World& world, double dt) {
   const int n = world.body_count();
   if (n != static_cast<int>(local_.size())) throw NumericalError("contact model built for a different number of blocks");
@@ -267,16 +293,24 @@ void ContactModel::compute(World& world, double dt) {
     const std::vector<contact::BodyPair>& pairs = broad_->pairs();
     const double* drift = current_.drift.data();
     const double* margin = current_.normal_margin.data();
+    const double* overlap = current_.overlap.data();
+    // The rule of each pair as the last law pass applied it; after a restart, from the restored list.
+    const bool flags = approach_valid_ && approach_.size() == pairs.size();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
       if (begin == end) continue;
       const double tolerance = settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
-      for (std::size_t s = begin; s < end; ++s)
-        if (2.0 * drift[s] > margin[s] + tolerance) {
-          redetect_.push_back(pairs[k]);
-          redetect_pairs_.push_back(k);
-          break;
-        }
+      bool flagged = false;
+      if (flags ? approach_[k] != 0 : kept_by_approach(world, k, false)) {
+        // Its drift bounds how much deeper it got along its normal: re-detected once it could be tolerance / 2 deep.
+        for (std::size_t s = begin; s < end && !flagged; ++s) flagged = overlap[s] + drift[s] > 0.5 * tolerance;
+      } else {
+        for (std::size_t s = begin; s < end && !flagged; ++s) flagged = 2.0 * drift[s] > margin[s] + tolerance;
+      }
+      if (flagged) {
+        redetect_.push_back(pairs[k]);
+        redetect_pairs_.push_back(k);
+      }
     }
   }
   if (any) {
@@ -835,6 +869,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
               world.radius_data(), point->data(), normal->data(), area, overlap, drift, reinterpret_cast<double*>(history),
               force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
+  approach_.assign(pair_total, 0);
   std::uint64_t vector_lanes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
@@ -934,7 +969,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       const bool advanced = advance_all || keep[s] != 0;
       const BodyId a = A[s], b = B[s];
       if (advanced) {
-        if (pair_drift < 0.0) {
+        if (std::isnan(pair_drift)) {
           const Vec3 xa = world.position(a), xb = world.position(b);
           const Vec3 wa = world.angular_velocity(a), wb = world.angular_velocity(b);
           const Vec3 va = world.velocity(a) + wa.cross(point[s] - xa), vb = world.velocity(b) + wb.cross(point[s] - xb);
@@ -976,7 +1011,17 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     for (; left > 0; ++pair, offset = 0) {
       if (pair >= pair_total) break;
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
-      double pair_drift = -1.0;
+      double pair_drift = std::numeric_limits<double>::quiet_NaN();  // computed at its first inert sub-contact
+      if (pair_count[pair] > 0 && is_inert(area[pair_begin[pair]], uses_area[law_of[pair_begin[pair]]]) &&
+          kept_by_approach(world, pair, true)) {
+        // An inert pair under the approach rule (compute()): its drift is a bound of how much deeper it gets
+        // along its normal n, from the motion of the centroids and the turn of each block about its own:
+        // (n.(v_a - v_b) + |w_a| r_a + |w_b| r_b) h.
+        const BodyId a = A[pair_begin[pair]], b = B[pair_begin[pair]];
+        pair_drift = (normal[pair_begin[pair]].dot(world.velocity(a) - world.velocity(b)) +
+                      world.angular_velocity(a).norm() * world.radius(a) + world.angular_velocity(b).norm() * world.radius(b)) * h;
+        if (offset == 0) approach_[pair] = 1;
+      }
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (is_inert(area[s], uses_area[law_of[s]])) {
           inert(s, q, pair_drift);
@@ -1000,6 +1045,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum, geometry_sum};
   }
   vector_lanes_ += vector_lanes;
+  approach_valid_ = true;
   first_evaluation_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
   double geometry_total = geometry_step_;
@@ -1145,6 +1191,7 @@ void ContactModel::import_state(const ContactModelState& s) {
   geometry_ = s.geometry;
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
+  approach_valid_ = false;
   if (!build_pair_index())
     throw InputError("contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "
                      "that is not a candidate pair of the restored broad phase");

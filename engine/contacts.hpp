@@ -183,6 +183,10 @@ class ContactModel : public Interactions {
   /// One pass over the sub-contacts: advances the geometry of those that follow the rigid motion (all
   /// when `advance_all`, else the kept ones), evaluates the laws and the dashpots, sums the energies.
   void evaluate_laws(const World& world, double dt, bool advance_all);
+  /// True if pair k (index into broad_->pairs()) follows the approach rule (compute()): all its sub-contacts
+  /// inert under a law that carries no tension, none deeper than tolerance (r_a + r_b) / 4 at detection.
+  /// Law indices from law_of_, or (law_indexed false: a list restored from a checkpoint) from the features.
+  bool kept_by_approach(const World& world, std::size_t k, bool law_indexed) const;
   void gather(World& world);
 
   ContactModelSettings settings_;
@@ -190,6 +194,7 @@ class ContactModel : public Interactions {
   std::vector<joints::JointLaw> laws_;        // [0] = law_, then per fracture: joint law, bridge law
   detail::CoulombTable coulomb_table_{{}};    // LinearCoulomb parameters of laws_ (the vector kernel)
   std::vector<std::uint8_t> law_uses_area_;  // per law of laws_: joints::uses_area
+  std::vector<std::uint8_t> law_tension_free_;  // per law of laws_: an area law that never carries tension
   std::vector<std::vector<int>> face_law_;    // per block, per face: index into laws_
   int law_index(BodyId a, BodyId b, std::uint64_t feature) const;
   double stiffness_scale_ = 0.0;  // largest stiffness per area of the law [Pa/m]
@@ -250,6 +255,9 @@ class ContactModel : public Interactions {
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;
   bool layout_changed_ = true;
+  // Per broad-phase pair, set by the last law pass: 1 = kept_by_approach (its drift is the approach bound).
+  std::vector<std::uint8_t> approach_;
+  bool approach_valid_ = false;
   std::vector<std::array<double, 4>> chunk_sums_;  // elastic, slip, viscous, geometry energy per fixed chunk [J]
   // detection bookkeeping
   std::vector<Vec3> detected_position_;

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <map>
+#include <string>
 #include <tuple>
 #include <utility>
 
@@ -187,11 +188,12 @@ TEST(InertTie, CarriesNothingWhileKeptAndIsRevisitedWhenItCouldHaveAnArea) {
   // Two unit cubes, diagonal neighbours touching along the edge x = 1, z = 1 (coplanar faces side by side:
   // area 0, an inert pair, docs/engine.md), d = 1 mm, no gravity. The upper one moves at v (-1, 0, -1) into
   // the lower one's corner, so the strip in which their faces overlap widens from 0. While the pair is kept
-  // its sub-contacts carry exactly nothing and keep their history; the normal-margin rule must re-detect
-  // it before the blocks have moved by t (r_a + r_b) / 2 (drift bound of a tie, margin 0) plus two steps
-  // (a step's drift is added in its law pass and checked at the start of the next step), and then it has
-  // an area and pushes back. Without the drift of inert sub-contacts the pair would keep
-  // area 0 for good (the blocks move far less than d).
+  // its sub-contacts carry exactly nothing and keep their history; the approach rule (an inert pair under a
+  // law without tension, docs/engine.md) must re-detect it before it can be t (r_a + r_b) / 2 deep along
+  // its normal (x or z: the motion has the component v along either) plus two steps (a step's approach is
+  // added in its law pass and checked at the start of the next step), that is after a relative displacement
+  // of sqrt(2) times that, and then it has an area and pushes back. Without the drift of inert sub-contacts
+  // the pair would keep area 0 for good (the blocks move far less than d).
   const double v = 1e-5;  // [m/s] per axis
   World w = testing::block_on_unit_cube(blocks::Polyhedron::box(Vec3(1, 0, 1), Vec3(2, 1, 2)), Vec3(-v, 0, -v));
   ContactModelSettings cs;
@@ -202,7 +204,7 @@ TEST(InertTie, CarriesNothingWhileKeptAndIsRevisitedWhenItCouldHaveAnArea) {
   ContactModel* contacts = install_contacts(w, cs);
   w.set_damping(DampingKind::None, 0.0);
   const double dt = 1e-4, radii = 2.0 * std::sqrt(3.0) / 2.0;
-  const double bound = 0.5 * cs.normal_margin_tolerance * radii + 2.0 * std::sqrt(2.0) * v * dt;  // [m]
+  const double bound = std::sqrt(2.0) * (0.5 * cs.normal_margin_tolerance * radii + 2.0 * v * dt);  // [m]
   std::uint64_t tests0 = 0;
   int kept_steps = 0;
   for (int k = 0; k < 2000; ++k) {
@@ -234,6 +236,58 @@ TEST(InertTie, CarriesNothingWhileKeptAndIsRevisitedWhenItCouldHaveAnArea) {
     tests0 = contacts->counters().pairs_tested;
   }
   ADD_FAILURE() << "the pair never had an area";
+}
+
+TEST(InertTie, SlidingAlongItsEdgeOrSeparatingIsKeptUnlessTheJointHasTension) {
+  // The diagonal neighbours of the test above, the upper one moving at v along their common edge (y) or
+  // away from the lower one (+x, +z), 1e-7 m per step: more than the tie's margin allowance t (r_a + r_b) / 2
+  // = 8.7e-8 m. Neither motion makes the pair deeper along its normal (x or z), so under a law without
+  // tension the approach rule keeps it for all 200 steps (no narrow-phase test after the first), with area 0
+  // and no force: the exact answer, as the faces stay side by side or part. A joint with tensile strength
+  // could pull on what a re-detection finds, so its inert pairs follow the normal-margin rule: re-detected as
+  // soon as the drift passes the allowance, here every other step (a pair's drift restarts at its detection
+  // and grows from the next law pass). Parting, the tie is then a bonded edge-edge contact across the gap
+  // (point-like, area A_eq) that pulls back: the force the approach rule would have missed.
+  const double v = 1e-3, dt = 1e-4;
+  for (const Vec3& velocity : {Vec3(0, v, 0), Vec3(Vec3(v, 0, v) / std::sqrt(2.0))}) {
+    for (double tensile : {0.0, 1e5}) {
+      World w = testing::block_on_unit_cube(blocks::Polyhedron::box(Vec3(1, 0, 1), Vec3(2, 1, 2)), velocity);
+      ContactModelSettings cs = testing::contact_settings(1e10, 1e9, 30.0);
+      cs.joint.tensile_strength = tensile;
+      cs.geometry_update_distance = 1e-3;
+      ContactModel* contacts = install_contacts(w, cs);
+      w.set_damping(DampingKind::None, 0.0);
+      w.step(dt);
+      const std::uint64_t tests0 = contacts->counters().pairs_tested;
+      ASSERT_GT(tests0, 0u);
+      SCOPED_TRACE("velocity " + std::to_string(velocity.x()) + " " + std::to_string(velocity.y()) + ", tensile " +
+                   std::to_string(tensile));
+      double pull = 0.0;  // largest force seen [N]
+      for (int k = 1; k < 200; ++k) {
+        w.step(dt);
+        const SubContactArrays& sc = contacts->sub_contacts();
+        for (std::size_t s = 0; s < sc.size(); ++s) {
+          pull = std::max(pull, sc.force[s].norm());
+          if (tensile == 0.0) {
+            ASSERT_EQ(sc.area[s], 0.0) << "step " << k;
+          }
+        }
+      }
+      const std::uint64_t redetections = contacts->counters().pairs_tested - tests0;
+      if (tensile == 0.0) {
+        EXPECT_EQ(redetections, 0u);
+        EXPECT_EQ(pull, 0.0);
+        EXPECT_EQ(w.velocity(1), velocity);  // nothing pushed or pulled
+      } else {
+        if (velocity.x() > 0.0) {
+          EXPECT_GT(redetections, 0u);  // then the edge-edge contact's own margin applies
+          EXPECT_GT(pull, 0.0);
+        } else {
+          EXPECT_GE(redetections, 99u);  // every other step of the 199
+        }
+      }
+    }
+  }
 }
 
 TEST(RockMass, StorageWithHolesStepsAsACompactList) {
