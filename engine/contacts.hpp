@@ -18,7 +18,9 @@
 /// motion of its two blocks since the pair's detection could exceed half its normal margin
 /// (contact::Manifold::normal_margin): a tie of axes (edge and corner contacts at gap 0 of blocks cut from
 /// one volume) is revisited as soon as the blocks move, a decisive face-face normal follows the d rule
-/// (docs/engine.md, "Geometry update distance").
+/// (docs/engine.md, "Geometry update distance"). A pair whose sub-contacts all have area 0 under a law
+/// without tension carries nothing until it could penetrate: it is re-detected only once it could have got
+/// deeper along its normal than that allowance (the approach rule, docs/engine.md, "Inert pairs").
 ///
 /// Forces: the joint law ([joint], joints::make_joint_law) gives F on block b at the sub-contact point (normal
 /// force + shear force); block a receives -F. Viscous contact damping adds a dashpot of
@@ -96,6 +98,9 @@ struct SubContactArrays {
   std::vector<double> normal_margin;  ///< contact::Manifold::normal_margin of the pair at detection [m]
   /// Upper bound of the relative displacement of any two points of the pair's blocks since the pair's
   /// detection [m] (sum over the steps without re-detection); the pair is re-detected when 2 drift > margin.
+  /// For a pair under the approach rule (ContactModel::kept_by_approach): an upper bound of how much deeper
+  /// it got along its normal since its detection [m] (signed); re-detected when overlap + drift exceeds
+  /// normal_margin_tolerance (r_a + r_b) / 2.
   std::vector<double> drift;
   std::size_t size() const { return a.size(); }
   void clear();
