@@ -619,7 +619,7 @@ void ContactModel::detect(World& world, bool full) {
     pair_count_[k] = 0;
     if (kept(k)) {
       const std::size_t e = previous_range(j, pairs[k]);
-      copy_slots(previous_, j, e - j, current_, s, false);
+      copy_slots(previous_, j, e - j, current_, s, true);  // with the outputs: see evaluate_laws, inert
       pair_count_[k] = static_cast<std::uint32_t>(e - j);
       std::copy(previous_.normal.begin() + static_cast<std::ptrdiff_t>(j), previous_.normal.begin() + static_cast<std::ptrdiff_t>(e),
                 normal_old_.begin() + static_cast<std::ptrdiff_t>(s));
@@ -976,13 +976,15 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           pair_drift = ((vb - va).norm() + (wb - wa).norm() * 2.0 * (world.radius(a) + world.radius(b))) * h;
         }
         drift[s] += pair_drift;
-      } else if (fresh_flag[s] != 0 && born_across_gap(overlap[s], world.radius(a) + world.radius(b))) {
-        history[s].state |= kNeverBonded;
+      } else {
+        if (fresh_flag[s] != 0 && born_across_gap(overlap[s], world.radius(a) + world.radius(b))) history[s].state |= kNeverBonded;
+        // Written once, at the evaluation after the detection; kept, the slot holds these zeros (the merge and
+        // the compaction copy them, a checkpoint restores them).
+        force[s] = Vec3::Zero();
+        normal_force[s] = 0.0;
+        elastic[s] = 0.0;
+        events[s] = 0;
       }
-      force[s] = Vec3::Zero();
-      normal_force[s] = 0.0;
-      elastic[s] = 0.0;
-      events[s] = 0;
       elastic_at[q] = slip_at[q] = viscous_at[q] = 0.0;
       geometry_at[q] = !advanced && book_geometry && area_old[s] != 0.0 ? -elastic_old[s] : 0.0;
     };
