@@ -857,7 +857,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const std::size_t pair_total = pair_count_.size();
   const std::array<std::size_t, 2>* chunk_start = chunk_start_.data();
   // One pass over the sub-contacts; energies are summed per fixed chunk in sub-contact order (thread-count
-  // independent). The vector kernel steps kept LinearCoulomb sub-contacts four at a time, bitwise as the scalar path
+  // independent). The vector kernel steps kept LinearCoulomb sub-contacts eight or four at a time, bitwise as the scalar path
   // (engine/coulomb_kernel.hpp); it has no dashpot and no in-situ stress.
   int width = 0;
   const detail::KeptCoulombKernel step_lanes =

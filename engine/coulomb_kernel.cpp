@@ -46,8 +46,9 @@ CoulombTable::CoulombTable(const std::vector<joints::JointLaw>& laws) {
 }
 
 CoulombLaws view(const CoulombTable& t) {
-  return {t.kn.data(),       t.ks.data(),      t.tan_phi.data(),          t.tan_phi_residual.data(), t.cohesion.data(),
-          t.cohesion_residual.data(), t.tensile.data(), t.tensile_residual.data(), t.dilates.data()};
+  return {t.kn.data(),       t.ks.data(),      t.tan_phi.data(),          t.tan_phi_residual.data(),
+          t.cohesion.data(), t.cohesion_residual.data(), t.tensile.data(), t.tensile_residual.data(),
+          t.dilates.data()};
 }
 
 KeptCoulombKernel kept_coulomb_kernel(int lanes, int& lanes_out) {
@@ -57,11 +58,6 @@ KeptCoulombKernel kept_coulomb_kernel(int lanes, int& lanes_out) {
   if (has_avx512 && (lanes == 0 || lanes == 8)) return lanes_out = 8, kept_coulomb_avx512;
   if (has_avx2 && (lanes == 0 || lanes == 4)) return lanes_out = 4, kept_coulomb_avx2;
   return nullptr;
-}
-
-bool kept_coulomb_kernel_available() {
-  int lanes = 0;
-  return kept_coulomb_kernel(0, lanes) != nullptr;
 }
 
 }  // namespace talus::engine::detail

@@ -4,10 +4,11 @@
 /// whose strength is already residual or that stays elastic in the step, without contact damping or in-situ
 /// stress: elastic, open (tension cut-off) or sliding without dilation.
 /// Four (AVX2) or eight (AVX-512) such sub-contacts are stepped at once, each lane doing the scalar path's
-/// operations in the same order (no FMA), so the results are bitwise those of the scalar path; a lane that leaves the common
-/// case (a strength drop from the peak, slip with dilation, a plane spin of 1e-3 rad or more) is left untouched
-/// and reported, and the caller steps it with the scalar path. Why: the scalar law pass runs at an IPC near the machine's limit, so its
-/// cost is its instruction count, which the lanes divide (docs/performance/engine.md, "Session 4" and "Session 9").
+/// operations in the same order (no FMA), so the results are bitwise those of the scalar path; a lane that
+/// leaves the common case (a strength drop from the peak, slip with dilation, a plane spin of 1e-3 rad or more)
+/// is left untouched and reported, and the caller steps it with the scalar path. Why: the scalar law pass ran at an IPC near the
+/// machine's limit, so its cost was its instruction count, which the lanes divide (docs/performance/engine.md,
+/// "Session 4"); with eight lanes it waits on memory instead (there, "Session 9").
 /// The body is written once over the lane type (engine/coulomb_kernel_lanes.hpp); each width has its own
 /// translation unit compiled for its instruction set.
 #include <cstddef>
@@ -36,8 +37,5 @@ CoulombLaws view(const CoulombTable& table);
 /// The widest kernel this CPU runs (8 lanes with AVX-512 F and DQ, else 4 with AVX2), or, for `lanes` 4 or
 /// 8, that one if the CPU runs it; nullptr if none. `lanes_out` receives its width (0 for none).
 KeptCoulombKernel kept_coulomb_kernel(int lanes, int& lanes_out);
-
-/// True if this CPU runs a kernel (AVX2 at least).
-bool kept_coulomb_kernel_available();
 
 }  // namespace talus::engine::detail
