@@ -655,6 +655,7 @@ void ContactModel::detect(World& world, bool full) {
   indexed_pairs_ = pairs;
   pair_index_valid_ = true;
   layout_changed_ = true;
+  approach_valid_ = false;  // classify_pairs() once the law indices are rebuilt
   world.stage_times().add("contacts.list", sw.seconds());
 }
 
@@ -750,6 +751,8 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
     if (count > old) tail = last;
     touched_.push_back({first, last});
   }
+  if (approach_valid_)
+    for (std::size_t k : detected) approach_[k] = kept_by_approach(world, k, true) ? 1 : 0;
   index_chunks();
   world.stage_times().add("contacts.list", sw.seconds());
 }
@@ -780,6 +783,7 @@ void ContactModel::reindex_pairs(const World& world) {
   pair_count_.swap(count);
   indexed_pairs_ = pairs;
   index_gather(world);
+  classify_pairs(world);
 }
 
 void ContactModel::index_gather(const World& world) {
@@ -814,7 +818,14 @@ void ContactModel::index_sub_contacts(const World& world) {
     }
   }
   index_gather(world);
+  classify_pairs(world);
   layout_changed_ = false;
+}
+
+void ContactModel::classify_pairs(const World& world) {
+  approach_.resize(pair_count_.size());
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) approach_[k] = kept_by_approach(world, k, true) ? 1 : 0;
+  approach_valid_ = true;
 }
 
 void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all) {
@@ -869,7 +880,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
               world.radius_data(), point->data(), normal->data(), area, overlap, drift, reinterpret_cast<double*>(history),
               force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
-  approach_.assign(pair_total, 0);
+  if (!approach_valid_ || approach_.size() != pair_total) classify_pairs(world);
+  const std::uint8_t* approach = approach_.data();
   std::uint64_t vector_lanes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
@@ -1014,15 +1026,22 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (pair >= pair_total) break;
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
       double pair_drift = std::numeric_limits<double>::quiet_NaN();  // computed at its first inert sub-contact
-      if (pair_count[pair] > 0 && is_inert(area[pair_begin[pair]], uses_area[law_of[pair_begin[pair]]]) &&
-          kept_by_approach(world, pair, true)) {
+      if (approach[pair]) {
         // An inert pair under the approach rule (compute()): its drift is a bound of how much deeper it gets
         // along its normal n, from the motion of the centroids and the turn of each block about its own:
         // (n.(v_a - v_b) + |w_a| r_a + |w_b| r_b) h.
-        const BodyId a = A[pair_begin[pair]], b = B[pair_begin[pair]];
-        pair_drift = (normal[pair_begin[pair]].dot(world.velocity(a) - world.velocity(b)) +
+        const std::size_t first = pair_begin[pair];
+        const BodyId a = A[first], b = B[first];
+        pair_drift = (normal[first].dot(world.velocity(a) - world.velocity(b)) +
                       world.angular_velocity(a).norm() * world.radius(a) + world.angular_velocity(b).norm() * world.radius(b)) * h;
-        if (offset == 0) approach_[pair] = 1;
+        if (advance_all || keep[first] != 0) {
+          // Kept (a pair's slots are detected together): only the drift advances. Its energies are +0, which
+          // the chunk sums may skip without changing a bit (a sum from +0 never becomes -0).
+          const std::size_t end = std::min(range_end, first + offset + left);
+          for (std::size_t s = first + offset; s < end; ++s) drift[s] += pair_drift;
+          left -= end - (first + offset);
+          continue;
+        }
       }
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (is_inert(area[s], uses_area[law_of[s]])) {
@@ -1047,7 +1066,6 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum, geometry_sum};
   }
   vector_lanes_ += vector_lanes;
-  approach_valid_ = true;
   first_evaluation_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
   double geometry_total = geometry_step_;
@@ -1076,6 +1094,7 @@ void ContactModel::gather(World& world) {
   const double* area = current_.area.data();
   const int* law_of = law_of_.data();
   const std::uint8_t* uses_area = law_uses_area_.data();
+  const std::uint8_t* approach = approach_.data();  // classified by the law pass
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
@@ -1085,6 +1104,7 @@ void ContactModel::gather(World& world) {
       const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
       // A pair whose sub-contacts are all inert (area 0: a degenerate polygon of coplanar faces, see
       // evaluate_laws) has force 0 at every point: its points and forces are not read.
+      if (approach[k]) continue;
       bool inert = true;
       for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k] && inert; ++s)
         inert = is_inert(area[s], uses_area[law_of[s]]);

@@ -192,6 +192,8 @@ class ContactModel : public Interactions {
   /// inert under a law that carries no tension, none deeper than tolerance (r_a + r_b) / 4 at detection.
   /// Law indices from law_of_, or (law_indexed false: a list restored from a checkpoint) from the features.
   bool kept_by_approach(const World& world, std::size_t k, bool law_indexed) const;
+  /// approach_ of every pair from the current list (law_of_ valid); approach_valid_ = true.
+  void classify_pairs(const World& world);
   void gather(World& world);
 
   ContactModelSettings settings_;
@@ -260,7 +262,9 @@ class ContactModel : public Interactions {
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;
   bool layout_changed_ = true;
-  // Per broad-phase pair, set by the last law pass: 1 = kept_by_approach (its drift is the approach bound).
+  // Per broad-phase pair: 1 = kept_by_approach (its drift is the approach bound). Depends only on the pair's
+  // sub-contacts as detected (the geometry of inert ones is not advanced), so it is set when they are written:
+  // for every pair by classify_pairs() after a rebuild or a new pair list, for the detected ones by write_pairs().
   std::vector<std::uint8_t> approach_;
   bool approach_valid_ = false;
   std::vector<std::array<double, 4>> chunk_sums_;  // elastic, slip, viscous, geometry energy per fixed chunk [J]

@@ -147,26 +147,34 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
   done = S::mandnot(S::mand(slide, S::ones(table(g.laws.dilates))), done);  // dilation: scalar
   const unsigned mask = S::bits(done) & ((1u << count) - 1u);
   if (mask == 0) return 0;
-  const V3<S> tau = blend<S>(trial, scale<S>(S::div(cap, a), trial), slide);
-  const D tau2 = S::blend(trial2, dot<S>(tau, tau), slide);
-  // return_dissipation(a, cap, cap, |du|, ks) of the sliding lanes
-  const D du_len = S::sqrt(dot<S>(du, du));
-  const D slid = S::min(du_len, S::div(S::max(zero, S::sub(a, cap)), ks));
-  const D ad = S::max(cap, S::sub(a, S::mul(ks, slid)));
-  const D returned = S::add(S::mul(cap, slid), S::div(S::mul(half, S::sub(S::mul(ad, ad), S::mul(cap, cap))), ks));
-  const D slide_slip = S::mul(area, returned);
-  const D plastic = S::div(S::sub(a, cap), ks);
-  // the energy at the limit, released on opening: 0.5 A (T^2 / kn + |tau_old|^2 / ks)
-  const D open_slip =
-      S::mul(S::mul(half, area), S::add(S::div(S::mul(tensile, tensile), kn), S::div(dot<S>(tau_old, tau_old), ks)));
+  // The quantities of sliding and of opening lanes are computed only when some lane slides or opens: each
+  // costs divisions, the slowest vector operations, and most batches do neither.
+  const unsigned open_mask = S::bits(open), slide_mask = S::bits(slide);
+  V3<S> tau = trial;
+  D tau2 = trial2, slip_energy = zero, plastic = zero;
+  if (slide_mask != 0) {
+    tau = blend<S>(trial, scale<S>(S::div(cap, a), trial), slide);
+    tau2 = S::blend(trial2, dot<S>(tau, tau), slide);
+    // return_dissipation(a, cap, cap, |du|, ks) of the sliding lanes
+    const D du_len = S::sqrt(dot<S>(du, du));
+    const D slid = S::min(du_len, S::div(S::max(zero, S::sub(a, cap)), ks));
+    const D ad = S::max(cap, S::sub(a, S::mul(ks, slid)));
+    const D returned = S::add(S::mul(cap, slid), S::div(S::mul(half, S::sub(S::mul(ad, ad), S::mul(cap, cap))), ks));
+    slip_energy = S::keep_where(slide, S::mul(area, returned));
+    plastic = S::div(S::sub(a, cap), ks);
+  }
+  if (open_mask != 0) {
+    // the energy at the limit, released on opening: 0.5 A (T^2 / kn + |tau_old|^2 / ks)
+    const D open_slip =
+        S::mul(S::mul(half, area), S::add(S::div(S::mul(tensile, tensile), kn), S::div(dot<S>(tau_old, tau_old), ks)));
+    slip_energy = S::blend(slip_energy, open_slip, open);
+  }
   const D normal_force = S::zero_where(open, S::mul(sigma, area));
   const V3<S> shear_force = scale<S>(area, tau);
   const D elastic = S::zero_where(
       open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
   const V3<S> f = zero_where<S>(open, add<S>(scale<S>(normal_force, n), shear_force));
   const V3<S> tau_kept = zero_where<S>(open, tau);
-  const D slip_energy = S::blend(S::keep_where(slide, slide_slip), open_slip, open);
-  const unsigned open_mask = S::bits(open), slide_mask = S::bits(slide);
   alignas(64) double out[18][W];
   const D rows[18] = {p.x,      p.y,      p.z,      overlap, drift, tau_kept.x,   tau_kept.y, tau_kept.z, us_new.x,
                       us_new.y, us_new.z, f.x,      f.y,     f.z,   normal_force, elastic,    slip_energy, plastic};
