@@ -80,6 +80,24 @@ void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count
 
 void SubContactArrays::clear() { resize(0); }
 
+void SubContactArrays::reserve(std::size_t n) {
+  a.reserve(n);
+  b.reserve(n);
+  feature.reserve(n);
+  type.reserve(n);
+  point.reserve(n);
+  normal.reserve(n);
+  area.reserve(n);
+  overlap.reserve(n);
+  history.reserve(n);
+  force.reserve(n);
+  normal_force.reserve(n);
+  elastic.reserve(n);
+  events.reserve(n);
+  normal_margin.reserve(n);
+  drift.reserve(n);
+}
+
 void SubContactArrays::resize(std::size_t n) {
   a.resize(n);
   b.resize(n);
@@ -509,6 +527,28 @@ void ContactModel::compact() {
   touched_.clear();  // called only where the flags of the last detection were reset or are rewritten
 }
 
+void ContactModel::reserve_storage(std::size_t count) {
+  // Between compactions the storage grows at its end (write_pairs, up to 1/32 of the list plus the pairs of
+  // one detection), and compact() copies it into the other buffer. Both get that room here, at a full
+  // detection, and the other buffer is sized (its pages touched) now: otherwise the first compaction writes
+  // into fresh memory and a growth past the capacity reallocates every array, each a copy of the list plus
+  // its page faults (18 and 6 ms on RockMass 22^3, against 2 ms for a compaction into touched memory).
+  const std::size_t room = count + count / 4 + 4 * kChunk;
+  if (current_.history.capacity() >= room && previous_.history.capacity() >= room) return;
+  current_.reserve(room);
+  previous_.reserve(room);
+  for (auto* v : {&normal_old_, &previous_normal_old_}) v->reserve(room);
+  for (auto* v : {&area_old_, &elastic_old_, &effective_mass_, &previous_effective_mass_}) v->reserve(room);
+  for (auto* v : {&law_of_, &previous_law_of_}) v->reserve(room);
+  for (auto* v : {&fresh_, &keep_, &previous_fresh_, &previous_keep_}) v->reserve(room);
+  if (previous_.size() < count) previous_.resize(count);
+  if (previous_normal_old_.size() < count) previous_normal_old_.resize(count);
+  if (previous_law_of_.size() < count) previous_law_of_.resize(count);
+  if (previous_effective_mass_.size() < count) previous_effective_mass_.resize(count);
+  if (previous_fresh_.size() < count) previous_fresh_.resize(count);
+  if (previous_keep_.size() < count) previous_keep_.resize(count);
+}
+
 void ContactModel::detect(World& world, bool full) {
   const int n = world.body_count();
   ++detections_;
@@ -597,6 +637,7 @@ void ContactModel::detect(World& world, bool full) {
     }
   }
   current_.resize(count);
+  reserve_storage(count);
   normal_old_.resize(count);
   area_old_.resize(count);
   elastic_old_.resize(count);
@@ -1047,7 +1088,12 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         if (is_inert(area[s], uses_area[law_of[s]])) {
           inert(s, q, pair_drift);
         } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
-          if (s + kHistoryAhead < storage) __builtin_prefetch(history + s + kHistoryAhead, 1);
+          if (s + kHistoryAhead < storage) {
+            __builtin_prefetch(history + s + kHistoryAhead, 1);
+            // A sub-contact that slipped last step will likely slip again and add to its plastic shear, in the
+            // record's second cache line.
+            if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
+          }
           lane_slot[lanes] = s, lane_at[lanes] = q;
           if (++lanes == width) run_lanes();
         } else {

@@ -105,6 +105,7 @@ struct SubContactArrays {
   std::size_t size() const { return a.size(); }
   void clear();
   void resize(std::size_t n);
+  void reserve(std::size_t n);
 };
 
 class ContactModel : public Interactions {
@@ -153,6 +154,8 @@ class ContactModel : public Interactions {
   void index_gather(const World& world);
   /// Rewrites the storage in key order without holes (current_ and the per-slot arrays).
   void compact();
+  /// Capacity for a list of `count` sub-contacts in both buffers (see the definition).
+  void reserve_storage(std::size_t count);
   /// chunk_start_ from the pair ranges.
   void index_chunks();
   /// The previous sub-contacts of a re-detected pair, in feature order: the merge source of write_detected.
