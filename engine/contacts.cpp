@@ -241,7 +241,7 @@ contact::NarrowPhaseCounters ContactModel::counters() const {
 }
 
 std::size_t ContactModel::slipping_count() const {
-  const std::vector<std::uint8_t>& events = sub_contacts().events;
+  const HugePageVector<std::uint8_t>& events = sub_contacts().events;
   return static_cast<std::size_t>(
       std::count_if(events.begin(), events.end(), [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
 }
@@ -530,23 +530,30 @@ void ContactModel::compact() {
 void ContactModel::reserve_storage(std::size_t count) {
   // Between compactions the storage grows at its end (write_pairs, up to 1/32 of the list plus the pairs of
   // one detection), and compact() copies it into the other buffer. Both get that room here, at a full
-  // detection, and the other buffer is sized (its pages touched) now: otherwise the first compaction writes
-  // into fresh memory and a growth past the capacity reallocates every array, each a copy of the list plus
-  // its page faults (18 and 6 ms on RockMass 22^3, against 2 ms for a compaction into touched memory).
+  // detection, with their pages touched now: otherwise a growth past the capacity reallocates every array
+  // (a copy of the list plus the page faults of the new one: twice in the RockMass 22^3 benchmark window,
+  // 45-51 ms each), the first compaction writes into fresh memory, and the growing end faults in huge pages
+  // (core/huge_pages.hpp) during the steps.
   const std::size_t room = count + count / 4 + 4 * kChunk;
   if (current_.history.capacity() >= room && previous_.history.capacity() >= room) return;
-  current_.reserve(room);
-  previous_.reserve(room);
-  for (auto* v : {&normal_old_, &previous_normal_old_}) v->reserve(room);
-  for (auto* v : {&area_old_, &elastic_old_, &effective_mass_, &previous_effective_mass_}) v->reserve(room);
-  for (auto* v : {&law_of_, &previous_law_of_}) v->reserve(room);
-  for (auto* v : {&fresh_, &keep_, &previous_fresh_, &previous_keep_}) v->reserve(room);
-  if (previous_.size() < count) previous_.resize(count);
-  if (previous_normal_old_.size() < count) previous_normal_old_.resize(count);
-  if (previous_law_of_.size() < count) previous_law_of_.resize(count);
-  if (previous_effective_mass_.size() < count) previous_effective_mass_.resize(count);
-  if (previous_fresh_.size() < count) previous_fresh_.resize(count);
-  if (previous_keep_.size() < count) previous_keep_.resize(count);
+  // Capacity `room` with its pages touched, each array's size and contents unchanged.
+  const auto touch = [room](auto&... v) {
+    const auto one = [room](auto& x) {
+      const std::size_t size = x.size();
+      x.reserve(room);
+      x.resize(room);
+      x.resize(size);
+    };
+    (one(v), ...);
+  };
+  touch(current_.a, current_.b, current_.feature, current_.type, current_.point, current_.normal, current_.area,
+        current_.overlap, current_.history, current_.force, current_.normal_force, current_.elastic, current_.events,
+        current_.normal_margin, current_.drift, normal_old_, area_old_, elastic_old_, effective_mass_, law_of_, fresh_,
+        keep_);
+  touch(previous_.a, previous_.b, previous_.feature, previous_.type, previous_.point, previous_.normal, previous_.area,
+        previous_.overlap, previous_.history, previous_.force, previous_.normal_force, previous_.elastic,
+        previous_.events, previous_.normal_margin, previous_.drift, previous_normal_old_, previous_effective_mass_,
+        previous_law_of_, previous_fresh_, previous_keep_);
 }
 
 void ContactModel::detect(World& world, bool full) {
@@ -637,7 +644,6 @@ void ContactModel::detect(World& world, bool full) {
     }
   }
   current_.resize(count);
-  reserve_storage(count);
   normal_old_.resize(count);
   area_old_.resize(count);
   elastic_old_.resize(count);
@@ -692,6 +698,7 @@ void ContactModel::detect(World& world, bool full) {
   }
   live_ = s;
   compact_ = true;
+  reserve_storage(s);  // the old list in previous_ is no longer read
   index_chunks();
   indexed_pairs_ = pairs;
   pair_index_valid_ = true;
@@ -1187,9 +1194,9 @@ ContactModelState ContactModel::export_state() const {
   ContactModelState s;
   s.current = sub_contacts();
   if (compact_) {
-    s.normal_old = normal_old_;
-    s.fresh = fresh_;
-    s.keep = keep_;
+    s.normal_old.assign(normal_old_.begin(), normal_old_.end());
+    s.fresh.assign(fresh_.begin(), fresh_.end());
+    s.keep.assign(keep_.begin(), keep_.end());
   } else {
     for (std::size_t k = 0; k < pair_count_.size(); ++k)
       for (std::size_t t = pair_begin_[k]; t < pair_begin_[k] + pair_count_[k]; ++t) {
@@ -1237,9 +1244,9 @@ void ContactModel::import_state(const ContactModelState& s) {
       throw InputError("contact state: sub-contact " + std::to_string(k) + " names blocks " + std::to_string(c.a[k]) +
                        " and " + std::to_string(c.b[k]) + " of " + std::to_string(n));
   current_ = c;
-  normal_old_ = s.normal_old;
-  fresh_ = s.fresh;
-  keep_ = s.keep;
+  normal_old_.assign(s.normal_old.begin(), s.normal_old.end());
+  fresh_.assign(s.fresh.begin(), s.fresh.end());
+  keep_.assign(s.keep.begin(), s.keep.end());
   detected_position_ = s.detected_position;
   detected_orientation_ = s.detected_orientation;
   // The broad phase keeps Verlet boxes from its last rebuild: rebuilding it from the same bounds restores

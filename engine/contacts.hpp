@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "contact/broad_phase.hpp"
+#include "core/huge_pages.hpp"
 #include "contact/manifold.hpp"
 #include "contact/narrow_phase.hpp"
 #include "contact/settings.hpp"
@@ -83,25 +84,25 @@ struct ContactModelSettings {
 struct ContactModelState;
 
 struct SubContactArrays {
-  std::vector<BodyId> a, b;
-  std::vector<std::uint64_t> feature;
-  std::vector<contact::ContactType> type;
-  std::vector<Vec3> point;            ///< world point [m]
-  std::vector<Vec3> normal;           ///< from a to b [-]
-  std::vector<double> area;           ///< area used by the law [m^2]
-  std::vector<double> overlap;        ///< closing positive [m]
-  std::vector<joints::ContactHistory> history;
-  std::vector<Vec3> force;            ///< total force on b (law + dashpot) [N]
-  std::vector<double> normal_force;   ///< law normal force on b, compressive positive [N]
-  std::vector<double> elastic;        ///< elastic energy [J]
-  std::vector<std::uint8_t> events;   ///< joints::ContactEvent bits of the last step
-  std::vector<double> normal_margin;  ///< contact::Manifold::normal_margin of the pair at detection [m]
+  HugePageVector<BodyId> a, b;
+  HugePageVector<std::uint64_t> feature;
+  HugePageVector<contact::ContactType> type;
+  HugePageVector<Vec3> point;            ///< world point [m]
+  HugePageVector<Vec3> normal;           ///< from a to b [-]
+  HugePageVector<double> area;           ///< area used by the law [m^2]
+  HugePageVector<double> overlap;        ///< closing positive [m]
+  HugePageVector<joints::ContactHistory> history;
+  HugePageVector<Vec3> force;            ///< total force on b (law + dashpot) [N]
+  HugePageVector<double> normal_force;   ///< law normal force on b, compressive positive [N]
+  HugePageVector<double> elastic;        ///< elastic energy [J]
+  HugePageVector<std::uint8_t> events;   ///< joints::ContactEvent bits of the last step
+  HugePageVector<double> normal_margin;  ///< contact::Manifold::normal_margin of the pair at detection [m]
   /// Upper bound of the relative displacement of any two points of the pair's blocks since the pair's
   /// detection [m] (sum over the steps without re-detection); the pair is re-detected when 2 drift > margin.
   /// For a pair under the approach rule (ContactModel::kept_by_approach): an upper bound of how much deeper
   /// it got along its normal since its detection [m] (signed); re-detected when overlap + drift exceeds
   /// normal_margin_tolerance (r_a + r_b) / 2.
-  std::vector<double> drift;
+  HugePageVector<double> drift;
   std::size_t size() const { return a.size(); }
   void clear();
   void resize(std::size_t n);
@@ -154,7 +155,7 @@ class ContactModel : public Interactions {
   void index_gather(const World& world);
   /// Rewrites the storage in key order without holes (current_ and the per-slot arrays).
   void compact();
-  /// Capacity for a list of `count` sub-contacts in both buffers (see the definition).
+  /// Capacity for a list of `count` sub-contacts in both buffers, pages touched (see the definition).
   void reserve_storage(std::size_t count);
   /// chunk_start_ from the pair ranges.
   void index_chunks();
@@ -219,12 +220,12 @@ class ContactModel : public Interactions {
   std::vector<contact::Manifold> manifolds_;  // one per candidate pair
   std::vector<std::uint8_t> hit_;
   SubContactArrays current_, previous_;
-  std::vector<Vec3> normal_old_;       // normal of the previous step, per sub-contact
+  HugePageVector<Vec3> normal_old_;    // normal of the previous step, per sub-contact
   // Area and elastic energy of the previous step, per sub-contact, valid for the slots written by this
   // step's detection (0 for a new one): the law pass books the energy a change of area puts into the springs.
-  std::vector<double> area_old_, elastic_old_;  // [m^2], [J]
-  std::vector<std::uint8_t> fresh_;    // 1 = new this step (no shear increment yet)
-  std::vector<std::uint8_t> keep_;     // 1 = kept from the previous step without re-detection
+  HugePageVector<double> area_old_, elastic_old_;  // [m^2], [J]
+  HugePageVector<std::uint8_t> fresh_;  // 1 = new this step (no shear increment yet)
+  HugePageVector<std::uint8_t> keep_;   // 1 = kept from the previous step without re-detection
   std::vector<std::uint8_t> moved_;    // per block: moved beyond the update distance (re-detect its pairs)
   std::vector<contact::BodyPair> redetect_;  // pairs whose drift reached half their normal margin, sorted
   std::vector<std::size_t> redetect_pairs_;  // the same pairs as indices into broad_->pairs()
@@ -248,19 +249,20 @@ class ContactModel : public Interactions {
   mutable bool view_valid_ = false;
   std::vector<std::array<std::size_t, 2>> touched_;  // slot ranges detected by the last detection (keep_ = 0)
   // scratch of the re-detections (kept to avoid allocations)
-  std::vector<Vec3> previous_normal_old_;
-  std::vector<int> previous_law_of_, detected_order_;
-  std::vector<double> previous_effective_mass_;
+  HugePageVector<Vec3> previous_normal_old_;
+  HugePageVector<int> previous_law_of_;
+  std::vector<int> detected_order_;
+  HugePageVector<double> previous_effective_mass_;
   std::vector<std::uint64_t> old_feature_;
   std::vector<Vec3> old_normal_;
   std::vector<joints::ContactHistory> old_history_;
   std::vector<double> old_area_, old_elastic_;
-  std::vector<std::uint8_t> previous_fresh_, previous_keep_;
+  HugePageVector<std::uint8_t> previous_fresh_, previous_keep_;
   std::vector<double> point_area_;  // per block: point-contact area against an equal block [m^2] (0 = compute)
   // Derived from the sub-contact list, valid while layout_changed_ is false (set by detect() and at
   // construction, so a model whose list was restored from a checkpoint rebuilds them at its first step):
-  std::vector<int> law_of_;               // per sub-contact: index into laws_
-  std::vector<double> effective_mass_;    // per sub-contact: m_a m_b / (m_a + m_b) (inertial) [kg]
+  HugePageVector<int> law_of_;            // per sub-contact: index into laws_
+  HugePageVector<double> effective_mass_; // per sub-contact: m_a m_b / (m_a + m_b) (inertial) [kg]
   // per-body gather lists (CSR): the indices of the pairs that name the block, in pair order (so the
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;

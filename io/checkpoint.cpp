@@ -24,9 +24,15 @@ std::uint64_t as_uint(std::int64_t v) { return std::bit_cast<std::uint64_t>(v); 
 
 void put(const h5::Group& g, const std::string& name, const std::vector<double>& v) { g.write(name, v, {v.size()}); }
 
+// The engine's per-sub-contact arrays use their own allocator (core/huge_pages.hpp).
+void put(const h5::Group& g, const std::string& name, const HugePageVector<double>& v) {
+  put(g, name, std::vector<double>(v.begin(), v.end()));
+}
+
 void put(const h5::Group& g, const std::string& name, const std::vector<std::int64_t>& v) { g.write(name, v, {v.size()}); }
 
-void put(const h5::Group& g, const std::string& name, const std::vector<Vec3>& v) {
+template <class Alloc>
+void put(const h5::Group& g, const std::string& name, const std::vector<Vec3, Alloc>& v) {
   std::vector<double> d;
   d.reserve(3 * v.size());
   for (const Vec3& x : v) d.insert(d.end(), {x.x(), x.y(), x.z()});
@@ -40,8 +46,8 @@ void put(const h5::Group& g, const std::string& name, const std::vector<Quat>& v
   g.write(name, d, {v.size(), 4});
 }
 
-template <class T>
-void put_ints(const h5::Group& g, const std::string& name, const std::vector<T>& v) {
+template <class T, class Alloc>
+void put_ints(const h5::Group& g, const std::string& name, const std::vector<T, Alloc>& v) {
   std::vector<std::int64_t> d(v.size());
   for (std::size_t i = 0; i < v.size(); ++i) d[i] = static_cast<std::int64_t>(v[i]);
   put(g, name, d);
@@ -87,6 +93,11 @@ std::vector<T> get_as(const h5::Group& g, const std::string& name) {
   std::vector<T> out(d.size());
   for (std::size_t i = 0; i < d.size(); ++i) out[i] = static_cast<T>(d[i]);
   return out;
+}
+
+template <class T, class Alloc>
+void assign(std::vector<T, Alloc>& to, const std::vector<T>& from) {
+  to.assign(from.begin(), from.end());
 }
 
 constexpr int kEnergyTerms = 10;
@@ -256,25 +267,25 @@ void write_contacts(const h5::Group& g, const engine::ContactModelState& s) {
 engine::ContactModelState read_contacts(const h5::Group& g) {
   engine::ContactModelState s;
   engine::SubContactArrays& c = s.current;
-  c.a = get_as<BodyId>(g, "a");
-  c.b = get_as<BodyId>(g, "b");
+  assign(c.a, get_as<BodyId>(g, "a"));
+  assign(c.b, get_as<BodyId>(g, "b"));
   for (std::int64_t f : get_ints(g, "feature")) c.feature.push_back(as_uint(f));
-  c.type = get_as<contact::ContactType>(g, "type");
+  assign(c.type, get_as<contact::ContactType>(g, "type"));
   for (contact::ContactType t : c.type)
     if (static_cast<int>(t) >= contact::kContactTypeCount) bad(g, "type", "unknown contact type");
-  c.point = get_vec3(g, "point");
-  c.normal = get_vec3(g, "normal");
-  c.area = get_doubles(g, "area");
-  c.overlap = get_doubles(g, "overlap");
+  assign(c.point, get_vec3(g, "point"));
+  assign(c.normal, get_vec3(g, "normal"));
+  assign(c.area, get_doubles(g, "area"));
+  assign(c.overlap, get_doubles(g, "overlap"));
   const std::vector<std::int64_t> history = get_ints(g, "history", kHistoryWords);
   c.history.resize(history.size() / kHistoryWords);
   if (!history.empty()) std::memcpy(static_cast<void*>(c.history.data()), history.data(), history.size() * sizeof(std::int64_t));
-  c.force = get_vec3(g, "force");
-  c.normal_force = get_doubles(g, "normal_force");
-  c.elastic = get_doubles(g, "elastic");
-  c.events = get_as<std::uint8_t>(g, "events");
-  c.normal_margin = get_doubles(g, "normal_margin");
-  c.drift = get_doubles(g, "drift");
+  assign(c.force, get_vec3(g, "force"));
+  assign(c.normal_force, get_doubles(g, "normal_force"));
+  assign(c.elastic, get_doubles(g, "elastic"));
+  assign(c.events, get_as<std::uint8_t>(g, "events"));
+  assign(c.normal_margin, get_doubles(g, "normal_margin"));
+  assign(c.drift, get_doubles(g, "drift"));
   s.normal_old = get_vec3(g, "normal_old");
   s.fresh = get_as<std::uint8_t>(g, "fresh");
   s.keep = get_as<std::uint8_t>(g, "keep");

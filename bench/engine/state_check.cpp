@@ -36,8 +36,8 @@ struct Hash {
       h *= 1099511628211ULL;
     }
   }
-  template <class T>
-  void vec(const std::vector<T>& v) {
+  template <class T, class Alloc>
+  void vec(const std::vector<T, Alloc>& v) {
     const std::size_t n = v.size();
     bytes(&n, sizeof n);
     if (n) bytes(v.data(), n * sizeof(T));

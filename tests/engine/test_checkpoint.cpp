@@ -56,7 +56,7 @@ Saved run_until(SlopeScene& s, std::int64_t stop_at) {
   return *saved;
 }
 
-bool same_bytes(const std::vector<joints::ContactHistory>& x, const std::vector<joints::ContactHistory>& y) {
+bool same_bytes(const HugePageVector<joints::ContactHistory>& x, const HugePageVector<joints::ContactHistory>& y) {
   return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0);
 }
 

@@ -56,8 +56,8 @@ Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
   return out;
 }
 
-template <class T>
-bool same_bytes(const std::vector<T>& x, const std::vector<T>& y) {
+template <class T, class Alloc>
+bool same_bytes(const std::vector<T, Alloc>& x, const std::vector<T, Alloc>& y) {
   return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(T)) == 0);
 }
 

@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 namespace talus::io {
 namespace {
 
-template <class T>
-bool same(const std::vector<T>& x, const std::vector<T>& y) {
+template <class T, class Alloc>
+bool same(const std::vector<T, Alloc>& x, const std::vector<T, Alloc>& y) {
   return x.size() == y.size() && (x.empty() || std::memcmp(static_cast<const void*>(x.data()), static_cast<const void*>(y.data()), x.size() * sizeof(T)) == 0);
 }
 
