@@ -30,6 +30,12 @@ namespace {
 /// pass skips its law and the gather its force. One definition for both, so that they cannot disagree.
 inline bool is_inert(double area, std::uint8_t law_uses_area) { return area == 0.0 && law_uses_area != 0; }
 
+// The re-detection tests of a kept sub-contact (compute()), `tolerance` = normal_margin_tolerance (r_a + r_b):
+// the normal-margin rule (its drift bounds any relative displacement of the blocks) and the approach rule (its
+// drift bounds how much deeper the pair got along its normal: re-detected once it could be tolerance / 2 deep).
+inline bool margin_exceeded(double drift, double margin, double tolerance) { return 2.0 * drift > margin + tolerance; }
+inline bool approach_exceeded(double overlap, double drift, double tolerance) { return overlap + drift > 0.5 * tolerance; }
+
 /// A new sub-contact first detected across a gap (interaction range > 0) was never in contact [overlap m,
 /// radii r_a + r_b m]: it is not bonded and carries no in-situ stress.
 inline bool born_across_gap(double overlap, double radii) { return overlap < -1e-12 * radii; }
@@ -312,18 +318,25 @@ void ContactModel::compute(World& world, double dt) {
     const double* drift = current_.drift.data();
     const double* margin = current_.normal_margin.data();
     const double* overlap = current_.overlap.data();
-    // The rule of each pair as the last law pass applied it; after a restart, from the restored list.
+    // The rule of each pair as the last law pass applied it; after a restart, from the restored list. The law
+    // pass evaluated the test of each sub-contact where it advanced its drift (exceeded_); after a restart it
+    // is evaluated here, on the same values.
     const bool flags = approach_valid_ && approach_.size() == pairs.size();
+    const bool tested = exceeded_valid_;
+    const std::uint8_t* exceeded = exceeded_.data();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
       if (begin == end) continue;
-      const double tolerance = settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
       bool flagged = false;
-      if (flags ? approach_[k] != 0 : kept_by_approach(world, k, false)) {
-        // Its drift bounds how much deeper it got along its normal: re-detected once it could be tolerance / 2 deep.
-        for (std::size_t s = begin; s < end && !flagged; ++s) flagged = overlap[s] + drift[s] > 0.5 * tolerance;
+      if (tested) {
+        for (std::size_t s = begin; s < end && !flagged; ++s) flagged = exceeded[s] != 0;
       } else {
-        for (std::size_t s = begin; s < end && !flagged; ++s) flagged = 2.0 * drift[s] > margin[s] + tolerance;
+        const double tolerance = settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
+        if (flags ? approach_[k] != 0 : kept_by_approach(world, k, false)) {
+          for (std::size_t s = begin; s < end && !flagged; ++s) flagged = approach_exceeded(overlap[s], drift[s], tolerance);
+        } else {
+          for (std::size_t s = begin; s < end && !flagged; ++s) flagged = margin_exceeded(drift[s], margin[s], tolerance);
+        }
       }
       if (flagged) {
         redetect_.push_back(pairs[k]);
@@ -897,6 +910,12 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   double* elastic = current_.elastic.data();
   std::uint8_t* events = current_.events.data();
   double* drift = current_.drift.data();
+  const double* margin = current_.normal_margin.data();
+  const double tolerance_factor = settings_.normal_margin_tolerance;
+  // The re-detection test of every sub-contact, evaluated here on the drift just advanced and read by the next
+  // compute() (nothing changes the drift, margin or overlap in between).
+  if (exceeded_.size() < storage) exceeded_.resize(storage);
+  std::uint8_t* exceeded = exceeded_.data();
   const std::uint8_t* keep = keep_.data();
   const std::uint8_t* fresh_flag = fresh_.data();
   const Vec3* normal_old = normal_old_.data();
@@ -926,7 +945,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   if (vector_kernel && m > 0)
     kernel = {A, B, world.position(0).data(), world.velocity(0).data(), world.angular_velocity(0).data(),
               world.radius_data(), point->data(), normal->data(), area, overlap, drift, reinterpret_cast<double*>(history),
-              force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h};
+              force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h, margin, exceeded,
+              tolerance_factor};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
   if (!approach_valid_ || approach_.size() != pair_total) classify_pairs(world);
   const std::uint8_t* approach = approach_.data();
@@ -959,6 +979,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         p += 0.5 * (va + vb) * h;
         point[s] = p;
       }
+      exceeded[s] = margin_exceeded(drift[s], margin[s], tolerance_factor * radii) ? 1 : 0;
       const Vec3 v_rel = Vec3(ub + wb.cross(p - xb)) - Vec3(ua + wa.cross(p - xa));
       joints::ContactKinematics k;
       k.normal = n;
@@ -1025,9 +1046,10 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     // geometry as detected until the pair is re-detected. Only its drift advances, so that the margin rule
     // re-detects the pair once it could have an area again; the bound is any point's, so one value per pair
     // (`pair_drift`, computed at its first such sub-contact of the chunk) serves all of them.
-    const auto inert = [&](std::size_t s, std::size_t q, double& pair_drift) {
+    const auto inert = [&](std::size_t s, std::size_t q, double& pair_drift, bool by_approach) {
       const bool advanced = advance_all || keep[s] != 0;
       const BodyId a = A[s], b = B[s];
+      const double tolerance = tolerance_factor * (world.radius(a) + world.radius(b));
       if (advanced) {
         if (std::isnan(pair_drift)) {
           const Vec3 xa = world.position(a), xb = world.position(b);
@@ -1045,6 +1067,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         elastic[s] = 0.0;
         events[s] = 0;
       }
+      exceeded[s] = (by_approach ? approach_exceeded(overlap[s], drift[s], tolerance) : margin_exceeded(drift[s], margin[s], tolerance)) ? 1 : 0;
       elastic_at[q] = slip_at[q] = viscous_at[q] = 0.0;
       geometry_at[q] = !advanced && book_geometry && area_old[s] != 0.0 ? -elastic_old[s] : 0.0;
     };
@@ -1086,14 +1109,18 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           // Kept (a pair's slots are detected together): only the drift advances. Its energies are +0, which
           // the chunk sums may skip without changing a bit (a sum from +0 never becomes -0).
           const std::size_t end = std::min(range_end, first + offset + left);
-          for (std::size_t s = first + offset; s < end; ++s) drift[s] += pair_drift;
+          const double tolerance = tolerance_factor * (world.radius(a) + world.radius(b));
+          for (std::size_t s = first + offset; s < end; ++s) {
+            drift[s] += pair_drift;
+            exceeded[s] = approach_exceeded(overlap[s], drift[s], tolerance) ? 1 : 0;
+          }
           left -= end - (first + offset);
           continue;
         }
       }
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (is_inert(area[s], uses_area[law_of[s]])) {
-          inert(s, q, pair_drift);
+          inert(s, q, pair_drift, approach[pair] != 0);
         } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
           if (s + kHistoryAhead < storage) {
             __builtin_prefetch(history + s + kHistoryAhead, 1);
@@ -1119,6 +1146,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum, geometry_sum};
   }
   vector_lanes_ += vector_lanes;
+  exceeded_valid_ = true;
   first_evaluation_ = false;
   double elastic_total = 0.0, slip_total = 0.0, viscous_total = 0.0;
   double geometry_total = geometry_step_;
@@ -1267,6 +1295,7 @@ void ContactModel::import_state(const ContactModelState& s) {
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
   approach_valid_ = false;
+  exceeded_valid_ = false;  // the re-detection tests are evaluated on the restored list
   if (!build_pair_index())
     throw InputError("contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "
                      "that is not a candidate pair of the restored broad phase");

@@ -272,6 +272,9 @@ class ContactModel : public Interactions {
   // for every pair by classify_pairs() after a rebuild or a new pair list, for the detected ones by write_pairs().
   std::vector<std::uint8_t> approach_;
   bool approach_valid_ = false;
+  // Per slot, set by the last law pass: 1 = its re-detection test (margin or approach rule) is exceeded.
+  HugePageVector<std::uint8_t> exceeded_;
+  bool exceeded_valid_ = false;
   std::vector<std::array<double, 4>> chunk_sums_;  // elastic, slip, viscous, geometry energy per fixed chunk [J]
   // detection bookkeeping
   std::vector<Vec3> detected_position_;

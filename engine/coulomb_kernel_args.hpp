@@ -50,6 +50,9 @@ struct KeptCoulombArgs {
   const int* law_of;           ///< law index per slot
   CoulombLaws laws;
   double h;                    ///< the last step [s] (the motion that advances the geometry)
+  const double* margin;        ///< per slot: the normal margin [m]
+  std::uint8_t* exceeded;      ///< per slot: 1 = 2 drift > margin + tolerance (r_a + r_b), the re-detection test
+  double tolerance;            ///< normal_margin_tolerance [-]
 };
 
 /// A kernel: steps the `count` (1 ... its lane width) sub-contacts `slots`; returns the mask of the lanes it

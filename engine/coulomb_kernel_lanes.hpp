@@ -147,6 +147,9 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
   done = S::mandnot(S::mand(slide, S::ones(table(g.laws.dilates))), done);  // dilation: scalar
   const unsigned mask = S::bits(done) & ((1u << count) - 1u);
   if (mask == 0) return 0;
+  // The re-detection test of the normal-margin rule on the advanced drift: 2 drift > margin + t (r_a + r_b).
+  const unsigned exceeded_mask = S::bits(
+      S::gt(S::mul(S::set1(2.0), drift), S::add(S::gather(g.margin, slot1), S::mul(S::set1(g.tolerance), radii))));
   // The quantities of sliding and of opening lanes are computed only when some lane slides or opens: each
   // costs divisions, the slowest vector operations, and most batches do neither.
   const unsigned open_mask = S::bits(open), slide_mask = S::bits(slide);
@@ -195,6 +198,7 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
     g.normal_force[sl] = out[14][l];
     g.elastic[sl] = out[15][l];
     g.events[sl] = (open_mask >> l & 1u) ? kEventSeparated : (slide_mask >> l & 1u) ? kEventSlipping : 0;
+    g.exceeded[sl] = static_cast<std::uint8_t>(exceeded_mask >> l & 1u);
     if (slide_mask >> l & 1u) hs[kHistoryPlasticShear] += out[17][l];
     slip[l] = out[16][l];
   }
