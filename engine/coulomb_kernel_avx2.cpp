@@ -1,56 +1,9 @@
 // The law kernel with 4 lanes (AVX2); compiled with -mavx2 -ffp-contract=off (engine/CMakeLists.txt), and
 // called only where the CPU has AVX2 (engine/coulomb_kernel.cpp).
-#include <immintrin.h>
-
 #include "engine/coulomb_kernel_lanes.hpp"
+#include "engine/lanes_avx2.hpp"
 
 namespace talus::engine::detail {
-namespace {
-
-struct Avx2 {
-  static constexpr int W = 4;
-  using D = __m256d;
-  using M = __m256d;  // all bits set in a true lane
-  using I = __m256i;
-  static D set1(double x) { return _mm256_set1_pd(x); }
-  static D add(D a, D b) { return _mm256_add_pd(a, b); }
-  static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
-  static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
-  static D div(D a, D b) { return _mm256_div_pd(a, b); }
-  static D sqrt(D a) { return _mm256_sqrt_pd(a); }
-  static D max(D a, D b) { return _mm256_max_pd(a, b); }
-  static D min(D a, D b) { return _mm256_min_pd(a, b); }
-  static D abs(D a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
-  static M lt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
-  static M gt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
-  static M neq(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
-  static M mand(M a, M b) { return _mm256_and_pd(a, b); }
-  static M mor(M a, M b) { return _mm256_or_pd(a, b); }
-  static M mandnot(M a, M b) { return _mm256_andnot_pd(a, b); }
-  static D blend(D a, D b, M m) { return _mm256_blendv_pd(a, b, m); }
-  static D zero_where(M m, D x) { return _mm256_andnot_pd(m, x); }
-  static D keep_where(M m, D x) { return _mm256_and_pd(m, x); }
-  static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
-  static I index(const long long (&v)[W]) { return _mm256_set_epi64x(v[3], v[2], v[1], v[0]); }
-  // The masked forms: GCC 12 warns that the unmasked ones read an undefined source (-Wuninitialized).
-  static D gather(const double* base, I index) {
-    return _mm256_mask_i64gather_pd(_mm256_setzero_pd(), base, index, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
-  }
-  // Most batches have one law for all four lanes, read with a broadcast.
-  static D law(const double* table, const int (&l)[W], bool same) {
-    if (same) return _mm256_broadcast_sd(table + l[0]);
-    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), table, _mm_set_epi32(l[3], l[2], l[1], l[0]),
-                                    _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
-  }
-  static M residual(D state) {
-    const __m256i r = _mm256_set1_epi64x(kStateResidual);
-    return _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_castpd_si256(state), r), r));
-  }
-  static M ones(D x) { return x; }
-  static void store(double* p, D x) { _mm256_store_pd(p, x); }
-};
-
-}  // namespace
 
 unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
   return lanes::kept_coulomb<Avx2>(g, slots, count, slip);
