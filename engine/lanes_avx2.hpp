@@ -1,5 +1,5 @@
 #pragma once
-/// The 4-lane type (AVX2) of the vector kernels (engine/coulomb_kernel_lanes.hpp).
+/// The 4-lane type (AVX2) of the vector kernels (engine/coulomb_kernel_lanes.hpp, engine/free_body_kernel_lanes.hpp).
 /// Included only by the units compiled with -mavx2 -ffp-contract=off. Like the kernels it includes only plain
 /// headers (engine/coulomb_kernel_args.hpp says why), and its type has internal linkage: no other unit shares it.
 #include <immintrin.h>
@@ -15,6 +15,7 @@ struct Avx2 {
   using M = __m256d;  // all bits set in a true lane
   using I = __m256i;
   static D set1(double x) { return _mm256_set1_pd(x); }
+  static D loadu(const double* p) { return _mm256_loadu_pd(p); }
   static D add(D a, D b) { return _mm256_add_pd(a, b); }
   static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
   static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
@@ -23,6 +24,7 @@ struct Avx2 {
   static D max(D a, D b) { return _mm256_max_pd(a, b); }
   static D min(D a, D b) { return _mm256_min_pd(a, b); }
   static D abs(D a) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a); }
+  static D neg(D a) { return _mm256_xor_pd(_mm256_set1_pd(-0.0), a); }
   static M lt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
   static M gt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
   static M neq(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
@@ -50,6 +52,40 @@ struct Avx2 {
   }
   static M ones(D x) { return x; }
   static void store(double* p, D x) { _mm256_store_pd(p, x); }
+  // W consecutive 3-vectors (12 doubles at p, lane l at p + 3 l) to and from one register per component:
+  // a = (x0 y0 z0 x1), b = (y1 z1 x2 y2), c = (z2 x3 y3 z3) <-> P = (x0 y0 x2 y2), Q = (z0 x1 z2 x3),
+  // R = (y1 z1 y3 z3) by 128-bit halves <-> x, y, z by elements.
+  static void load3(const double* p, D& x, D& y, D& z) {
+    const D a = _mm256_loadu_pd(p), b = _mm256_loadu_pd(p + 4), c = _mm256_loadu_pd(p + 8);
+    const D P = _mm256_permute2f128_pd(a, b, 0x30), Q = _mm256_permute2f128_pd(a, c, 0x21);
+    const D R = _mm256_permute2f128_pd(b, c, 0x30);
+    x = _mm256_shuffle_pd(P, Q, 0b1010);
+    y = _mm256_shuffle_pd(P, R, 0b0101);
+    z = _mm256_shuffle_pd(Q, R, 0b1010);
+  }
+  static void store3(double* p, D x, D y, D z) {
+    const D P = _mm256_unpacklo_pd(x, y), Q = _mm256_shuffle_pd(z, x, 0b1010), R = _mm256_unpackhi_pd(y, z);
+    _mm256_storeu_pd(p, _mm256_permute2f128_pd(P, Q, 0x20));
+    _mm256_storeu_pd(p + 4, _mm256_permute2f128_pd(R, P, 0x30));
+    _mm256_storeu_pd(p + 8, _mm256_permute2f128_pd(Q, R, 0x31));
+  }
+  // W consecutive 4-vectors (16 doubles at p, lane l at p + 4 l): a 4 x 4 transpose, its own inverse.
+  static void transpose4(D& a, D& b, D& c, D& d) {
+    const D t0 = _mm256_unpacklo_pd(a, b), t1 = _mm256_unpackhi_pd(a, b);
+    const D t2 = _mm256_unpacklo_pd(c, d), t3 = _mm256_unpackhi_pd(c, d);
+    a = _mm256_permute2f128_pd(t0, t2, 0x20);
+    b = _mm256_permute2f128_pd(t1, t3, 0x20);
+    c = _mm256_permute2f128_pd(t0, t2, 0x31);
+    d = _mm256_permute2f128_pd(t1, t3, 0x31);
+  }
+  static void load4(const double* p, D& x, D& y, D& z, D& w) {
+    x = _mm256_loadu_pd(p), y = _mm256_loadu_pd(p + 4), z = _mm256_loadu_pd(p + 8), w = _mm256_loadu_pd(p + 12);
+    transpose4(x, y, z, w);
+  }
+  static void store4(double* p, D x, D y, D z, D w) {
+    transpose4(x, y, z, w);
+    _mm256_storeu_pd(p, x), _mm256_storeu_pd(p + 4, y), _mm256_storeu_pd(p + 8, z), _mm256_storeu_pd(p + 12, w);
+  }
 };
 
 }  // namespace

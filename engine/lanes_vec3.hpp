@@ -1,5 +1,5 @@
 #pragma once
-/// 3-vectors of lanes for the vector kernels (engine/coulomb_kernel_lanes.hpp):
+/// 3-vectors of lanes for the vector kernels (engine/coulomb_kernel_lanes.hpp, engine/free_body_kernel_lanes.hpp):
 /// lane l of each component is one element. Plain templates over a lane type S (engine/lanes_avx2.hpp,
 /// engine/lanes_avx512.hpp); includes nothing.
 

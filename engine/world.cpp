@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "engine/free_body_kernel.hpp"
 #include "engine/rotation.hpp"
 
 namespace talus::engine {
@@ -17,6 +18,9 @@ namespace {
 /// Bodies per chunk of the deterministic sums: every energy sum is taken per chunk in body order and the
 /// chunk sums are added in chunk order, so the result does not depend on the number of threads.
 constexpr int kChunk = 128;
+
+// The free-body kernel reads the per-body vectors as 3 doubles each and the orientations as 4 (x, y, z, w).
+static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double));
 
 double surface_area(const blocks::Polyhedron& p) {
   double area = 0.0;
@@ -248,6 +252,13 @@ void World::step(double dt) {
   check_stability(dt);
 }
 
+void World::set_integrate_simd_lanes(int lanes) {
+  if (lanes != 0 && lanes != 1 && lanes != 4 && lanes != 8)
+    throw InputError("integrate simd lanes must be 0 (the widest), 1 (the scalar path), 4 or 8, got " +
+                     std::to_string(lanes));
+  integrate_simd_lanes_ = lanes;
+}
+
 void World::integrate(double dt) {
   Stopwatch sw;
   const int n = body_count();
@@ -258,12 +269,44 @@ void World::integrate(double dt) {
   const double alpha = alpha_;
   const bool combined = damping_ == DampingKind::Combined;
   const Vec3 g = gravity_;
+  // Runs of `width` free blocks go through the vector kernel, bitwise the scalar path (engine/free_body_kernel.hpp);
+  // the lanes it hands back, and the blocks after the last full run of a chunk, through the scalar path.
+  int width = 0;
+  const detail::FreeBodyKernel kernel = detail::free_body_kernel(integrate_simd_lanes_, width);
+  detail::FreeBodyArgs args{};
+  if (kernel && n > 0) {
+    const detail::FreeBodyDamping damping = !(alpha > 0) ? detail::FreeBodyDamping::None
+                                            : combined   ? detail::FreeBodyDamping::Combined
+                                                         : detail::FreeBodyDamping::Local;
+    args = {.fixed = fixed_.data(),
+            .mass = mass_.data(),
+            .inv_mass = inv_mass_.data(),
+            .inertia = inertia_[0].data(),
+            .applied_force = applied_force_[0].data(),
+            .boundary_force = boundary_force_[0].data(),
+            .applied_torque = applied_torque_[0].data(),
+            .boundary_torque = boundary_torque_[0].data(),
+            .contact_force = contact_force_[0].data(),
+            .contact_torque = contact_torque_[0].data(),
+            .position = position_[0].data(),
+            .velocity = velocity_[0].data(),
+            .angular_momentum = angular_momentum_[0].data(),
+            .orientation = orientation_[0].coeffs().data(),
+            .omega = omega_[0].data(),
+            .force = force_[0].data(),
+            .torque = torque_[0].data(),
+            .gravity = {g.x(), g.y(), g.z()},
+            .kick = h,
+            .dt = dt,
+            .alpha = alpha,
+            .damping = damping};
+  }
+  std::uint64_t vector_lanes = 0;
 
-#pragma omp parallel for schedule(static) if (chunks > 1)
+#pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1)
   for (int c = 0; c < chunks; ++c) {
     std::array<double, 5> s{0, 0, 0, 0, 0};
-    const int end = std::min(n, (c + 1) * kChunk);
-    for (int i = c * kChunk; i < end; ++i) {
+    const auto step_body = [&](int i) {
       if (fixed_[i]) {
         velocity_[i] = prescribed_velocity_[i];
         omega_[i] = prescribed_omega_[i];
@@ -273,7 +316,7 @@ void World::integrate(double dt) {
         torque_[i] = contact_torque_[i];
         position_[i] += dt * velocity_[i];
         rotate_prescribed(orientation_[i], omega_[i], dt);
-        continue;
+        return;
       }
       const Vec3 f_grav = mass_[i] * g;
       const Vec3 f_load = applied_force_[i] + boundary_force_[i];
@@ -314,9 +357,35 @@ void World::integrate(double dt) {
       rotate_free_body(orientation_[i], angular_momentum_[i], inertia_[i], dt);
       omega_[i] = angular_velocity_of(orientation_[i], angular_momentum_[i], inertia_[i]);
       s[0] += 0.5 * velocity_[i].squaredNorm() / inv_mass_[i] + 0.5 * omega_[i].dot(angular_momentum_[i]);
-    }
+    };
+    const int end = std::min(n, (c + 1) * kChunk);
+    int i = c * kChunk;
+    if (kernel)
+      for (; i + width <= end; i += width) {
+        alignas(64) double e[detail::kFreeBodyEnergies * detail::kFreeBodyMaxLanes];
+        const unsigned done = kernel(args, i, e);
+        vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
+        for (int l = 0; l < width; ++l) {
+          if (!(done >> l & 1u)) {
+            step_body(i + l);
+            continue;
+          }
+          // The scalar path's additions in its order (body order within the chunk).
+          const auto at = [&](int row) { return e[row * width + l]; };
+          s[1] += at(detail::kGravityWork);
+          s[2] += at(detail::kAppliedForceWork);
+          s[3] += at(detail::kDampingForceWork);
+          s[4] += at(detail::kContactForceWork);
+          s[2] += at(detail::kAppliedTorqueWork);
+          s[3] += at(detail::kDampingTorqueWork);
+          s[4] += at(detail::kContactTorqueWork);
+          s[0] += at(detail::kKinetic);
+        }
+      }
+    for (; i < end; ++i) step_body(i);
     sums[static_cast<std::size_t>(c)] = s;
   }
+  integrate_vector_lanes_ += vector_lanes;
   std::array<double, 5> total{0, 0, 0, 0, 0};
   for (const auto& s : sums)
     for (int k = 0; k < 5; ++k) total[k] += s[k];

@@ -145,6 +145,13 @@ class World {
   void set_damping(DampingKind kind, double alpha);
   DampingKind damping_kind() const { return damping_; }
   double damping_coefficient() const { return alpha_; }
+  /// Lanes of the free-block kernel of integrate (engine/free_body_kernel.hpp): 0 = the widest the CPU runs (8
+  /// with AVX-512, else 4 with AVX2), 1 = the scalar path only, 4 or 8 = that width (the scalar path where the
+  /// CPU lacks it). The results do not depend on it. Throws InputError for any other value.
+  void set_integrate_simd_lanes(int lanes);
+  int integrate_simd_lanes() const { return integrate_simd_lanes_; }
+  /// Free-block steps done by that kernel since construction (the others by the scalar path).
+  std::uint64_t integrate_vector_lanes() const { return integrate_vector_lanes_; }
   /// Boundary face loads, applied every step (replacing any earlier set). Throws InputError on a body or
   /// face index out of range or a non-finite load.
   void set_boundary_loads(std::vector<BoundaryFaceLoad> loads);
@@ -234,6 +241,8 @@ class World {
   Vec3 gravity_;
   DampingKind damping_ = DampingKind::None;
   double alpha_ = 0.0;
+  int integrate_simd_lanes_ = 0;
+  std::uint64_t integrate_vector_lanes_ = 0;
   std::vector<BoundaryFaceLoad> boundary_loads_;  // [[boundary]] face loads (state for checkpoints)
   std::vector<BoundaryFaceGeometry> boundary_geometry_;  // one per boundary_loads_ entry (derived)
   std::unique_ptr<Interactions> interactions_;

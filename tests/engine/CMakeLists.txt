@@ -8,3 +8,4 @@ talus_add_test(test_engine_checkpoint SOURCES test_checkpoint.cpp LIBS talus_eng
 talus_add_test(test_engine_loads SOURCES test_damping.cpp test_boundary.cpp test_tension_range.cpp LIBS talus_engine talus_io)
 talus_add_test(test_engine_geometry_update SOURCES test_geometry_update.cpp LIBS talus_engine talus_blocks)
 talus_add_test(test_engine_coulomb_kernel SOURCES test_coulomb_kernel.cpp LIBS talus_engine talus_blocks)
+talus_add_test(test_engine_free_body_kernel SOURCES test_free_body_kernel.cpp LIBS talus_engine talus_blocks)
