@@ -321,7 +321,7 @@ void ContactModel::compute(World& world, double dt) {
     // The rule of each pair as the last law pass applied it; after a restart, from the restored list. The law
     // pass evaluated the test of each sub-contact where it advanced its drift (exceeded_); after a restart it
     // is evaluated here, on the same values.
-    const bool flags = approach_valid_ && approach_.size() == pairs.size();
+    const bool flags = pair_rule_valid_ && pair_rule_.size() == pairs.size();
     const bool tested = exceeded_valid_;
     const std::uint8_t* exceeded = exceeded_.data();
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -332,7 +332,7 @@ void ContactModel::compute(World& world, double dt) {
         for (std::size_t s = begin; s < end && !flagged; ++s) flagged = exceeded[s] != 0;
       } else {
         const double tolerance = settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
-        if (flags ? approach_[k] != 0 : kept_by_approach(world, k, false)) {
+        if (flags ? pair_rule_[k] == kPairApproach : kept_by_approach(world, k, false)) {
           for (std::size_t s = begin; s < end && !flagged; ++s) flagged = approach_exceeded(overlap[s], drift[s], tolerance);
         } else {
           for (std::size_t s = begin; s < end && !flagged; ++s) flagged = margin_exceeded(drift[s], margin[s], tolerance);
@@ -716,7 +716,7 @@ void ContactModel::detect(World& world, bool full) {
   indexed_pairs_ = pairs;
   pair_index_valid_ = true;
   layout_changed_ = true;
-  approach_valid_ = false;  // classify_pairs() once the law indices are rebuilt
+  pair_rule_valid_ = false;  // classify_pairs() once the law indices are rebuilt
   world.stage_times().add("contacts.list", sw.seconds());
 }
 
@@ -812,8 +812,8 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
     if (count > old) tail = last;
     touched_.push_back({first, last});
   }
-  if (approach_valid_)
-    for (std::size_t k : detected) approach_[k] = kept_by_approach(world, k, true) ? 1 : 0;
+  if (pair_rule_valid_)
+    for (std::size_t k : detected) pair_rule_[k] = pair_rule(world, k);
   index_chunks();
   world.stage_times().add("contacts.list", sw.seconds());
 }
@@ -883,10 +883,21 @@ void ContactModel::index_sub_contacts(const World& world) {
   layout_changed_ = false;
 }
 
+std::uint8_t ContactModel::pair_rule(const World& world, std::size_t k) const {
+  if (kept_by_approach(world, k, true)) return kPairApproach;
+  const std::size_t begin = pair_begin_[k], end = begin + pair_count_[k];
+  if (begin == end) return kPairGeneral;
+  for (std::size_t s = begin; s < end; ++s) {
+    const std::size_t law = static_cast<std::size_t>(law_of_[s]);
+    if (is_inert(current_.area[s], law_uses_area_[law]) || !coulomb_table_.is_coulomb[law]) return kPairGeneral;
+  }
+  return kPairCoulomb;
+}
+
 void ContactModel::classify_pairs(const World& world) {
-  approach_.resize(pair_count_.size());
-  for (std::size_t k = 0; k < pair_count_.size(); ++k) approach_[k] = kept_by_approach(world, k, true) ? 1 : 0;
-  approach_valid_ = true;
+  pair_rule_.resize(pair_count_.size());
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) pair_rule_[k] = pair_rule(world, k);
+  pair_rule_valid_ = true;
 }
 
 void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all) {
@@ -948,8 +959,13 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
               force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h, margin, exceeded,
               tolerance_factor};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
-  if (!approach_valid_ || approach_.size() != pair_total) classify_pairs(world);
-  const std::uint8_t* approach = approach_.data();
+  if (!pair_rule_valid_ || pair_rule_.size() != pair_total) classify_pairs(world);
+  const std::uint8_t* rule = pair_rule_.data();
+  // |w| r of every block [m/s] (the approach rule's bound of a support point's turn), once per block.
+  spin_reach_.resize(static_cast<std::size_t>(world.body_count()));
+  for (BodyId i = 0; i < world.body_count(); ++i)
+    spin_reach_[static_cast<std::size_t>(i)] = world.angular_velocity(i).norm() * world.radius(i);
+  const double* spin_reach = spin_reach_.data();
   std::uint64_t vector_lanes = 0;
 #pragma omp parallel for schedule(static) reduction(+ : vector_lanes) if (chunks > 1 && static_cast<std::ptrdiff_t>(m) >= kParallelMin)
   for (std::ptrdiff_t c = 0; c < static_cast<std::ptrdiff_t>(chunks); ++c) {
@@ -1097,14 +1113,29 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (pair >= pair_total) break;
       const std::size_t range_end = pair_begin[pair] + pair_count[pair];
       double pair_drift = std::numeric_limits<double>::quiet_NaN();  // computed at its first inert sub-contact
-      if (approach[pair]) {
+      const std::size_t first = pair_begin[pair];
+      if (rule[pair] == kPairCoulomb && vector_kernel && (advance_all || keep[first] != 0)) {
+        // Kept and all LinearCoulomb with an area: every sub-contact goes to the vector kernel.
+        const std::size_t end = std::min(range_end, first + offset + left);
+        for (std::size_t s = first + offset; s < end; ++s, ++q) {
+          if (s + kHistoryAhead < storage) {
+            __builtin_prefetch(history + s + kHistoryAhead, 1);
+            // A sub-contact that slipped last step will likely slip again and add to its plastic shear, in the
+            // record's second cache line.
+            if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
+          }
+          lane_slot[lanes] = s, lane_at[lanes] = q;
+          if (++lanes == width) run_lanes();
+        }
+        left -= end - (first + offset);
+        continue;
+      }
+      if (rule[pair] == kPairApproach) {
         // An inert pair under the approach rule (compute()): its drift is a bound of how much deeper it gets
         // along its normal n, from the motion of the centroids and the turn of each block about its own:
         // (n.(v_a - v_b) + |w_a| r_a + |w_b| r_b) h.
-        const std::size_t first = pair_begin[pair];
         const BodyId a = A[first], b = B[first];
-        pair_drift = (normal[first].dot(world.velocity(a) - world.velocity(b)) +
-                      world.angular_velocity(a).norm() * world.radius(a) + world.angular_velocity(b).norm() * world.radius(b)) * h;
+        pair_drift = (normal[first].dot(world.velocity(a) - world.velocity(b)) + spin_reach[a] + spin_reach[b]) * h;
         if (advance_all || keep[first] != 0) {
           // Kept (a pair's slots are detected together): only the drift advances. Its energies are +0, which
           // the chunk sums may skip without changing a bit (a sum from +0 never becomes -0).
@@ -1120,7 +1151,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       }
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (is_inert(area[s], uses_area[law_of[s]])) {
-          inert(s, q, pair_drift, approach[pair] != 0);
+          inert(s, q, pair_drift, rule[pair] == kPairApproach);
         } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
           if (s + kHistoryAhead < storage) {
             __builtin_prefetch(history + s + kHistoryAhead, 1);
@@ -1175,7 +1206,7 @@ void ContactModel::gather(World& world) {
   const double* area = current_.area.data();
   const int* law_of = law_of_.data();
   const std::uint8_t* uses_area = law_uses_area_.data();
-  const std::uint8_t* approach = approach_.data();  // classified by the law pass
+  const std::uint8_t* rule = pair_rule_.data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
@@ -1185,7 +1216,7 @@ void ContactModel::gather(World& world) {
       const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
       // A pair whose sub-contacts are all inert (area 0: a degenerate polygon of coplanar faces, see
       // evaluate_laws) has force 0 at every point: its points and forces are not read.
-      if (approach[k]) continue;
+      if (rule[k] == kPairApproach) continue;
       bool inert = true;
       for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k] && inert; ++s)
         inert = is_inert(area[s], uses_area[law_of[s]]);
@@ -1294,7 +1325,7 @@ void ContactModel::import_state(const ContactModelState& s) {
   geometry_ = s.geometry;
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
-  approach_valid_ = false;
+  pair_rule_valid_ = false;
   exceeded_valid_ = false;  // the re-detection tests are evaluated on the restored list
   if (!build_pair_index())
     throw InputError("contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "

@@ -196,7 +196,9 @@ class ContactModel : public Interactions {
   /// inert under a law that carries no tension, none deeper than tolerance (r_a + r_b) / 4 at detection.
   /// Law indices from law_of_, or (law_indexed false: a list restored from a checkpoint) from the features.
   bool kept_by_approach(const World& world, std::size_t k, bool law_indexed) const;
-  /// approach_ of every pair from the current list (law_of_ valid); approach_valid_ = true.
+  /// pair_rule_ of pair k from the current list (law_of_ valid).
+  std::uint8_t pair_rule(const World& world, std::size_t k) const;
+  /// pair_rule_ of every pair; pair_rule_valid_ = true.
   void classify_pairs(const World& world);
   void gather(World& world);
 
@@ -267,11 +269,15 @@ class ContactModel : public Interactions {
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;
   bool layout_changed_ = true;
-  // Per broad-phase pair: 1 = kept_by_approach (its drift is the approach bound). Depends only on the pair's
-  // sub-contacts as detected (the geometry of inert ones is not advanced), so it is set when they are written:
-  // for every pair by classify_pairs() after a rebuild or a new pair list, for the detected ones by write_pairs().
-  std::vector<std::uint8_t> approach_;
-  bool approach_valid_ = false;
+  // Per broad-phase pair, how the law pass steps it: kPairApproach = kept_by_approach (its drift is the approach
+  // bound), kPairCoulomb = every sub-contact LinearCoulomb with an area (the vector kernel's while kept), else
+  // kPairGeneral. Depends only on the pair's sub-contacts as detected (the geometry of inert ones is not
+  // advanced), so it is set when they are written: for every pair by classify_pairs() after a rebuild or a new
+  // pair list, for the detected ones by write_pairs().
+  static constexpr std::uint8_t kPairGeneral = 0, kPairApproach = 1, kPairCoulomb = 2;
+  std::vector<std::uint8_t> pair_rule_;
+  std::vector<double> spin_reach_;  // per block, scratch of the law pass: |w| r [m/s]
+  bool pair_rule_valid_ = false;
   // Per slot, set by the last law pass: 1 = its re-detection test (margin or approach rule) is exceeded.
   HugePageVector<std::uint8_t> exceeded_;
   bool exceeded_valid_ = false;
