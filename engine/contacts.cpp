@@ -513,6 +513,7 @@ void ContactModel::index_chunks() {
 }
 
 void ContactModel::compact() {
+  reserve_storage(live_);  // the list has grown since the last full detection: room again, before the copy
   // Copy the list in key order into the other buffer (with the per-slot arrays of the law pass).
   previous_.resize(live_);
   previous_normal_old_.resize(live_);
@@ -547,8 +548,10 @@ void ContactModel::reserve_storage(std::size_t count) {
   // (a copy of the list plus the page faults of the new one: twice in the RockMass 22^3 benchmark window,
   // 45-51 ms each), the first compaction writes into fresh memory, and the growing end faults in huge pages
   // (core/huge_pages.hpp) during the steps.
-  const std::size_t room = count + count / 4 + 4 * kChunk;
-  if (current_.history.capacity() >= room && previous_.history.capacity() >= room) return;
+  // A quarter more than the list, renewed only once less than a sixteenth is left (growth between compactions
+  // is at most 1/32 plus one detection's pairs).
+  const std::size_t need = count + count / 16 + 4 * kChunk, room = count + count / 4 + 4 * kChunk;
+  if (current_.history.capacity() >= need && previous_.history.capacity() >= need) return;
   // Capacity `room` with its pages touched, each array's size and contents unchanged.
   const auto touch = [room](auto&... v) {
     const auto one = [room](auto& x) {
