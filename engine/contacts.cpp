@@ -1220,7 +1220,7 @@ void ContactModel::gather(World& world) {
       // A pair whose sub-contacts are all inert (area 0: a degenerate polygon of coplanar faces, see
       // evaluate_laws) has force 0 at every point: its points and forces are not read.
       if (rule[k] == kPairApproach) continue;
-      bool inert = true;
+      bool inert = rule[k] != kPairCoulomb;  // a kPairCoulomb pair has an area
       for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k] && inert; ++s)
         inert = is_inert(area[s], uses_area[law_of[s]]);
       if (inert) continue;
