@@ -318,9 +318,8 @@ void ContactModel::compute(World& world, double dt) {
     const double* drift = current_.drift.data();
     const double* margin = current_.normal_margin.data();
     const double* overlap = current_.overlap.data();
-    // The rule of each pair as the last law pass applied it; after a restart, from the restored list. The law
-    // pass evaluated the test of each sub-contact where it advanced its drift (exceeded_); after a restart it
-    // is evaluated here, on the same values.
+    // The law pass evaluated the test of each sub-contact where it advanced its drift (exceeded_). After a
+    // restart it is evaluated here, on the same values, with the rule of each pair from the restored list.
     const bool flags = pair_rule_valid_ && pair_rule_.size() == pairs.size();
     const bool tested = exceeded_valid_;
     const std::uint8_t* exceeded = exceeded_.data();
