@@ -4,6 +4,7 @@
 #include <cstring>
 #include <variant>
 
+#include "engine/simd_dispatch.hpp"
 #include "joints/contact_state.hpp"
 
 namespace talus::engine::detail {
@@ -52,12 +53,7 @@ CoulombLaws view(const CoulombTable& t) {
 }
 
 KeptCoulombKernel kept_coulomb_kernel(int lanes, int& lanes_out) {
-  static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  static const bool has_avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-  lanes_out = 0;
-  if (has_avx512 && (lanes == 0 || lanes == 8)) return lanes_out = 8, kept_coulomb_avx512;
-  if (has_avx2 && (lanes == 0 || lanes == 4)) return lanes_out = 4, kept_coulomb_avx2;
-  return nullptr;
+  return widest_kernel<KeptCoulombKernel>(lanes, lanes_out, kept_coulomb_avx512, kept_coulomb_avx2);
 }
 
 }  // namespace talus::engine::detail
