@@ -1090,6 +1090,13 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       geometry_at[q] = !advanced && book_geometry && area_old[s] != 0.0 ? -elastic_old[s] : 0.0;
     };
     const std::uint8_t* uses_area = law_uses_area_.data();
+    // The history record kHistoryAhead slots on; of a sub-contact that slipped in the last step (and will
+    // likely slip again) also its second cache line, where a slip adds to the plastic shear.
+    const auto prefetch_history = [&](std::size_t s) {
+      if (s + kHistoryAhead >= storage) return;
+      __builtin_prefetch(history + s + kHistoryAhead, 1);
+      if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
+    };
     std::size_t lane_slot[8], lane_at[8];
     int lanes = 0;
     const auto run_lanes = [&]() {
@@ -1120,12 +1127,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         // Kept and all LinearCoulomb with an area: every sub-contact goes to the vector kernel.
         const std::size_t end = std::min(range_end, first + offset + left);
         for (std::size_t s = first + offset; s < end; ++s, ++q) {
-          if (s + kHistoryAhead < storage) {
-            __builtin_prefetch(history + s + kHistoryAhead, 1);
-            // A sub-contact that slipped last step will likely slip again and add to its plastic shear, in the
-            // record's second cache line.
-            if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
-          }
+          prefetch_history(s);
           lane_slot[lanes] = s, lane_at[lanes] = q;
           if (++lanes == width) run_lanes();
         }
@@ -1155,12 +1157,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         if (is_inert(area[s], uses_area[law_of[s]])) {
           inert(s, q, pair_drift, rule[pair] == kPairApproach);
         } else if (vector_kernel && (advance_all || keep[s] != 0) && is_coulomb[law_of[s]]) {
-          if (s + kHistoryAhead < storage) {
-            __builtin_prefetch(history + s + kHistoryAhead, 1);
-            // A sub-contact that slipped last step will likely slip again and add to its plastic shear, in the
-            // record's second cache line.
-            if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
-          }
+          prefetch_history(s);
           lane_slot[lanes] = s, lane_at[lanes] = q;
           if (++lanes == width) run_lanes();
         } else {
