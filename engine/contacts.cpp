@@ -87,39 +87,11 @@ void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count
 void SubContactArrays::clear() { resize(0); }
 
 void SubContactArrays::reserve(std::size_t n) {
-  a.reserve(n);
-  b.reserve(n);
-  feature.reserve(n);
-  type.reserve(n);
-  point.reserve(n);
-  normal.reserve(n);
-  area.reserve(n);
-  overlap.reserve(n);
-  history.reserve(n);
-  force.reserve(n);
-  normal_force.reserve(n);
-  elastic.reserve(n);
-  events.reserve(n);
-  normal_margin.reserve(n);
-  drift.reserve(n);
+  for_each_array([n](auto& v) { v.reserve(n); });
 }
 
 void SubContactArrays::resize(std::size_t n) {
-  a.resize(n);
-  b.resize(n);
-  feature.resize(n);
-  type.resize(n);
-  point.resize(n);
-  normal.resize(n);
-  area.resize(n);
-  overlap.resize(n);
-  history.resize(n);
-  force.resize(n);
-  normal_force.resize(n);
-  elastic.resize(n);
-  events.resize(n);
-  normal_margin.resize(n);
-  drift.resize(n);
+  for_each_array([n](auto& v) { v.resize(n); });
 }
 
 namespace {
@@ -552,23 +524,17 @@ void ContactModel::reserve_storage(std::size_t count) {
   const std::size_t need = count + count / 16 + 4 * kChunk, room = count + count / 4 + 4 * kChunk;
   if (current_.history.capacity() >= need && previous_.history.capacity() >= need) return;
   // Capacity `room` with its pages touched, each array's size and contents unchanged.
-  const auto touch = [room](auto&... v) {
-    const auto one = [room](auto& x) {
-      const std::size_t size = x.size();
-      x.reserve(room);
-      x.resize(room);
-      x.resize(size);
-    };
-    (one(v), ...);
+  const auto touch = [room](auto& x) {
+    const std::size_t size = x.size();
+    x.reserve(room);
+    x.resize(room);
+    x.resize(size);
   };
-  touch(current_.a, current_.b, current_.feature, current_.type, current_.point, current_.normal, current_.area,
-        current_.overlap, current_.history, current_.force, current_.normal_force, current_.elastic, current_.events,
-        current_.normal_margin, current_.drift, normal_old_, area_old_, elastic_old_, effective_mass_, law_of_, fresh_,
-        keep_);
-  touch(previous_.a, previous_.b, previous_.feature, previous_.type, previous_.point, previous_.normal, previous_.area,
-        previous_.overlap, previous_.history, previous_.force, previous_.normal_force, previous_.elastic,
-        previous_.events, previous_.normal_margin, previous_.drift, previous_normal_old_, previous_effective_mass_,
-        previous_law_of_, previous_fresh_, previous_keep_);
+  current_.for_each_array(touch);
+  previous_.for_each_array(touch);
+  touch(normal_old_), touch(area_old_), touch(elastic_old_), touch(effective_mass_), touch(law_of_), touch(fresh_);
+  touch(keep_), touch(previous_normal_old_), touch(previous_effective_mass_), touch(previous_law_of_);
+  touch(previous_fresh_), touch(previous_keep_);
 }
 
 void ContactModel::detect(World& world, bool full) {

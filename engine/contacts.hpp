@@ -107,6 +107,12 @@ struct SubContactArrays {
   void clear();
   void resize(std::size_t n);
   void reserve(std::size_t n);
+  /// Calls f(v) for every per-slot array v (one list of them for resize, reserve and the storage's room).
+  template <class F>
+  void for_each_array(F&& f) {
+    f(a), f(b), f(feature), f(type), f(point), f(normal), f(area), f(overlap), f(history), f(force), f(normal_force);
+    f(elastic), f(events), f(normal_margin), f(drift);
+  }
 };
 
 class ContactModel : public Interactions {
