@@ -36,15 +36,17 @@ struct Avx2 {
   static D keep_where(M m, D x) { return _mm256_and_pd(m, x); }
   static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
   static I index(const long long (&v)[W]) { return _mm256_set_epi64x(v[3], v[2], v[1], v[0]); }
-  // The masked forms: GCC 12 warns that the unmasked ones read an undefined source (-Wuninitialized).
+  // Gathers as four scalar loads, not vgatherqpd: on AMD Zen 3 (family 25) the instruction is slower than the
+  // loads, and the law pass 11 % slower with it (docs/performance/engine.md, "Session 11"). Same values.
   static D gather(const double* base, I index) {
-    return _mm256_mask_i64gather_pd(_mm256_setzero_pd(), base, index, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+    alignas(32) long long i[W];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(i), index);
+    return _mm256_set_pd(base[i[3]], base[i[2]], base[i[1]], base[i[0]]);
   }
   // Most batches have one law for all four lanes, read with a broadcast.
   static D law(const double* table, const int (&l)[W], bool same) {
     if (same) return _mm256_broadcast_sd(table + l[0]);
-    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(), table, _mm_set_epi32(l[3], l[2], l[1], l[0]),
-                                    _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+    return _mm256_set_pd(table[l[3]], table[l[2]], table[l[1]], table[l[0]]);
   }
   static M residual(D state) {
     const __m256i r = _mm256_set1_epi64x(kStateResidual);
