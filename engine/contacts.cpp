@@ -1063,22 +1063,27 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       __builtin_prefetch(history + s + kHistoryAhead, 1);
       if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
     };
+    // Steps `count` sub-contacts by the kernel, those it leaves by the scalar path.
+    const auto run_batch = [&](const std::size_t* slots, const std::size_t* at, int count) {
+      double slip[8];
+      const unsigned done = step_lanes(kernel, slots, count, slip);
+      vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
+      for (int l = 0; l < count; ++l) {
+        if (done >> l & 1u) {
+          elastic_at[at[l]] = elastic[slots[l]];
+          slip_at[at[l]] = slip[l];
+          viscous_at[at[l]] = 0.0;
+          geometry_at[at[l]] = 0.0;
+        } else {
+          scalar(slots[l], at[l]);
+        }
+      }
+    };
+    // The pending batch, filled across pairs.
     std::size_t lane_slot[8], lane_at[8];
     int lanes = 0;
     const auto run_lanes = [&]() {
-      double slip[8];
-      const unsigned done = lanes > 0 ? step_lanes(kernel, lane_slot, lanes, slip) : 0u;
-      vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
-      for (int l = 0; l < lanes; ++l) {
-        if (done >> l & 1u) {
-          elastic_at[lane_at[l]] = elastic[lane_slot[l]];
-          slip_at[lane_at[l]] = slip[l];
-          viscous_at[lane_at[l]] = 0.0;
-          geometry_at[lane_at[l]] = 0.0;
-        } else {
-          scalar(lane_slot[l], lane_at[l]);
-        }
-      }
+      if (lanes > 0) run_batch(lane_slot, lane_at, lanes);
       lanes = 0;
     };
     // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
@@ -1092,6 +1097,19 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (rule[pair] == kPairCoulomb && vector_kernel && (advance_all || keep[first] != 0)) {
         // Kept and all LinearCoulomb with an area: every sub-contact goes to the vector kernel.
         const std::size_t end = std::min(range_end, first + offset + left);
+        if (end - (first + offset) == static_cast<std::size_t>(width) && width == 4) {
+          // A whole pair of one batch's width (a face-face pair on AVX2): a batch of its own, which the kernel
+          // reads without gathers (the pending batch waits; the lanes are independent).
+          std::size_t slots[4], at[4];
+          for (int l = 0; l < 4; ++l) {
+            slots[l] = first + offset + static_cast<std::size_t>(l), at[l] = q + static_cast<std::size_t>(l);
+            prefetch_history(slots[l]);
+          }
+          run_batch(slots, at, 4);
+          q += 4;
+          left -= 4;
+          continue;
+        }
         for (std::size_t s = first + offset; s < end; ++s, ++q) {
           prefetch_history(s);
           lane_slot[lanes] = s, lane_at[lanes] = q;

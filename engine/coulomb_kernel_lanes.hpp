@@ -25,6 +25,50 @@ inline V3<S> spin(const V3<S>& v, const V3<S>& n, typename S::D cos_t, typename 
   return blend<S>(v, r, S::mand(apply, nonzero<S>(v)));
 }
 
+// The first 8 doubles of the history records of W consecutive slots from `first` (the LinearCoulomb part):
+// two rows of four per record, transposed to one register per field. Only the 4-lane type has the transpose.
+template <class S>
+inline void load_history_run(const double* history, long long first, V3<S>& tau, V3<S>& us, typename S::D& shift,
+                             typename S::D& state) {
+  static_assert(kHistoryShear == 0 && kHistoryShearDisplacement == 3 && kHistoryNormalShift == 6 && kHistoryState == 7);
+  if constexpr (S::W == 4) {
+    const double* r = history + kHistoryDoubles * first;
+    typename S::D a = S::loadu(r), b = S::loadu(r + kHistoryDoubles), c = S::loadu(r + 2 * kHistoryDoubles),
+                  d = S::loadu(r + 3 * kHistoryDoubles);
+    S::transpose4(a, b, c, d);
+    tau = {a, b, c}, us.x = d;
+    a = S::loadu(r + 4), b = S::loadu(r + kHistoryDoubles + 4), c = S::loadu(r + 2 * kHistoryDoubles + 4),
+    d = S::loadu(r + 3 * kHistoryDoubles + 4);
+    S::transpose4(a, b, c, d);
+    us.y = a, us.z = b, shift = c, state = d;
+  }
+}
+
+// What the kernel writes for W consecutive slots from `first` (a completed run), with contiguous stores; the
+// inverse of the run's loads. Only the 4-lane type has the transpose.
+template <class S>
+inline void store_run(const KeptCoulombArgs& g, long long first, const V3<S>& p, typename S::D overlap,
+                      typename S::D drift, const V3<S>& tau, const V3<S>& us, typename S::D shift, typename S::D state,
+                      const V3<S>& f, typename S::D normal_force, typename S::D elastic) {
+  if constexpr (S::W == 4) {
+    S::store3(g.point + 3 * first, p.x, p.y, p.z);
+    S::storeu(g.overlap + first, overlap);
+    S::storeu(g.drift + first, drift);
+    double* r = g.history + kHistoryDoubles * first;
+    typename S::D a = tau.x, b = tau.y, c = tau.z, d = us.x;
+    S::transpose4(a, b, c, d);
+    S::storeu(r, a), S::storeu(r + kHistoryDoubles, b), S::storeu(r + 2 * kHistoryDoubles, c);
+    S::storeu(r + 3 * kHistoryDoubles, d);
+    a = us.y, b = us.z, c = shift, d = state;
+    S::transpose4(a, b, c, d);
+    S::storeu(r + 4, a), S::storeu(r + kHistoryDoubles + 4, b), S::storeu(r + 2 * kHistoryDoubles + 4, c);
+    S::storeu(r + 3 * kHistoryDoubles + 4, d);
+    S::store3(g.force + 3 * first, f.x, f.y, f.z);
+    S::storeu(g.normal_force + first, normal_force);
+    S::storeu(g.elastic + first, elastic);
+  }
+}
+
 template <class S>
 inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
   using D = typename S::D;
@@ -51,31 +95,57 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
   const typename S::I hi = S::index(ih), ra = S::index(ia), rb = S::index(ib);
   const D h = S::set1(g.h), half = S::set1(0.5), zero = S::set1(0.0);
   const auto table = [&](const double* t) { return S::law(t, law, same); };
+  // One pair's W consecutive slots (a face-face pair of four on AVX2, the common batch: the caller gives such
+  // a pair a batch of its own): the slot arrays are read with contiguous loads and the blocks' with broadcasts,
+  // instead of gathers, which cost four loads and three inserts each on AVX2. The values are the same.
+  bool run = S::W == 4 && count == W;
+  for (int l = 1; l < W && run; ++l) run = i1s[l] == i1s[0] + l && ia[l] == ia[0] && ib[l] == ib[0];
+  const auto body3 = [&](const double* base, typename S::I index3, long long body) {
+    return run ? V3<S>{S::set1(base[3 * body]), S::set1(base[3 * body + 1]), S::set1(base[3 * body + 2])}
+               : gather3<S>(base, index3);
+  };
+  const auto slot_v3 = [&](const double* base) {
+    V3<S> v;
+    if (run)
+      S::load3(base + 3 * i1s[0], v.x, v.y, v.z);
+    else
+      v = gather3<S>(base, slot3);
+    return v;
+  };
+  const auto slot_d = [&](const double* base) { return run ? S::loadu(base + i1s[0]) : S::gather(base, slot1); };
 
-  const V3<S> xa = gather3<S>(g.position, va_i), xb = gather3<S>(g.position, vb_i);
-  const V3<S> ua = gather3<S>(g.velocity, va_i), ub = gather3<S>(g.velocity, vb_i);
-  const V3<S> wa = gather3<S>(g.omega, va_i), wb = gather3<S>(g.omega, vb_i);
-  const D radii = S::add(S::gather(g.radius, ra), S::gather(g.radius, rb));
+  const V3<S> xa = body3(g.position, va_i, ia[0]), xb = body3(g.position, vb_i, ib[0]);
+  const V3<S> ua = body3(g.velocity, va_i, ia[0]), ub = body3(g.velocity, vb_i, ib[0]);
+  const V3<S> wa = body3(g.omega, va_i, ia[0]), wb = body3(g.omega, vb_i, ib[0]);
+  const D radii = run ? S::add(S::set1(g.radius[ia[0]]), S::set1(g.radius[ib[0]]))
+                      : S::add(S::gather(g.radius, ra), S::gather(g.radius, rb));
   // (w_b - w_a).norm() * 2 * (r_a + r_b)
   const V3<S> dw = sub<S>(wb, wa);
   const D spin_drift = S::mul(S::mul(S::sqrt(dot<S>(dw, dw)), S::set1(2.0)), radii);
 
-  const V3<S> n = gather3<S>(g.normal, slot3);
-  V3<S> p = gather3<S>(g.point, slot3);
+  const V3<S> n = slot_v3(g.normal);
+  V3<S> p = slot_v3(g.point);
   // Rigid-motion advance of the geometry.
   const V3<S> va = add<S>(ua, cross<S>(wa, sub<S>(p, xa))), vb = add<S>(ub, cross<S>(wb, sub<S>(p, xb)));
   const V3<S> dv = sub<S>(vb, va);
-  const D overlap = S::sub(S::gather(g.overlap, slot1), S::mul(dot<S>(dv, n), h));
-  const D drift = S::add(S::gather(g.drift, slot1), S::mul(S::add(S::sqrt(dot<S>(dv, dv)), spin_drift), h));
+  const D overlap = S::sub(slot_d(g.overlap), S::mul(dot<S>(dv, n), h));
+  const D drift = S::add(slot_d(g.drift), S::mul(S::add(S::sqrt(dot<S>(dv, dv)), spin_drift), h));
   p = add<S>(p, scale<S>(h, scale<S>(half, add<S>(va, vb))));
   const V3<S> v_rel = sub<S>(add<S>(ub, cross<S>(wb, sub<S>(p, xb))), add<S>(ua, cross<S>(wa, sub<S>(p, xa))));
   const D twist = S::mul(S::mul(half, h), dot<S>(n, add<S>(wa, wb)));
 
   // LinearCoulomb::evaluate with normal_old == normal: rotate (a spin about n) when twist != 0.
-  const V3<S> tau_stored = gather3<S>(g.history + kHistoryShear, hi);
-  const V3<S> us_stored = gather3<S>(g.history + kHistoryShearDisplacement, hi);
-  const D shift = S::gather(g.history + kHistoryNormalShift, hi);
-  const M residual = S::residual(S::gather(g.history + kHistoryState, hi));
+  V3<S> tau_stored, us_stored;
+  D shift, state;
+  if (run) {
+    load_history_run<S>(g.history, i1s[0], tau_stored, us_stored, shift, state);
+  } else {
+    tau_stored = gather3<S>(g.history + kHistoryShear, hi);
+    us_stored = gather3<S>(g.history + kHistoryShearDisplacement, hi);
+    shift = S::gather(g.history + kHistoryNormalShift, hi);
+    state = S::gather(g.history + kHistoryState, hi);
+  }
+  const M residual = S::residual(state);
   const D abs_twist = S::abs(twist);
   const M turned = S::neq(twist, zero);
   M done = S::lt(abs_twist, S::set1(1e-3));  // else std::cos/std::sin: scalar
@@ -89,7 +159,7 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
   const V3<S> si = scale<S>(h, v_rel);
   const V3<S> du = sub<S>(si, scale<S>(dot<S>(n, si), n));
   const V3<S> us_new = add<S>(us_old, du);
-  const D area = S::gather(g.area, slot1);
+  const D area = slot_d(g.area);
   const D kn = table(g.laws.kn), ks = table(g.laws.ks);
   const D tensile = S::blend(table(g.laws.tensile), table(g.laws.tensile_residual), residual);
   const D cohesion = S::blend(table(g.laws.cohesion), table(g.laws.cohesion_residual), residual);
@@ -111,7 +181,7 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
   if (mask == 0) return 0;
   // The re-detection test of the normal-margin rule on the advanced drift: 2 drift > margin + t (r_a + r_b).
   const unsigned exceeded_mask = S::bits(
-      S::gt(S::mul(S::set1(2.0), drift), S::add(S::gather(g.margin, slot1), S::mul(S::set1(g.tolerance), radii))));
+      S::gt(S::mul(S::set1(2.0), drift), S::add(slot_d(g.margin), S::mul(S::set1(g.tolerance), radii))));
   // The quantities of sliding and of opening lanes are computed only when some lane slides or opens: each
   // costs divisions, the slowest vector operations, and most batches do neither.
   const unsigned open_mask = S::bits(open), slide_mask = S::bits(slide);
@@ -140,6 +210,23 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
       open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
   const V3<S> f = zero_where<S>(open, add<S>(scale<S>(normal_force, n), shear_force));
   const V3<S> tau_kept = zero_where<S>(open, tau);
+  if (run && mask == (1u << W) - 1u) {
+    // The whole run completed: contiguous stores (the history's shift and state written back unchanged).
+    store_run<S>(g, i1s[0], p, overlap, drift, tau_kept, us_new, shift, state, f, normal_force, elastic);
+    for (int l = 0; l < W; ++l) {
+      const std::size_t sl = s[l];
+      g.events[sl] = (open_mask >> l & 1u) ? kEventSeparated : (slide_mask >> l & 1u) ? kEventSlipping : 0;
+      g.exceeded[sl] = static_cast<std::uint8_t>(exceeded_mask >> l & 1u);
+    }
+    if (slide_mask != 0) {
+      alignas(64) double plastic_at[W];
+      S::store(plastic_at, plastic);
+      for (int l = 0; l < W; ++l)
+        if (slide_mask >> l & 1u) g.history[kHistoryDoubles * i1s[l] + kHistoryPlasticShear] += plastic_at[l];
+    }
+    S::storeu(slip, slip_energy);
+    return mask;
+  }
   alignas(64) double out[18][W];
   const D rows[18] = {p.x,      p.y,      p.z,      overlap, drift, tau_kept.x,   tau_kept.y, tau_kept.z, us_new.x,
                       us_new.y, us_new.z, f.x,      f.y,     f.z,   normal_force, elastic,    slip_energy, plastic};

@@ -54,6 +54,7 @@ struct Avx2 {
   }
   static M ones(D x) { return x; }
   static void store(double* p, D x) { _mm256_store_pd(p, x); }
+  static void storeu(double* p, D x) { _mm256_storeu_pd(p, x); }
   // W consecutive 3-vectors (12 doubles at p, lane l at p + 3 l) to and from one register per component:
   // a = (x0 y0 z0 x1), b = (y1 z1 x2 y2), c = (z2 x3 y3 z3) <-> P = (x0 y0 x2 y2), Q = (z0 x1 z2 x3),
   // R = (y1 z1 y3 z3) by 128-bit halves <-> x, y, z by elements.

@@ -58,6 +58,7 @@ struct Avx512 {
   }
   static M ones(D x) { return _mm512_test_epi64_mask(_mm512_castpd_si512(x), _mm512_castpd_si512(x)); }
   static void store(double* p, D x) { _mm512_store_pd(p, x); }
+  static void storeu(double* p, D x) { _mm512_storeu_pd(p, x); }
   // W consecutive 3-vectors (24 doubles at p, lane l at p + 3 l) to and from one register per component:
   // component j of lane l is element 3 l + j, taken from (or put into) the first two registers of the three
   // by one permutation and from (into) the third by another.
