@@ -781,7 +781,7 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
     touched_.push_back({first, last});
   }
   if (pair_rule_valid_)
-    for (std::size_t k : detected) pair_rule_[k] = pair_rule(world, k);
+    for (std::size_t k : detected) classify_pair(world, k);
   index_chunks();
   world.stage_times().add("contacts.list", sw.seconds());
 }
@@ -866,6 +866,43 @@ void ContactModel::classify_pairs(const World& world) {
   pair_rule_.resize(pair_count_.size());
   for (std::size_t k = 0; k < pair_count_.size(); ++k) pair_rule_[k] = pair_rule(world, k);
   pair_rule_valid_ = true;
+  pair_active_.resize(pair_count_.size());
+  for (std::size_t k = 0; k < pair_count_.size(); ++k) pair_active_[k] = gather_active(k) ? 1 : 0;
+  active_pairs_.resize(body_pairs_.size());
+  body_active_.resize(static_cast<std::size_t>(world.body_count()));
+  for (BodyId i = 0; i < world.body_count(); ++i) list_active(i);
+}
+
+void ContactModel::classify_pair(const World& world, std::size_t k) {
+  pair_rule_[k] = pair_rule(world, k);
+  const std::uint8_t active = gather_active(k) ? 1 : 0;
+  if (active == pair_active_[k]) return;
+  pair_active_[k] = active;
+  const contact::BodyPair& p = broad_->pairs()[k];
+  list_active(p.a);
+  list_active(p.b);
+}
+
+bool ContactModel::gather_active(std::size_t k) const {
+  if (pair_rule_[k] == kPairApproach || pair_count_[k] == 0) return false;
+  if (pair_rule_[k] == kPairCoulomb) return true;  // a kPairCoulomb pair has an area
+  // A pair whose sub-contacts are all inert (area 0: a degenerate polygon of coplanar faces, see
+  // evaluate_laws) has force 0 at every point: its points and forces are not read.
+  for (std::size_t s = pair_begin_[k]; s < pair_begin_[k] + pair_count_[k]; ++s)
+    if (!is_inert(current_.area[s], law_uses_area_[static_cast<std::size_t>(law_of_[s])])) return true;
+  return false;
+}
+
+void ContactModel::list_active(BodyId i) {
+  const std::vector<contact::BodyPair>& pairs = broad_->pairs();
+  const std::size_t u = static_cast<std::size_t>(i);
+  int n = 0;
+  for (int q = body_begin_[u]; q < body_begin_[u + 1]; ++q) {
+    const std::size_t k = static_cast<std::size_t>(body_pairs_[static_cast<std::size_t>(q)]);
+    if (pair_active_[k] != 0)
+      active_pairs_[static_cast<std::size_t>(body_begin_[u] + n++)] = 2 * static_cast<int>(k) + (pairs[k].b == i ? 1 : 0);
+  }
+  body_active_[u] = n;
 }
 
 void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all) {
@@ -1182,43 +1219,25 @@ void ContactModel::gather(World& world) {
   const Vec3* point = current_.point.data();
   const Vec3* force = current_.force.data();
   const int* begin = body_begin_.data();
-  const int* body_pairs = body_pairs_.data();
+  const int* active = active_pairs_.data();
+  const int* active_count = body_active_.data();
   const std::size_t* pair_begin = pair_begin_.data();
   const std::uint32_t* pair_count = pair_count_.data();
-  const contact::BodyPair* pairs = broad_->pairs().data();
-  const double* area = current_.area.data();
-  const int* law_of = law_of_.data();
-  const std::uint8_t* uses_area = law_uses_area_.data();
-  const std::uint8_t* rule = pair_rule_.data();
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     double magnitude = 0.0;
-    for (int q = begin[i]; q < begin[i + 1]; ++q) {
-      const std::size_t k = static_cast<std::size_t>(body_pairs[q]);
-      // A pair whose sub-contacts are all inert (area 0: a degenerate polygon of coplanar faces, see
-      // evaluate_laws) has force 0 at every point: its points and forces are not read.
-      if (rule[k] == kPairApproach) continue;
-      bool inert = rule[k] != kPairCoulomb;  // a kPairCoulomb pair has an area
-      for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k] && inert; ++s)
-        inert = is_inert(area[s], uses_area[law_of[s]]);
-      if (inert) continue;
-      // Torque about the centroid of the force at the sub-contact point (b receives +F, a receives -F).
-      if (pairs[k].b == i) {
-        for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
-          const Vec3& fs = force[s];
-          f += fs;
-          t += (point[s] - x).cross(fs);
-          magnitude += fs.norm();
-        }
-      } else {
-        for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
-          const Vec3& fs = force[s];
-          f -= fs;
-          t += -(point[s] - x).cross(fs);
-          magnitude += fs.norm();
-        }
+    for (int q = begin[i]; q < begin[i] + active_count[i]; ++q) {
+      const std::size_t k = static_cast<std::size_t>(active[q] >> 1);
+      // Torque about the centroid of the force at the sub-contact point: b receives +F, a receives -F. The
+      // sign is a factor, not a branch; x * -1 is -x exactly, so f + (-1 F) is f - F bit for bit.
+      const double sign = (active[q] & 1) != 0 ? 1.0 : -1.0;
+      for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
+        const Vec3& fs = force[s];
+        f += sign * fs;
+        t += sign * (point[s] - x).cross(fs);
+        magnitude += fs.norm();
       }
     }
     world.add_contact_resultant(i, f, t, magnitude);

@@ -204,8 +204,14 @@ class ContactModel : public Interactions {
   bool kept_by_approach(const World& world, std::size_t k, bool law_indexed) const;
   /// pair_rule_ of pair k from the current list (law_of_ valid).
   std::uint8_t pair_rule(const World& world, std::size_t k) const;
-  /// pair_rule_ of every pair; pair_rule_valid_ = true.
+  /// pair_rule_ of every pair and the gather's lists of every block; pair_rule_valid_ = true.
   void classify_pairs(const World& world);
+  /// pair_rule_[k], and the gather's lists of the pair's two blocks if that changes whether it carries force.
+  void classify_pair(const World& world, std::size_t k);
+  /// True if the gather adds pair k's forces (pair_rule_ valid for k).
+  bool gather_active(std::size_t k) const;
+  /// The gather's list of block i (active_pairs_, body_active_) from pair_active_.
+  void list_active(BodyId i);
   void gather(World& world);
 
   ContactModelSettings settings_;
@@ -274,6 +280,11 @@ class ContactModel : public Interactions {
   // per-body gather lists (CSR): the indices of the pairs that name the block, in pair order (so the
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;
+  // The gather's lists: per block i, at body_begin_[i], the body_active_[i] pairs of body_pairs_ that carry
+  // force (not the approach rule's, not empty, not all inert), each as 2 k + 1 if i is the pair's b, else 2 k.
+  // Without the pairs it skips, the gather has no unpredictable branch. Kept with pair_rule_.
+  std::vector<int> active_pairs_, body_active_;
+  std::vector<std::uint8_t> pair_active_;  // per pair: gather_active() when it was last classified
   bool layout_changed_ = true;
   // Per broad-phase pair, how the law pass steps it: kPairApproach = kept_by_approach (its drift is the approach
   // bound), kPairCoulomb = every sub-contact LinearCoulomb with an area (the vector kernel's while kept), else
