@@ -69,56 +69,58 @@ inline void store_run(const KeptCoulombArgs& g, long long first, const V3<S>& p,
   }
 }
 
-template <class S>
-inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
+// The kernel over the W lanes `s` (lanes past `count` repeat the last one: read, never written). kRun: the
+// lanes are one pair's W consecutive slots (see kept_coulomb), read with contiguous loads and broadcasts.
+template <class S, bool kRun>
+inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (&s)[S::W], int count, double* slip) {
   using D = typename S::D;
   using M = typename S::M;
   constexpr int W = S::W;
-  // Lanes past `count` repeat the last slot (read, never written). The indices are built in registers from
-  // scalar loads: the caller has just stored `slots` one by one, and a vector load of them would wait for
-  // the stores (a failed store forwarding, 8 % of the kernel).
-  std::size_t s[W];
-  for (int l = 0; l < W; ++l) s[l] = slots[l < count ? l : count - 1];
   long long ia[W], ib[W], i3a[W], i3b[W], i3s[W], i1s[W], ih[W];
   int law[W];
   bool same = true;
   for (int l = 0; l < W; ++l) {
     ia[l] = g.a[s[l]], ib[l] = g.b[s[l]];
-    i3a[l] = 3 * ia[l], i3b[l] = 3 * ib[l];
     i1s[l] = static_cast<long long>(s[l]);
-    i3s[l] = 3 * i1s[l];
-    ih[l] = kHistoryDoubles * i1s[l];
+    if constexpr (!kRun) {
+      i3a[l] = 3 * ia[l], i3b[l] = 3 * ib[l];
+      i3s[l] = 3 * i1s[l];
+      ih[l] = kHistoryDoubles * i1s[l];
+    }
     law[l] = g.law_of[s[l]];
     same = same && law[l] == law[0];
   }
-  const typename S::I va_i = S::index(i3a), vb_i = S::index(i3b), slot3 = S::index(i3s), slot1 = S::index(i1s);
-  const typename S::I hi = S::index(ih), ra = S::index(ia), rb = S::index(ib);
   const D h = S::set1(g.h), half = S::set1(0.5), zero = S::set1(0.0);
   const auto table = [&](const double* t) { return S::law(t, law, same); };
-  // One pair's W consecutive slots (a face-face pair of four on AVX2, the common batch: the caller gives such
-  // a pair a batch of its own): the slot arrays are read with contiguous loads and the blocks' with broadcasts,
-  // instead of gathers, which cost four loads and three inserts each on AVX2. The values are the same.
-  bool run = S::W == 4 && count == W;
-  for (int l = 1; l < W && run; ++l) run = i1s[l] == i1s[0] + l && ia[l] == ia[0] && ib[l] == ib[0];
-  const auto body3 = [&](const double* base, typename S::I index3, long long body) {
-    return run ? V3<S>{S::set1(base[3 * body]), S::set1(base[3 * body + 1]), S::set1(base[3 * body + 2])}
-               : gather3<S>(base, index3);
+  const auto body3 = [&](const double* base, const long long (&index3)[W], long long body) {
+    if constexpr (kRun)
+      return V3<S>{S::set1(base[3 * body]), S::set1(base[3 * body + 1]), S::set1(base[3 * body + 2])};
+    else
+      return gather3<S>(base, S::index(index3));
   };
   const auto slot_v3 = [&](const double* base) {
     V3<S> v;
-    if (run)
+    if constexpr (kRun)
       S::load3(base + 3 * i1s[0], v.x, v.y, v.z);
     else
-      v = gather3<S>(base, slot3);
+      v = gather3<S>(base, S::index(i3s));
     return v;
   };
-  const auto slot_d = [&](const double* base) { return run ? S::loadu(base + i1s[0]) : S::gather(base, slot1); };
+  const auto slot_d = [&](const double* base) {
+    if constexpr (kRun)
+      return S::loadu(base + i1s[0]);
+    else
+      return S::gather(base, S::index(i1s));
+  };
 
-  const V3<S> xa = body3(g.position, va_i, ia[0]), xb = body3(g.position, vb_i, ib[0]);
-  const V3<S> ua = body3(g.velocity, va_i, ia[0]), ub = body3(g.velocity, vb_i, ib[0]);
-  const V3<S> wa = body3(g.omega, va_i, ia[0]), wb = body3(g.omega, vb_i, ib[0]);
-  const D radii = run ? S::add(S::set1(g.radius[ia[0]]), S::set1(g.radius[ib[0]]))
-                      : S::add(S::gather(g.radius, ra), S::gather(g.radius, rb));
+  const V3<S> xa = body3(g.position, i3a, ia[0]), xb = body3(g.position, i3b, ib[0]);
+  const V3<S> ua = body3(g.velocity, i3a, ia[0]), ub = body3(g.velocity, i3b, ib[0]);
+  const V3<S> wa = body3(g.omega, i3a, ia[0]), wb = body3(g.omega, i3b, ib[0]);
+  D radii;
+  if constexpr (kRun)
+    radii = S::add(S::set1(g.radius[ia[0]]), S::set1(g.radius[ib[0]]));
+  else
+    radii = S::add(S::gather(g.radius, S::index(ia)), S::gather(g.radius, S::index(ib)));
   // (w_b - w_a).norm() * 2 * (r_a + r_b)
   const V3<S> dw = sub<S>(wb, wa);
   const D spin_drift = S::mul(S::mul(S::sqrt(dot<S>(dw, dw)), S::set1(2.0)), radii);
@@ -137,9 +139,10 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
   // LinearCoulomb::evaluate with normal_old == normal: rotate (a spin about n) when twist != 0.
   V3<S> tau_stored, us_stored;
   D shift, state;
-  if (run) {
+  if constexpr (kRun) {
     load_history_run<S>(g.history, i1s[0], tau_stored, us_stored, shift, state);
   } else {
+    const typename S::I hi = S::index(ih);
     tau_stored = gather3<S>(g.history + kHistoryShear, hi);
     us_stored = gather3<S>(g.history + kHistoryShearDisplacement, hi);
     shift = S::gather(g.history + kHistoryNormalShift, hi);
@@ -210,7 +213,7 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
       open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
   const V3<S> f = zero_where<S>(open, add<S>(scale<S>(normal_force, n), shear_force));
   const V3<S> tau_kept = zero_where<S>(open, tau);
-  if (run && mask == (1u << W) - 1u) {
+  if (kRun && mask == (1u << W) - 1u) {
     // The whole run completed: contiguous stores (the history's shift and state written back unchanged).
     store_run<S>(g, i1s[0], p, overlap, drift, tau_kept, us_new, shift, state, f, normal_force, elastic);
     for (int l = 0; l < W; ++l) {
@@ -252,6 +255,24 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
     slip[l] = out[16][l];
   }
   return mask;
+}
+
+template <class S>
+inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
+  constexpr int W = S::W;
+  // The indices are built in registers from scalar loads: the caller has just stored `slots` one by one, and a
+  // vector load of them would wait for the stores (a failed store forwarding, 8 % of the kernel).
+  std::size_t s[W];
+  for (int l = 0; l < W; ++l) s[l] = slots[l < count ? l : count - 1];
+  if constexpr (W == 4) {
+    // One pair's W consecutive slots (a face-face pair of four on AVX2, the common batch: the caller gives such
+    // a pair a batch of its own): the slot arrays are read with contiguous loads and the blocks' with
+    // broadcasts, instead of gathers, which cost four loads and three inserts each on AVX2. Same values.
+    bool run = count == W;
+    for (int l = 1; l < W && run; ++l) run = s[l] == s[0] + l && g.a[s[l]] == g.a[s[0]] && g.b[s[l]] == g.b[s[0]];
+    if (run) return kept_coulomb_lanes<S, true>(g, s, count, slip);
+  }
+  return kept_coulomb_lanes<S, false>(g, s, count, slip);
 }
 
 }  // namespace talus::engine::detail::lanes
