@@ -216,11 +216,15 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
   if (kRun && mask == (1u << W) - 1u) {
     // The whole run completed: contiguous stores (the history's shift and state written back unchanged).
     store_run<S>(g, i1s[0], p, overlap, drift, tau_kept, us_new, shift, state, f, normal_force, elastic);
-    for (int l = 0; l < W; ++l) {
-      const std::size_t sl = s[l];
-      g.events[sl] = (open_mask >> l & 1u) ? kEventSeparated : (slide_mask >> l & 1u) ? kEventSlipping : 0;
-      g.exceeded[sl] = static_cast<std::uint8_t>(exceeded_mask >> l & 1u);
-    }
+    // The four event and test bytes, one 32-bit store each: bit l of a mask spread to byte l (little endian).
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
+    const auto spread = [](unsigned m) {
+      return static_cast<std::uint32_t>((m & 1u) | (m & 2u) << 7 | (m & 4u) << 14 | (m & 8u) << 21);
+    };
+    const std::uint32_t events = spread(open_mask) * kEventSeparated + spread(slide_mask & ~open_mask) * kEventSlipping;
+    const std::uint32_t tests = spread(exceeded_mask);
+    __builtin_memcpy(g.events + i1s[0], &events, 4);
+    __builtin_memcpy(g.exceeded + i1s[0], &tests, 4);
     if (slide_mask != 0) {
       alignas(64) double plastic_at[W];
       S::store(plastic_at, plastic);
