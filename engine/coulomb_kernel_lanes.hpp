@@ -6,7 +6,8 @@
 /// S provides: W (lanes), D (W doubles), M (a lane mask), I (W 64-bit indices); set1, add, sub, mul, div,
 /// sqrt, max, min; lt, gt (ordered), neq (unordered); mand, mor, mandnot (~a & b); blend(a, b, m) = m ? b : a;
 /// zero_where(m, x) = m ? +0 : x; keep_where(m, x) = m ? x : +0; bits(m); index(long long[W]); gather(base, I);
-/// law(table, laws[W], same); residual(state); ones(x) (lanes with all bits set); store(p, x).
+/// law(table, laws[W], same); residual(state); ones(x) (lanes with all bits set); store(p, x) (aligned),
+/// storeu, loadu; load3, store3 (W consecutive 3-vectors); and, for the run form (4 lanes), transpose4.
 /// Every lane does the scalar path's operations in the same order (no FMA: the units are compiled with
 /// -ffp-contract=off), so each width is bitwise the scalar path.
 #include "engine/coulomb_kernel_args.hpp"
