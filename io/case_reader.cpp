@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace talus::io {
@@ -223,10 +225,16 @@ void CaseTable::finish() const {
 }
 
 namespace {
+/// What makes a text unfit for toml11, found before toml11 runs: the line (1-based) and what is wrong.
+struct TextFault {
+  int line = 0;
+  std::string what;
+};
+
 // toml11 parses nested arrays and inline tables recursively, so a file nested thousands deep would
 // overflow the stack. Case files never need more than a few levels: refuse deeper nesting up front.
 constexpr int kMaxNesting = 64;
-void check_nesting(const std::string& text, const std::string& path) {
+std::optional<TextFault> find_deep_nesting(const std::string& text) {
   int depth = 0, line = 1;
   char quote = 0;
   bool comment = false;
@@ -247,11 +255,61 @@ void check_nesting(const std::string& text, const std::string& path) {
     else if (c == '"' || c == '\'') quote = c;
     else if (c == '[' || c == '{') {
       if (++depth > kMaxNesting)
-        throw InputError(path, line, "", "arrays or inline tables nested more than " + std::to_string(kMaxNesting) + " levels deep");
+        return TextFault{line, "arrays or inline tables nested more than " + std::to_string(kMaxNesting) + " levels deep"};
     } else if (c == ']' || c == '}') {
       depth = std::max(0, depth - 1);
     }
   }
+  return std::nullopt;
+}
+
+// TOML text is UTF-8. toml11 (3.7) reads past its buffer when a literal string holds an invalid
+// sequence (its error path rewinds an iterator into another buffer; found by fuzz_case_parser), so
+// invalid UTF-8 is refused here, with its line and column, before toml11 sees it. Rules: RFC 3629,
+// section 4 (no overlong forms, no surrogates, nothing above U+10FFFF).
+std::optional<TextFault> find_invalid_utf8(const std::string& text) {
+  int line = 1;
+  std::size_t line_start = 0;
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = byte(i);
+    if (c < 0x80) {
+      if (c == '\n') {
+        ++line;
+        line_start = i + 1;
+      }
+      ++i;
+      continue;
+    }
+    // Length of the sequence and the allowed range of its second byte.
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;
+    if (c >= 0xC2 && c <= 0xDF) n = 2;
+    else if (c == 0xE0) n = 3, lo = 0xA0;
+    else if (c == 0xED) n = 3, hi = 0x9F;
+    else if (c >= 0xE1 && c <= 0xEF) n = 3;
+    else if (c == 0xF0) n = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3) n = 4;
+    else if (c == 0xF4) n = 4, hi = 0x8F;
+    bool valid = n > 0 && i + n <= text.size();
+    for (std::size_t k = 1; valid && k < n; ++k) {
+      const unsigned char b = byte(i + k);
+      valid = k == 1 ? (b >= lo && b <= hi) : (b >= 0x80 && b <= 0xBF);
+    }
+    if (!valid) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(c));
+      return TextFault{line, "not valid TOML: byte " + std::string(hex) + " at column " + std::to_string(i - line_start + 1) +
+                                 " is not valid UTF-8 (TOML text must be UTF-8)"};
+    }
+    i += n;
+  }
+  return std::nullopt;
+}
+
+std::optional<TextFault> find_text_fault(const std::string& text) {
+  if (auto f = find_invalid_utf8(text)) return f;
+  return find_deep_nesting(text);
 }
 }  // namespace
 
@@ -261,7 +319,7 @@ TomlValue parse_toml_file(const std::string& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  check_nesting(text, path);
+  if (const auto fault = find_text_fault(text)) throw InputError(path, fault->line, "", fault->what);
   std::istringstream parsed(text);
   try {
     return toml::parse<toml::discard_comments, std::map, std::vector>(parsed, path);
@@ -317,6 +375,7 @@ void apply_override(TomlValue& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError("--set", 0, "", "expected key.path=value, got '" + assignment + "'");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  if (const auto fault = find_text_fault(text)) throw InputError("--set", 0, path, fault->what);
   TomlValue parsed;
   {
     std::istringstream s("v = " + text);

@@ -112,6 +112,8 @@ INSTANTIATE_TEST_SUITE_P(
         Row{"unterminated_string", "[case]\nname = \"abc\n", 2, {"unterminated_string.toml:2:", "not valid TOML"}},
         Row{"duplicate_key", "seed = 1\nseed = 2\n", 2, {"duplicate_key.toml", "not valid TOML"}},
         Row{"binary_garbage", std::string("\x00\xff\xfe[\x01", 5), 2, {"binary_garbage.toml", "not valid TOML"}},
+        // Invalid UTF-8 inside a literal string (finding 17: toml11 read past its buffer).
+        Row{"invalid_utf8", "[case]\n'name\xff\xff' = 1\n", 2, {"invalid_utf8.toml:2: not valid TOML: byte 0xFF at column 6 is not valid UTF-8"}},
         // Wrong ranges and types.
         Row{"dip_95", cube_case(kSet + "dip = 95.0\nspacing = 1.0\n"), 2, {"dip_95.toml:7:", "'joint_set[0].dip'", "[0, 90]"}},
         Row{"dip_direction_360", cube_case("[[joint_set]]\ndip = 10.0\ndip_direction = 360.0\nspacing = 1.0\n"), 2,
