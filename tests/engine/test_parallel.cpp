@@ -4,7 +4,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
 
 #include "core/rng.hpp"
 #include "scenes.hpp"
@@ -20,7 +25,32 @@ struct Outcome {
   double kinetic = 0.0, elastic = 0.0, friction = 0.0;
   std::size_t contacts = 0;
   std::uint64_t detections = 0;
+  /// Largest difference, over the blocks, between the contact force and force magnitude the last step gave a
+  /// block and those summed here from the sub-contact list [N], and the largest magnitude [N].
+  double resultant_error = 0.0, magnitude_error = 0.0, largest_magnitude = 0.0;
 };
+
+/// The per-block resultants of the last step summed directly from the sub-contact list (b receives +F, a -F),
+/// against what the engine's gather gave each block: a block gathered twice, or not at all, is off by its
+/// whole resultant.
+void check_resultants(const World& w, const ContactModel& c, Outcome& o) {
+  const SubContactArrays& list = c.sub_contacts();
+  std::vector<Vec3> force(static_cast<std::size_t>(w.body_count()), Vec3::Zero());
+  std::vector<double> magnitude(static_cast<std::size_t>(w.body_count()), 0.0);
+  for (std::size_t s = 0; s < list.size(); ++s) {
+    force[static_cast<std::size_t>(list.b[s])] += list.force[s];
+    force[static_cast<std::size_t>(list.a[s])] -= list.force[s];
+    magnitude[static_cast<std::size_t>(list.a[s])] += list.force[s].norm();
+    magnitude[static_cast<std::size_t>(list.b[s])] += list.force[s].norm();
+  }
+  const WorldState state = w.export_state();
+  for (BodyId i = 0; i < w.body_count(); ++i) {
+    const std::size_t u = static_cast<std::size_t>(i);
+    o.resultant_error = std::max(o.resultant_error, (state.contact_force[u] - force[u]).norm());
+    o.magnitude_error = std::max(o.magnitude_error, std::abs(state.contact_force_abs[u] - magnitude[u]));
+    o.largest_magnitude = std::max(o.largest_magnitude, magnitude[u]);
+  }
+}
 
 /// 7 x 7 x 6 = 294 cubes of 0.98 m, slightly rotated, about 2 cm apart, settling on a fixed plate. Enough bodies and
 /// sub-contacts that every parallel loop of the step (pose, narrow phase, laws, gather, integration)
@@ -52,29 +82,52 @@ Outcome settle(int threads, double update_distance = 0.0) {
   MechanicsSettings m;
   m.max_steps = 100;
   run(w, m);
-  return {w.state_hash(), w.energy().kinetic, w.energy().elastic, w.energy().friction, c->sub_contacts().size(),
-          c->detections()};
+  Outcome o{w.state_hash(), w.energy().kinetic, w.energy().elastic, w.energy().friction, c->sub_contacts().size(),
+            c->detections()};
+  check_resultants(w, *c, o);
+  return o;
+}
+
+/// settle(threads, update_distance), each run once per test program (the tests compare the same runs).
+const Outcome& settled(int threads, double update_distance = 0.0) {
+  static std::map<std::pair<int, double>, Outcome> runs;
+  const auto key = std::make_pair(threads, update_distance);
+  auto it = runs.find(key);
+  if (it == runs.end()) it = runs.emplace(key, settle(threads, update_distance)).first;
+  return it->second;
+}
+
+// The gather (docs/engine.md, "contacts.gather") walks per-block lists of the pairs that carry force, kept
+// across steps and updated pair by pair: every block must get the resultant of exactly its sub-contacts, with
+// any number of threads. The sums here run in another order than the engine's, so they agree to rounding:
+// 1e-12 of the largest magnitude (a few hundred terms of one block, each rounded to 1.1e-16 relative).
+void expect_resultants_exact(const Outcome& o, const char* what) {
+  ASSERT_GT(o.largest_magnitude, 1e3) << what << ": the cubes did not press on each other";
+  EXPECT_LE(o.resultant_error, 1e-12 * o.largest_magnitude) << what;
+  EXPECT_LE(o.magnitude_error, 1e-12 * o.largest_magnitude) << what;
 }
 
 }  // namespace
 
 TEST(Parallel, OneAndTwoThreadsGiveIdenticalStates) {
-  const Outcome one = settle(1);
-  const Outcome two = settle(2);
+  const Outcome& one = settled(1);
+  const Outcome& two = settled(2);
   EXPECT_GT(one.contacts, 256u);  // the contact loops did run in parallel
   EXPECT_EQ(one.hash, two.hash);
   EXPECT_EQ(one.kinetic, two.kinetic);
   EXPECT_EQ(one.elastic, two.elastic);
   EXPECT_EQ(one.friction, two.friction);
   EXPECT_EQ(one.contacts, two.contacts);
+  expect_resultants_exact(one, "1 thread");
+  expect_resultants_exact(two, "2 threads");
 }
 
 TEST(Parallel, IncrementalContactUpdateOneAndTwoThreadsGiveIdenticalStates) {
   // With a geometry update distance most steps skip the detection and advance the sub-contacts from the
   // rigid motion, reusing the per-body gather lists of the last detection; that path must be as
   // thread-count independent as the full one.
-  const Outcome one = settle(1, 2e-3);
-  const Outcome two = settle(2, 2e-3);
+  const Outcome& one = settled(1, 2e-3);
+  const Outcome& two = settled(2, 2e-3);
   EXPECT_GT(one.contacts, 256u);
   EXPECT_LT(one.detections, 100u);  // some of the 100 steps took the kinematic path
   EXPECT_EQ(one.hash, two.hash);
@@ -82,4 +135,16 @@ TEST(Parallel, IncrementalContactUpdateOneAndTwoThreadsGiveIdenticalStates) {
   EXPECT_EQ(one.elastic, two.elastic);
   EXPECT_EQ(one.friction, two.friction);
   EXPECT_EQ(one.contacts, two.contacts);
+  expect_resultants_exact(one, "1 thread, incremental");
+  expect_resultants_exact(two, "2 threads, incremental");
+}
+
+// Three threads: two thread boundaries in the chunks, on the full and the incremental path.
+TEST(Parallel, ThreeThreadsGiveTheStateOfOneAndEveryBlockItsResultant) {
+  for (const double distance : {0.0, 2e-3}) {
+    const Outcome &one = settled(1, distance), &three = settled(3, distance);
+    EXPECT_EQ(one.hash, three.hash) << "d = " << distance;
+    EXPECT_EQ(one.elastic, three.elastic) << "d = " << distance;
+    expect_resultants_exact(three, "3 threads");
+  }
 }
