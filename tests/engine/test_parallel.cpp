@@ -1,5 +1,6 @@
-// Thread-count independence: the same scene stepped with 1 and 2 OpenMP threads ends in a bitwise
-// identical state (positions, orientations, velocities, angular momenta) and energy ledger.
+// Thread-count independence: the same scene stepped with 1, 2 and 3 OpenMP threads ends in a bitwise
+// identical state (positions, orientations, velocities, angular momenta) and energy ledger, and every block's
+// contact resultant is the sum of its sub-contacts' forces.
 #include <gtest/gtest.h>
 
 #include <omp.h>
