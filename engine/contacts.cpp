@@ -224,13 +224,14 @@ std::size_t ContactModel::slipping_count() const {
       std::count_if(events.begin(), events.end(), [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
 }
 
-template <class Copy>
-void ContactModel::for_each_run(Copy&& copy) const {
+template <class In, class Copy>
+std::size_t ContactModel::for_each_run(In&& in, std::size_t to, Copy&& copy) const {
   // Consecutive pairs whose ranges follow each other in the storage (most of them: only the pairs moved to
-  // the end and the holes break the runs) are one copy: per pair, 20 small copies cost more than the bytes.
-  std::size_t from = 0, count = 0, to = 0;
+  // the end, the holes and the groups of a split layout break the runs) are one copy: per pair, 20 small
+  // copies cost more than the bytes.
+  std::size_t from = 0, count = 0;
   for (std::size_t k = 0; k < pair_count_.size(); ++k) {
-    if (pair_count_[k] == 0) continue;
+    if (pair_count_[k] == 0 || !in(k)) continue;
     if (count > 0 && pair_begin_[k] != from + count) {
       copy(from, count, to);
       to += count;
@@ -240,6 +241,7 @@ void ContactModel::for_each_run(Copy&& copy) const {
     count += pair_count_[k];
   }
   if (count > 0) copy(from, count, to);
+  return to + count;
 }
 
 const SubContactArrays& ContactModel::sub_contacts() const {
@@ -247,7 +249,8 @@ const SubContactArrays& ContactModel::sub_contacts() const {
   if (!view_valid_) {
     view_ = SubContactArrays{};
     view_.resize(live_);
-    for_each_run([&](std::size_t from, std::size_t count, std::size_t to) { copy_slots(current_, from, count, view_, to, true); });
+    for_each_run([](std::size_t) { return true; }, 0,
+                 [&](std::size_t from, std::size_t count, std::size_t to) { copy_slots(current_, from, count, view_, to, true); });
     view_valid_ = true;
   }
   return view_;
@@ -483,9 +486,16 @@ void ContactModel::index_chunks() {
   }
 }
 
-void ContactModel::compact() {
+void ContactModel::compact(bool split) {
   reserve_storage(live_);  // the list has grown since the last full detection: room again, before the copy
-  // Copy the list in key order into the other buffer (with the per-slot arrays of the law pass).
+  // Copy the list into the other buffer (with the per-slot arrays of the law pass): in key order, or split in
+  // two groups, each in pair order: first the pairs that the law pass evaluates, then those of the approach
+  // rule, whose slots it only advances the drift of. Interleaved, the approach pairs' slots (45 % of the slots
+  // of a freshly cut mass, docs/performance/engine.md, session 13) sit between the evaluated ones in every
+  // per-slot array, and the hardware prefetchers fetch them with the others. The law pass and the gather walk
+  // the pairs in pair order whatever the layout, so the results do not depend on it.
+  const bool by_rule = split && pair_rule_valid_ && pair_rule_.size() == pair_count_.size();
+  const auto group = [&](std::size_t k) { return by_rule && pair_rule_[k] == kPairApproach ? 1 : 0; };
   previous_.resize(live_);
   previous_normal_old_.resize(live_);
   previous_law_of_.resize(live_);
@@ -493,22 +503,36 @@ void ContactModel::compact() {
   previous_fresh_.resize(live_);
   previous_keep_.resize(live_);
   const auto at = [](auto& v, std::size_t i) { return v.begin() + static_cast<std::ptrdiff_t>(i); };
-  for_each_run([&](std::size_t from, std::size_t n, std::size_t to) {
+  const auto copy = [&](std::size_t from, std::size_t n, std::size_t to) {
     copy_slots(current_, from, n, previous_, to, true);
     std::copy(at(normal_old_, from), at(normal_old_, from + n), at(previous_normal_old_, to));
     std::copy(at(law_of_, from), at(law_of_, from + n), at(previous_law_of_, to));
     std::copy(at(effective_mass_, from), at(effective_mass_, from + n), at(previous_effective_mass_, to));
     std::copy(at(fresh_, from), at(fresh_, from + n), at(previous_fresh_, to));
     std::copy(at(keep_, from), at(keep_, from + n), at(previous_keep_, to));
-  });
-  for (std::size_t k = 0, to = 0; k < pair_count_.size(); to += pair_count_[k], ++k) pair_begin_[k] = to;
+  };
+  const std::size_t front = for_each_run([&](std::size_t k) { return group(k) == 0; }, 0, copy);
+  if (by_rule) for_each_run([&](std::size_t k) { return group(k) == 1; }, front, copy);
+  // The new ranges, group by group in pair order; the layout is the key order if they follow each other in pair
+  // order (one group, or all pairs of the second after the last of the first).
+  std::size_t to = 0;
+  for (int g = 0; g < (by_rule ? 2 : 1); ++g)
+    for (std::size_t k = 0; k < pair_count_.size(); ++k)
+      if (group(k) == g) pair_begin_[k] = to, to += pair_count_[k];
+  bool key_order = true;
+  for (std::size_t k = 0, end = 0; k < pair_count_.size() && key_order; ++k) {
+    if (pair_count_[k] == 0) continue;
+    key_order = pair_begin_[k] == end;
+    end = pair_begin_[k] + pair_count_[k];
+  }
   std::swap(previous_, current_);
   std::swap(previous_normal_old_, normal_old_);
   std::swap(previous_law_of_, law_of_);
   std::swap(previous_effective_mass_, effective_mass_);
   std::swap(previous_fresh_, fresh_);
   std::swap(previous_keep_, keep_);
-  compact_ = true;
+  compact_ = key_order;
+  split_ = by_rule && to > front;
   touched_.clear();  // called only where the flags of the last detection were reset or are rewritten
 }
 
@@ -604,7 +628,7 @@ void ContactModel::detect(World& world, bool full) {
     return;
   }
   Stopwatch sw;
-  if (!compact_) compact();  // the merge reads the previous list in key order
+  if (!compact_) compact(false);  // the merge reads the previous list in key order
   // New sub-contact list in key order; histories carried over by a merge with the previous list.
   std::swap(previous_, current_);
   // Sub-contacts of the pairs that were not re-detected: their range in the previous list.
@@ -679,6 +703,8 @@ void ContactModel::detect(World& world, bool full) {
   }
   live_ = s;
   compact_ = true;
+  split_ = false;
+  split_pending_ = settings_.split_layout && settings_.geometry_update_distance > 0.0;
   reserve_storage(s);  // the old list in previous_ is no longer read
   index_chunks();
   indexed_pairs_ = pairs;
@@ -725,7 +751,12 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
   // reads out of order): compact once they are 1/32 of the list. Measured on RockMass 22^3 at d = 1 mm
   // (about 1,200 slots move per step): 1/4 45 % slower law pass, 1/8 and 1/16 10 %, 1/64 and 1/128 spend
   // more in the copies (docs/performance/engine.md, session 3).
-  if (current_.size() > live_ + live_ / 32 + kChunk) compact();
+  // With a geometry update distance (the incremental path) the compaction splits the layout (compact()), and
+  // the first one after a detection that rebuilt the list in key order comes at once.
+  if (split_pending_ || current_.size() > live_ + live_ / 32 + kChunk) {
+    compact(settings_.split_layout && settings_.geometry_update_distance > 0.0);
+    split_pending_ = false;
+  }
   // A pair with no more sub-contacts than before is written over its range (leaving a hole at its end if
   // it has fewer); one with more moves to new slots at the end of the storage (its old range becomes a
   // hole). The list in key order is the pairs' ranges in pair order (sub_contacts(), export_state()).
@@ -1327,6 +1358,7 @@ void ContactModel::import_state(const ContactModelState& s) {
   geometry_ = s.geometry;
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
+  split_ = false;
   pair_rule_valid_ = false;
   exceeded_valid_ = false;  // the re-detection tests are evaluated on the restored list
   if (!build_pair_index())

@@ -78,6 +78,10 @@ struct ContactModelSettings {
   /// Lanes of that kernel: 0 = the widest the CPU runs (8 with AVX-512, else 4 with AVX2); 4 or 8 = that one
   /// only (the scalar path where the CPU lacks it). The results do not depend on it.
   int simd_lanes = 0;
+  /// Storage layout of the incremental path (geometry_update_distance > 0): the approach rule's pairs stored
+  /// after all others (true), or the list in key order (false). The results do not depend on it; the split
+  /// layout streams 30 % less in the law pass of a freshly cut mass (docs/engine.md, "Storage").
+  bool split_layout = true;
 };
 
 /// State of the sub-contacts after the last compute(), one entry per sub-contact, sorted by key.
@@ -128,8 +132,11 @@ class ContactModel : public Interactions {
   double geometry_energy() const override { return geometry_; }
   double stiffness_scale() const override { return stiffness_scale_; }
 
-  /// Every sub-contact, sorted by key (a copy in key order while the storage has holes, see pair_begin_).
+  /// Every sub-contact, sorted by key (a copy in key order while the storage is not, see pair_begin_).
   const SubContactArrays& sub_contacts() const;
+  /// True if the storage holds the approach rule's pairs after the others (ContactModelSettings::split_layout:
+  /// the last compaction split it, and no detection has rebuilt the list since).
+  bool storage_split() const { return split_; }
   /// Sum of the narrow-phase counters of all threads.
   contact::NarrowPhaseCounters counters() const;
   std::uint64_t detections() const { return detections_; }
@@ -159,8 +166,9 @@ class ContactModel : public Interactions {
   void reindex_pairs(const World& world);
   /// Per-body gather lists of the broad phase's pairs.
   void index_gather(const World& world);
-  /// Rewrites the storage in key order without holes (current_ and the per-slot arrays).
-  void compact();
+  /// Rewrites the storage without holes (current_ and the per-slot arrays): in key order, or with `split` the
+  /// approach rule's pairs after all others (each group in pair order; see the definition).
+  void compact(bool split);
   /// Capacity for a list of `count` sub-contacts in both buffers, pages touched (see the definition).
   void reserve_storage(std::size_t count);
   /// chunk_start_ from the pair ranges.
@@ -188,10 +196,11 @@ class ContactModel : public Interactions {
   /// pair is not a candidate pair.
   bool build_pair_index();
   void pose(const World& world, BodyId i);  // posed_ and bounds_ of block i at its current pose
-  /// Calls copy(from, count, to) for the runs of storage slots that hold consecutive pairs' ranges, in pair
-  /// order; `to` is the run's first position in the list in key order.
-  template <class Copy>
-  void for_each_run(Copy&& copy) const;
+  /// Calls copy(from, count, to) for the runs of storage slots that hold the ranges of consecutive pairs of
+  /// those `in(k)` selects, in pair order; `to` is the run's first position in the destination, counted from
+  /// `to`. Returns the position after the last.
+  template <class In, class Copy>
+  std::size_t for_each_run(In&& in, std::size_t to, Copy&& copy) const;
   /// Per-sub-contact constants (law index, reduced mass) and the per-body gather lists of the current
   /// sub-contact list; rebuilt only when the list changed (layout_changed_).
   void index_sub_contacts(const World& world);
@@ -256,6 +265,8 @@ class ContactModel : public Interactions {
   std::vector<std::size_t> detected_pairs_;       // scratch of detect()
   std::size_t live_ = 0;  // sub-contacts in the list (current_ may be larger)
   bool compact_ = true;   // current_ is the list in key order
+  bool split_ = false;          // storage_split()
+  bool split_pending_ = false;  // the list was rebuilt in key order; the next write_pairs() splits it
   bool pair_index_valid_ = false;
   // Energy-sum chunk c (sub-contacts kChunk c ... of the list in key order) starts at (pair, offset in it).
   std::vector<std::array<std::size_t, 2>> chunk_start_;

@@ -139,6 +139,7 @@ void time_rock_mass(int n, double update_distance, int steps) {
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);
   for (int k = 0; k < 10; ++k) w.step(dt);
+  const std::uint64_t tested_before = contacts->counters().pairs_tested, detections_before = contacts->detections();
   std::map<std::string, std::vector<double>> per_stage;
   std::vector<double> step_time;
   for (int k = 0; k < steps; ++k) {
@@ -172,6 +173,9 @@ void time_rock_mass(int n, double update_distance, int steps) {
     for (const auto& [type, c] : by_type) std::printf(" %d: %zu, %zu;", type, c.first, c.second);
     std::printf("\n");
   }
+  std::printf("narrow phase: %.1f pair tests per step, %llu of %d steps with a detection\n",
+              double(contacts->counters().pairs_tested - tested_before) / steps,
+              static_cast<unsigned long long>(contacts->detections() - detections_before), steps);
   std::sort(step_time.begin(), step_time.end());
   std::printf("RockMass n %d d %g m, %d free blocks, %d steps: block-steps/s %.0f (min step) %.0f (median step)\n", n,
               update_distance, scene.free_blocks, steps, scene.free_blocks / step_time.front(),

@@ -137,11 +137,12 @@ TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheSmallestMarginTolerance) {
 
 /// The 3^3 mass with d = 1 mm, stepped by hand (no run loop) with the relax defaults.
 struct SteppedMass {
-  bench::RockMassScene scene = bench::rock_mass_scene(kEdge, kDensity);
+  bench::RockMassScene scene;
   ContactModel* contacts = nullptr;
   double dt = 0.0;
-  SteppedMass() {
+  explicit SteppedMass(bool split_layout = true, int edge = kEdge) : scene(bench::rock_mass_scene(edge, kDensity)) {
     ContactModelSettings cs;
+    cs.split_layout = split_layout;
     cs.joint.normal_stiffness = kNormalStiffness;
     cs.joint.shear_stiffness = 1e9;
     cs.joint.friction_angle = 30.0;
@@ -324,6 +325,44 @@ TEST(RockMass, StorageWithHolesStepsAsACompactList) {
     EXPECT_EQ(x.force[s], y.force[s]) << s;
     EXPECT_EQ(x.drift[s], y.drift[s]) << s;
   }
+}
+
+TEST(RockMass, SplitStorageStepsAsTheKeyOrder) {
+  // The incremental path stores the approach rule's pairs (the inert edge and corner ties of a cut mass) after
+  // the others (ContactModelSettings::split_layout, docs/engine.md, "Storage"); the law pass and the gather
+  // walk the pairs in pair order whatever the storage. The same 4^3 mass stepped with the split layout and with
+  // the list in key order must step bit for bit alike and list the same sub-contacts.
+  SteppedMass split(true, 4), ordered(false, 4);
+  bool was_split = false;
+  for (int k = 0; k < 120; ++k) {
+    split.steps(1);
+    ordered.steps(1);
+    was_split = was_split || split.contacts->storage_split();
+    EXPECT_FALSE(ordered.contacts->storage_split());
+  }
+  EXPECT_TRUE(was_split);  // the split layout was exercised
+  EXPECT_EQ(split.scene.world.state_hash(), ordered.scene.world.state_hash());
+  EXPECT_EQ(split.contacts->elastic_energy(), ordered.contacts->elastic_energy());
+  const ContactModelState x = split.contacts->export_state(), y = ordered.contacts->export_state();
+  ASSERT_EQ(x.current.size(), y.current.size());
+  ASSERT_GT(x.current.size(), 1000u);
+  for (std::size_t s = 0; s < x.current.size(); ++s) {
+    ASSERT_TRUE(x.current.a[s] == y.current.a[s] && x.current.b[s] == y.current.b[s] &&
+                x.current.feature[s] == y.current.feature[s])
+        << s;
+    EXPECT_EQ(std::memcmp(&x.current.history[s], &y.current.history[s], sizeof(joints::ContactHistory)), 0) << s;
+    EXPECT_EQ(x.current.force[s], y.current.force[s]) << s;
+    EXPECT_EQ(x.current.drift[s], y.current.drift[s]) << s;
+    EXPECT_EQ(x.keep[s], y.keep[s]) << s;
+    EXPECT_EQ(x.fresh[s], y.fresh[s]) << s;
+  }
+  // And a restart from the split model's state (restored in key order) goes on bit for bit.
+  SteppedMass restarted(true, 4);
+  restarted.scene.world.import_state(split.scene.world.export_state());
+  restarted.contacts->import_state(x);
+  split.steps(40);
+  restarted.steps(40);
+  EXPECT_EQ(split.scene.world.state_hash(), restarted.scene.world.state_hash());
 }
 
 }  // namespace
