@@ -564,6 +564,7 @@ void ContactModel::reserve_storage(std::size_t count) {
 void ContactModel::detect(World& world, bool full) {
   const int n = world.body_count();
   ++detections_;
+  approach_valid_ = false;
   if (!full) {
     // Margin re-detections only: pose the blocks of the flagged pairs; the pair list is unchanged.
     Stopwatch sw;
@@ -897,6 +898,7 @@ void ContactModel::classify_pairs(const World& world) {
   pair_rule_.resize(pair_count_.size());
   for (std::size_t k = 0; k < pair_count_.size(); ++k) pair_rule_[k] = pair_rule(world, k);
   pair_rule_valid_ = true;
+  approach_valid_ = false;
   pair_active_.resize(pair_count_.size());
   for (std::size_t k = 0; k < pair_count_.size(); ++k) pair_active_[k] = gather_active(k) ? 1 : 0;
   active_pairs_.resize(body_pairs_.size());
@@ -997,6 +999,17 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
   if (!pair_rule_valid_ || pair_rule_.size() != pair_total) classify_pairs(world);
   const std::uint8_t* rule = pair_rule_.data();
+  if (!approach_valid_) {
+    approach_.clear();
+    for (std::size_t k = 0; k < pair_total; ++k) {
+      if (rule[k] != kPairApproach || pair_count[k] == 0) continue;
+      const std::size_t first = pair_begin[k];
+      const Vec3& nk = normal[first];
+      approach_.push_back({{nk.x(), nk.y(), nk.z()}, tolerance_factor * (world.radius(A[first]) + world.radius(B[first])),
+                           first, pair_count[k], A[first], B[first]});
+    }
+    approach_valid_ = true;
+  }
   // |w| r of every block [m/s] (the approach rule's bound of a support point's turn), once per block.
   spin_reach_.resize(static_cast<std::size_t>(world.body_count()));
   for (BodyId i = 0; i < world.body_count(); ++i)
@@ -1186,24 +1199,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         left -= end - (first + offset);
         continue;
       }
-      if (rule[pair] == kPairApproach) {
-        // An inert pair under the approach rule (compute()): its drift is a bound of how much deeper it gets
-        // along its normal n, from the motion of the centroids and the turn of each block about its own:
-        // (n.(v_a - v_b) + |w_a| r_a + |w_b| r_b) h.
-        const BodyId a = A[first], b = B[first];
-        pair_drift = (normal[first].dot(world.velocity(a) - world.velocity(b)) + spin_reach[a] + spin_reach[b]) * h;
-        if (advance_all || keep[first] != 0) {
-          // Kept (a pair's slots are detected together): only the drift advances. Its energies are +0, which
-          // the chunk sums may skip without changing a bit (a sum from +0 never becomes -0).
-          const std::size_t end = std::min(range_end, first + offset + left);
-          const double tolerance = tolerance_factor * (world.radius(a) + world.radius(b));
-          for (std::size_t s = first + offset; s < end; ++s) {
-            drift[s] += pair_drift;
-            exceeded[s] = approach_exceeded(overlap[s], drift[s], tolerance) ? 1 : 0;
-          }
-          left -= end - (first + offset);
-          continue;
-        }
+      if (rule[pair] == kPairApproach && (advance_all || keep[first] != 0)) {
+        // Kept under the approach rule: stepped by the loop over approach_ below. Its energies are +0, which
+        // the chunk sums may skip without changing a bit (a sum from +0 never becomes -0).
+        left -= std::min(range_end, first + offset + left) - (first + offset);
+        continue;
       }
       for (std::size_t s = pair_begin[pair] + offset; s < range_end && left > 0; ++s, --left, ++q) {
         if (is_inert(area[s], uses_area[law_of[s]])) {
@@ -1226,6 +1226,23 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       geometry_sum += geometry_at[i];
     }
     chunk_sums_[static_cast<std::size_t>(c)] = {elastic_sum, slip_sum, viscous_sum, geometry_sum};
+  }
+  // The kept pairs of the approach rule (compute()): inert, so only their drift advances, a bound of how much
+  // deeper they get along their normal n from the motion of the centroids and the turn of each block about its
+  // own: (n.(v_a - v_b) + |w_a| r_a + |w_b| r_b) h. A loop of their own over their compact records: their
+  // slots are stored after the others (compact()), and the loop reads nothing else of them.
+  const ApproachPair* approach = approach_.data();
+  const std::ptrdiff_t approach_count = static_cast<std::ptrdiff_t>(approach_.size());
+#pragma omp parallel for schedule(static) if (approach_count >= kParallelMin)
+  for (std::ptrdiff_t j = 0; j < approach_count; ++j) {
+    const ApproachPair& p = approach[j];
+    if (!advance_all && keep[p.first] == 0) continue;  // detected this step: stepped by the chunk loop
+    const Vec3 n(p.normal[0], p.normal[1], p.normal[2]);
+    const double pair_drift = (n.dot(world.velocity(p.a) - world.velocity(p.b)) + spin_reach[p.a] + spin_reach[p.b]) * h;
+    for (std::size_t s = p.first; s < p.first + p.count; ++s) {
+      drift[s] += pair_drift;
+      exceeded[s] = approach_exceeded(overlap[s], drift[s], p.tolerance) ? 1 : 0;
+    }
   }
   vector_lanes_ += vector_lanes;
   exceeded_valid_ = true;
@@ -1359,6 +1376,7 @@ void ContactModel::import_state(const ContactModelState& s) {
   viscous_ = s.viscous;
   layout_changed_ = true;  // law indices, reduced masses and gather lists are rebuilt for the new list
   split_ = false;
+  approach_valid_ = false;
   pair_rule_valid_ = false;
   exceeded_valid_ = false;  // the re-detection tests are evaluated on the restored list
   if (!build_pair_index())

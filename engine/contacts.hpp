@@ -305,6 +305,17 @@ class ContactModel : public Interactions {
   static constexpr std::uint8_t kPairGeneral = 0, kPairApproach = 1, kPairCoulomb = 2;
   std::vector<std::uint8_t> pair_rule_;
   std::vector<double> spin_reach_;  // per block, scratch of the law pass: |w| r [m/s]
+  // The pairs of the approach rule, in pair order, with what the law pass reads of them (evaluate_laws); built
+  // from pair_rule_ by the first law pass after a detection or a new classification.
+  struct ApproachPair {
+    double normal[3];   ///< of the first slot (all of the pair's) [-]
+    double tolerance;   ///< normal_margin_tolerance (r_a + r_b) [m]
+    std::size_t first;  ///< its first slot
+    std::uint32_t count;
+    BodyId a, b;
+  };
+  std::vector<ApproachPair> approach_;
+  bool approach_valid_ = false;
   bool pair_rule_valid_ = false;
   // Per slot, set by the last law pass: 1 = its re-detection test (margin or approach rule) is exceeded.
   HugePageVector<std::uint8_t> exceeded_;
