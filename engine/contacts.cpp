@@ -998,6 +998,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
               tolerance_factor};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
   if (!pair_rule_valid_ || pair_rule_.size() != pair_total) classify_pairs(world);
+  // A record of an earlier pass (or of another pair, after a new pair list) never has this pass's stamp.
+  const double stamp = ++resultant_stamp_;
+  if (pair_resultant_.size() < detail::kResultantDoubles * (storage / 4 + 1))
+    pair_resultant_.resize(detail::kResultantDoubles * (storage / 4 + 1), std::numeric_limits<double>::quiet_NaN());
+  double* resultant = pair_resultant_.data();
   const std::uint8_t* rule = pair_rule_.data();
   if (!approach_valid_) {
     approach_.clear();
@@ -1145,9 +1150,9 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
     };
     // Steps `count` sub-contacts by the kernel, those it leaves by the scalar path.
-    const auto run_batch = [&](const std::size_t* slots, const std::size_t* at, int count) {
+    const auto run_batch = [&](const std::size_t* slots, const std::size_t* at, int count, double* pair_sum) {
       double slip[8];
-      const unsigned done = step_lanes(kernel, slots, count, slip);
+      const unsigned done = step_lanes(kernel, slots, count, slip, pair_sum, stamp);
       vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
       for (int l = 0; l < count; ++l) {
         if (done >> l & 1u) {
@@ -1164,7 +1169,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     std::size_t lane_slot[8], lane_at[8];
     int lanes = 0;
     const auto run_lanes = [&]() {
-      if (lanes > 0) run_batch(lane_slot, lane_at, lanes);
+      if (lanes > 0) run_batch(lane_slot, lane_at, lanes, nullptr);
       lanes = 0;
     };
     // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
@@ -1180,13 +1185,14 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         const std::size_t end = std::min(range_end, first + offset + left);
         if (end - (first + offset) == static_cast<std::size_t>(width) && width == 4) {
           // A whole pair of one batch's width (a face-face pair on AVX2): a batch of its own, which the kernel
-          // reads without gathers (the pending batch waits; the lanes are independent).
+          // reads without gathers (the pending batch waits; the lanes are independent). If these are all the
+          // pair's slots (not the end of a pair split between chunks), the kernel also sums its resultant.
           std::size_t slots[4], at[4];
           for (int l = 0; l < 4; ++l) {
             slots[l] = first + offset + static_cast<std::size_t>(l), at[l] = q + static_cast<std::size_t>(l);
             prefetch_history(slots[l]);
           }
-          run_batch(slots, at, 4);
+          run_batch(slots, at, 4, offset == 0 && pair_count[pair] == 4 ? resultant + detail::kResultantDoubles * (first / 4) : nullptr);
           q += 4;
           left -= 4;
           continue;
@@ -1271,6 +1277,8 @@ void ContactModel::gather(World& world) {
   const int* active_count = body_active_.data();
   const std::size_t* pair_begin = pair_begin_.data();
   const std::uint32_t* pair_count = pair_count_.data();
+  const double* resultant = pair_resultant_.data();
+  const double stamp = resultant_stamp_;
 #pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (BodyId i = 0; i < n; ++i) {
     const Vec3 x = world.position(i);
@@ -1278,15 +1286,42 @@ void ContactModel::gather(World& world) {
     double magnitude = 0.0;
     for (int q = begin[i]; q < begin[i] + active_count[i]; ++q) {
       const std::size_t k = static_cast<std::size_t>(active[q] >> 1);
-      // Torque about the centroid of the force at the sub-contact point: b receives +F, a receives -F. The
-      // sign is a factor, not a branch; x * -1 is -x exactly, so f + (-1 F) is f - F bit for bit.
-      const double sign = (active[q] & 1) != 0 ? 1.0 : -1.0;
-      for (std::size_t s = pair_begin[k]; s < pair_begin[k] + pair_count[k]; ++s) {
-        const Vec3& fs = force[s];
-        f += sign * fs;
-        t += sign * (point[s] - x).cross(fs);
-        magnitude += fs.norm();
+      const bool side_b = (active[q] & 1) != 0;
+      // The pair's resultant: the force sum, the torque sum about this block's centroid of each force at its
+      // point, and the sum of the magnitudes, each over the pair's slots in slot order from the first slot's
+      // term. The law kernel wrote it for the pairs it stepped as a run (stamped with this pass), with the same
+      // operations in the same order (engine/coulomb_kernel_lanes.hpp); the other pairs are summed here.
+      Vec3 fk, tk;
+      double mk;
+      const double* r = resultant + detail::kResultantDoubles * (pair_begin[k] / 4);
+      if (pair_count[k] == 4 && r[detail::kResultantStamp] == stamp) {
+        const double* torque = r + (side_b ? detail::kResultantTorqueB : detail::kResultantTorqueA);
+        fk = Vec3(r[0], r[1], r[2]);
+        mk = r[detail::kResultantMagnitude];
+        tk = Vec3(torque[0], torque[1], torque[2]);
+      } else {
+        const std::size_t first = pair_begin[k], end = first + pair_count[k];
+        const auto term = [&](std::size_t s, Vec3& ts) {
+          const Vec3& fs = force[s];
+          const Vec3 d = point[s] - x;
+          ts = Vec3(d.y() * fs.z() - d.z() * fs.y(), d.z() * fs.x() - d.x() * fs.z(), d.x() * fs.y() - d.y() * fs.x());
+          return std::sqrt((fs.x() * fs.x() + fs.y() * fs.y()) + fs.z() * fs.z());
+        };
+        fk = force[first];
+        mk = term(first, tk);
+        for (std::size_t s = first + 1; s < end; ++s) {
+          Vec3 ts;
+          fk += force[s];
+          mk += term(s, ts);
+          tk += ts;
+        }
       }
+      // b receives +F, a receives -F. The sign is a factor, not a branch; x * -1 is -x exactly, so f + (-1 F) is
+      // f - F bit for bit.
+      const double sign = side_b ? 1.0 : -1.0;
+      f += sign * fk;
+      t += sign * tk;
+      magnitude += mk;
     }
     world.add_contact_resultant(i, f, t, magnitude);
   }

@@ -316,6 +316,12 @@ class ContactModel : public Interactions {
   };
   std::vector<ApproachPair> approach_;
   bool approach_valid_ = false;
+  // detail::kResultantDoubles per 4 slots of the storage: the resultant of the forces of a pair of 4 slots from
+  // slot s at record s / 4 (unique: no two such pairs share one), written by the law kernel for the pairs it
+  // steps as one run and stamped with the law pass (resultant_stamp_). The gather reads a record of the current
+  // pass instead of the pair's slots, and sums the slots of any other pair in the same order.
+  HugePageVector<double> pair_resultant_;
+  double resultant_stamp_ = 0.0;  // the number of law passes so far
   bool pair_rule_valid_ = false;
   // Per slot, set by the last law pass: 1 = its re-detection test (margin or approach rule) is exceeded.
   HugePageVector<std::uint8_t> exceeded_;

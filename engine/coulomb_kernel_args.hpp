@@ -55,13 +55,26 @@ struct KeptCoulombArgs {
   double tolerance;            ///< normal_margin_tolerance [-]
 };
 
+/// The resultant of one pair's forces (ContactModel's pair resultants, read by its gather), 12 doubles: the
+/// force sum F [N] and the sum of the force magnitudes [N]; the torque sum about block a's centroid T_a [N m] and
+/// the law pass that wrote the record (its stamp); the torque sum about block b's centroid T_b [N m] and a 0.
+/// Each sum runs over the pair's slots in slot order, from the first slot's term (not from 0).
+inline constexpr int kResultantDoubles = 12;
+inline constexpr int kResultantForce = 0, kResultantMagnitude = 3, kResultantTorqueA = 4, kResultantStamp = 7;
+inline constexpr int kResultantTorqueB = 8;
+
 /// A kernel: steps the `count` (1 ... its lane width) sub-contacts `slots`; returns the mask of the lanes it
 /// completed (bit i for slots[i]) and in `slip` the slip dissipation of each completed lane [J]. A lane not
-/// completed has not been written.
-using KeptCoulombKernel = unsigned (*)(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip);
+/// completed has not been written. If `resultant` is not null, `slots` are all the slots of one pair, and the
+/// kernel completes all of them, it also writes the pair's resultant there (kResultantDoubles), stamped `stamp`;
+/// else it leaves it as it is.
+using KeptCoulombKernel = unsigned (*)(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
+                                       double* resultant, double stamp);
 
 /// The two widths, each defined in its own translation unit.
-unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip);
-unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip);
+unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
+                           double* resultant, double stamp);
+unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
+                             double* resultant, double stamp);
 
 }  // namespace talus::engine::detail

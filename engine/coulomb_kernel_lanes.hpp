@@ -70,10 +70,19 @@ inline void store_run(const KeptCoulombArgs& g, long long first, const V3<S>& p,
   }
 }
 
+// The sums over the four lanes of x, y, z and w, each in lane order from lane 0's term, as one register (sum x,
+// sum y, sum z, sum w): the order of the gather's scalar sums (ContactModel::gather). Only the 4-lane type.
+template <class S>
+inline typename S::D lane_sums(typename S::D x, typename S::D y, typename S::D z, typename S::D w) {
+  S::transpose4(x, y, z, w);
+  return S::add(S::add(S::add(x, y), z), w);
+}
+
 // The kernel over the W lanes `s` (lanes past `count` repeat the last one: read, never written). kRun: the
 // lanes are one pair's W consecutive slots (see kept_coulomb), read with contiguous loads and broadcasts.
 template <class S, bool kRun>
-inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (&s)[S::W], int count, double* slip) {
+inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (&s)[S::W], int count, double* slip,
+                                   double* resultant, double stamp) {
   using D = typename S::D;
   using M = typename S::M;
   constexpr int W = S::W;
@@ -233,6 +242,18 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
         if (slide_mask >> l & 1u) g.history[kHistoryDoubles * i1s[l] + kHistoryPlasticShear] += plastic_at[l];
     }
     S::storeu(slip, slip_energy);
+    // The pair's resultant (engine/coulomb_kernel_args.hpp): the gather's terms, summed here while they are in
+    // registers, so that the gather reads one record per pair instead of each slot's force and point.
+    if constexpr (W == 4) {
+      if (resultant != nullptr) {
+        const D magnitude = S::sqrt(dot<S>(f, f));
+        const V3<S> ta = cross<S>(sub<S>(p, xa), f), tb = cross<S>(sub<S>(p, xb), f);
+        S::storeu(resultant + kResultantForce, lane_sums<S>(f.x, f.y, f.z, magnitude));
+        S::storeu(resultant + kResultantTorqueA, lane_sums<S>(ta.x, ta.y, ta.z, zero));
+        S::storeu(resultant + kResultantTorqueB, lane_sums<S>(tb.x, tb.y, tb.z, zero));
+        resultant[kResultantStamp] = stamp;
+      }
+    }
     return mask;
   }
   alignas(64) double out[18][W];
@@ -263,7 +284,8 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
 }
 
 template <class S>
-inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
+inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
+                             double* resultant, double stamp) {
   constexpr int W = S::W;
   // The indices are built in registers from scalar loads: the caller has just stored `slots` one by one, and a
   // vector load of them would wait for the stores (a failed store forwarding, 8 % of the kernel).
@@ -275,9 +297,9 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
     // broadcasts, instead of gathers, which cost four loads and three inserts each on AVX2. Same values.
     bool run = count == W;
     for (int l = 1; l < W && run; ++l) run = s[l] == s[0] + l && g.a[s[l]] == g.a[s[0]] && g.b[s[l]] == g.b[s[0]];
-    if (run) return kept_coulomb_lanes<S, true>(g, s, count, slip);
+    if (run) return kept_coulomb_lanes<S, true>(g, s, count, slip, resultant, stamp);
   }
-  return kept_coulomb_lanes<S, false>(g, s, count, slip);
+  return kept_coulomb_lanes<S, false>(g, s, count, slip, nullptr, stamp);
 }
 
 }  // namespace talus::engine::detail::lanes
