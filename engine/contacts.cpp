@@ -1149,10 +1149,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       __builtin_prefetch(history + s + kHistoryAhead, 1);
       if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
     };
-    // Steps `count` sub-contacts by the kernel, those it leaves by the scalar path.
-    const auto run_batch = [&](const std::size_t* slots, const std::size_t* at, int count, double* pair_sum) {
-      double slip[8];
-      const unsigned done = step_lanes(kernel, slots, count, slip, pair_sum, stamp);
+    // The energies of `count` sub-contacts the kernel stepped (`done`: its mask); the others by the scalar path.
+    const auto finish = [&](const std::size_t* slots, const std::size_t* at, int count, unsigned done, const double* slip) {
       vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
       for (int l = 0; l < count; ++l) {
         if (done >> l & 1u) {
@@ -1165,11 +1163,16 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         }
       }
     };
+    // Steps `count` sub-contacts by the kernel, those it leaves by the scalar path.
+    const auto run_batch = [&](const std::size_t* slots, const std::size_t* at, int count) {
+      double slip[8];
+      finish(slots, at, count, step_lanes(kernel, slots, count, slip), slip);
+    };
     // The pending batch, filled across pairs.
     std::size_t lane_slot[8], lane_at[8];
     int lanes = 0;
     const auto run_lanes = [&]() {
-      if (lanes > 0) run_batch(lane_slot, lane_at, lanes, nullptr);
+      if (lanes > 0) run_batch(lane_slot, lane_at, lanes);
       lanes = 0;
     };
     // The chunk's sub-contacts in key order: pair ranges from (pair, offset) chunk_start[c] on.
@@ -1187,12 +1190,13 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           // A whole pair of one batch's width (a face-face pair on AVX2): a batch of its own, which the kernel
           // reads without gathers (the pending batch waits; the lanes are independent). If these are all the
           // pair's slots (not the end of a pair split between chunks), the kernel also sums its resultant.
+          // Read as streams, its slots need no software prefetch (with the split layout it measured no better).
           std::size_t slots[4], at[4];
-          for (int l = 0; l < 4; ++l) {
+          for (int l = 0; l < 4; ++l)
             slots[l] = first + offset + static_cast<std::size_t>(l), at[l] = q + static_cast<std::size_t>(l);
-            prefetch_history(slots[l]);
-          }
-          run_batch(slots, at, 4, offset == 0 && pair_count[pair] == 4 ? resultant + detail::kResultantDoubles * (first / 4) : nullptr);
+          double slip[4];
+          double* pair_sum = offset == 0 && pair_count[pair] == 4 ? resultant + detail::kResultantDoubles * (first / 4) : nullptr;
+          finish(slots, at, 4, detail::kept_coulomb_run_avx2(kernel, first + offset, slip, pair_sum, stamp), slip);
           q += 4;
           left -= 4;
           continue;

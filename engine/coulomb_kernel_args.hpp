@@ -58,23 +58,26 @@ struct KeptCoulombArgs {
 /// The resultant of one pair's forces (ContactModel's pair resultants, read by its gather), 12 doubles: the
 /// force sum F [N] and the sum of the force magnitudes [N]; the torque sum about block a's centroid T_a [N m] and
 /// the law pass that wrote the record (its stamp); the torque sum about block b's centroid T_b [N m] and a 0.
-/// Each sum runs over the pair's slots in slot order, from the first slot's term (not from 0).
+/// Each sum runs over the pair's slots in slot order, from the first slot's term (not from 0). Written by the run
+/// form (kept_coulomb_run_avx2).
 inline constexpr int kResultantDoubles = 12;
 inline constexpr int kResultantForce = 0, kResultantMagnitude = 3, kResultantTorqueA = 4, kResultantStamp = 7;
 inline constexpr int kResultantTorqueB = 8;
 
 /// A kernel: steps the `count` (1 ... its lane width) sub-contacts `slots`; returns the mask of the lanes it
 /// completed (bit i for slots[i]) and in `slip` the slip dissipation of each completed lane [J]. A lane not
-/// completed has not been written. If `resultant` is not null, `slots` are all the slots of one pair, and the
-/// kernel completes all of them, it also writes the pair's resultant there (kResultantDoubles), stamped `stamp`;
-/// else it leaves it as it is.
-using KeptCoulombKernel = unsigned (*)(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
-                                       double* resultant, double stamp);
+/// completed has not been written.
+using KeptCoulombKernel = unsigned (*)(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip);
 
 /// The two widths, each defined in its own translation unit.
-unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
-                           double* resultant, double stamp);
-unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
-                             double* resultant, double stamp);
+unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip);
+unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip);
+
+/// The run form of the 4-lane kernel, without the checks that make a batch one: the four slots from `first`,
+/// which the caller guarantees are consecutive slots of one pair (so they share both blocks). As the kernel
+/// above; if `resultant` is not null, the slots are all the pair's slots, and the kernel completes all four, it
+/// also writes the pair's resultant there (kResultantDoubles), stamped `stamp`, else it leaves it as it is.
+/// Call only where kept_coulomb_avx2 may be called.
+unsigned kept_coulomb_run_avx2(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant, double stamp);
 
 }  // namespace talus::engine::detail

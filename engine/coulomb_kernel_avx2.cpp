@@ -5,9 +5,12 @@
 
 namespace talus::engine::detail {
 
-unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
-                           double* resultant, double stamp) {
-  return lanes::kept_coulomb<Avx2>(g, slots, count, slip, resultant, stamp);
+unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
+  return lanes::kept_coulomb<Avx2>(g, slots, count, slip);
+}
+
+unsigned kept_coulomb_run_avx2(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant, double stamp) {
+  return lanes::kept_coulomb_run<Avx2>(g, first, slip, resultant, stamp);
 }
 
 }  // namespace talus::engine::detail

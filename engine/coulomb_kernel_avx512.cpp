@@ -5,9 +5,8 @@
 
 namespace talus::engine::detail {
 
-unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
-                             double* resultant, double stamp) {
-  return lanes::kept_coulomb<Avx512>(g, slots, count, slip, resultant, stamp);
+unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
+  return lanes::kept_coulomb<Avx512>(g, slots, count, slip);
 }
 
 }  // namespace talus::engine::detail

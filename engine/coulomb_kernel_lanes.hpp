@@ -284,8 +284,7 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
 }
 
 template <class S>
-inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip,
-                             double* resultant, double stamp) {
+inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots, int count, double* slip) {
   constexpr int W = S::W;
   // The indices are built in registers from scalar loads: the caller has just stored `slots` one by one, and a
   // vector load of them would wait for the stores (a failed store forwarding, 8 % of the kernel).
@@ -297,9 +296,18 @@ inline unsigned kept_coulomb(const KeptCoulombArgs& g, const std::size_t* slots,
     // broadcasts, instead of gathers, which cost four loads and three inserts each on AVX2. Same values.
     bool run = count == W;
     for (int l = 1; l < W && run; ++l) run = s[l] == s[0] + l && g.a[s[l]] == g.a[s[0]] && g.b[s[l]] == g.b[s[0]];
-    if (run) return kept_coulomb_lanes<S, true>(g, s, count, slip, resultant, stamp);
+    if (run) return kept_coulomb_lanes<S, true>(g, s, count, slip, nullptr, 0.0);
   }
-  return kept_coulomb_lanes<S, false>(g, s, count, slip, nullptr, stamp);
+  return kept_coulomb_lanes<S, false>(g, s, count, slip, nullptr, 0.0);
+}
+
+// The run form for a caller that knows its four slots from `first` are one pair's (kept_coulomb_run_avx2).
+template <class S>
+inline unsigned kept_coulomb_run(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant,
+                                 double stamp) {
+  static_assert(S::W == 4);
+  const std::size_t s[4] = {first, first + 1, first + 2, first + 3};
+  return kept_coulomb_lanes<S, true>(g, s, 4, slip, resultant, stamp);
 }
 
 }  // namespace talus::engine::detail::lanes
