@@ -908,6 +908,7 @@ void ContactModel::classify_pairs(const World& world) {
 
 void ContactModel::classify_pair(const World& world, std::size_t k) {
   pair_rule_[k] = pair_rule(world, k);
+  approach_valid_ = false;
   const std::uint8_t active = gather_active(k) ? 1 : 0;
   if (active == pair_active_[k]) return;
   pair_active_[k] = active;

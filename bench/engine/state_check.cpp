@@ -6,7 +6,8 @@
 //
 //   OMP_NUM_THREADS=1 build/bin/engine_state_check > a.txt   (old build, then new build)  ;  diff a.txt b.txt
 //   build/bin/engine_state_check --stats   also prints sub-contact statistics of the last step
-//   build/bin/engine_state_check --time 22 1000 [steps]   min / median step and stage times of RockMass
+//   build/bin/engine_state_check --time 22 1000 [steps]   min / median step and stage times of RockMass, and
+//                                                          its narrow-phase pair tests per step
 //   valgrind --tool=callgrind build/bin/engine_state_check --only rock8_d1mm   instruction counts of one scene
 #include <algorithm>
 #include <chrono>
