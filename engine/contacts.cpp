@@ -705,7 +705,7 @@ void ContactModel::detect(World& world, bool full) {
   live_ = s;
   compact_ = true;
   split_ = false;
-  split_pending_ = settings_.split_layout && settings_.geometry_update_distance > 0.0;
+  split_pending_ = splits();
   reserve_storage(s);  // the old list in previous_ is no longer read
   index_chunks();
   indexed_pairs_ = pairs;
@@ -755,7 +755,7 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
   // With a geometry update distance (the incremental path) the compaction splits the layout (compact()), and
   // the first one after a detection that rebuilt the list in key order comes at once.
   if (split_pending_ || current_.size() > live_ + live_ / 32 + kChunk) {
-    compact(settings_.split_layout && settings_.geometry_update_distance > 0.0);
+    compact(splits());
     split_pending_ = false;
   }
   // A pair with no more sub-contacts than before is written over its range (leaving a hole at its end if
@@ -1306,19 +1306,14 @@ void ContactModel::gather(World& world) {
         tk = Vec3(torque[0], torque[1], torque[2]);
       } else {
         const std::size_t first = pair_begin[k], end = first + pair_count[k];
-        const auto term = [&](std::size_t s, Vec3& ts) {
-          const Vec3& fs = force[s];
-          const Vec3 d = point[s] - x;
-          ts = Vec3(d.y() * fs.z() - d.z() * fs.y(), d.z() * fs.x() - d.x() * fs.z(), d.x() * fs.y() - d.y() * fs.x());
-          return std::sqrt((fs.x() * fs.x() + fs.y() * fs.y()) + fs.z() * fs.z());
-        };
+        // Eigen's cross and norm do the kernel's operations in its order (engine/lanes_vec3.hpp).
         fk = force[first];
-        mk = term(first, tk);
+        tk = (point[first] - x).cross(force[first]);
+        mk = force[first].norm();
         for (std::size_t s = first + 1; s < end; ++s) {
-          Vec3 ts;
           fk += force[s];
-          mk += term(s, ts);
-          tk += ts;
+          tk += (point[s] - x).cross(force[s]);
+          mk += force[s].norm();
         }
       }
       // b receives +F, a receives -F. The sign is a factor, not a branch; x * -1 is -x exactly, so f + (-1 F) is

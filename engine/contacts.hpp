@@ -79,8 +79,8 @@ struct ContactModelSettings {
   /// only (the scalar path where the CPU lacks it). The results do not depend on it.
   int simd_lanes = 0;
   /// Storage layout of the incremental path (geometry_update_distance > 0): the approach rule's pairs stored
-  /// after all others (true), or the list in key order (false). The results do not depend on it; the split
-  /// layout streams 30 % less in the law pass of a freshly cut mass (docs/engine.md, "Storage").
+  /// after all others (true), or the list in key order (false). The results do not depend on it; split, the law
+  /// pass of a freshly cut 22^3 mass took 9.9 instead of 14.3 ms per step (docs/engine.md, "Split layout").
   bool split_layout = true;
 };
 
@@ -267,6 +267,8 @@ class ContactModel : public Interactions {
   bool compact_ = true;   // current_ is the list in key order
   bool split_ = false;          // storage_split()
   bool split_pending_ = false;  // the list was rebuilt in key order; the next write_pairs() splits it
+  // Whether compactions split the layout: ContactModelSettings::split_layout, on the incremental path only.
+  bool splits() const { return settings_.split_layout && settings_.geometry_update_distance > 0.0; }
   bool pair_index_valid_ = false;
   // Energy-sum chunk c (sub-contacts kChunk c ... of the list in key order) starts at (pair, offset in it).
   std::vector<std::array<std::size_t, 2>> chunk_start_;
