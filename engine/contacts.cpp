@@ -991,6 +991,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const detail::KeptCoulombKernel step_lanes =
       settings_.simd && zeta == 0.0 && !initial_stress ? detail::kept_coulomb_kernel(settings_.simd_lanes, width) : nullptr;
   const bool vector_kernel = step_lanes != nullptr;
+  // The run form (4 lanes, AVX2) steps each whole face-face pair, also beside the 8-lane kernel unless 8 lanes
+  // were asked for: its contiguous loads and in-register resultant beat the 8-lane kernel's gathers (docs/
+  // performance/engine.md, "Session 14"). Bitwise alike: each width is bitwise the scalar path.
+  int run_width = 0;
+  const bool run_form = vector_kernel && settings_.simd_lanes != 8 && detail::kept_coulomb_kernel(4, run_width) != nullptr;
   detail::KeptCoulombArgs kernel{};
   if (vector_kernel && m > 0)
     kernel = {A, B, world.position(0).data(), world.velocity(0).data(), world.angular_velocity(0).data(),
@@ -1187,9 +1192,9 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (rule[pair] == kPairCoulomb && vector_kernel && (advance_all || keep[first] != 0)) {
         // Kept and all LinearCoulomb with an area: every sub-contact goes to the vector kernel.
         const std::size_t end = std::min(range_end, first + offset + left);
-        if (end - (first + offset) == static_cast<std::size_t>(width) && width == 4) {
-          // A whole pair of one batch's width (a face-face pair on AVX2): a batch of its own, which the kernel
-          // reads without gathers (the pending batch waits; the lanes are independent). If these are all the
+        if (end - (first + offset) == 4 && run_form) {
+          // Four slots of one pair (a face-face pair): a batch of the run form, which reads them without
+          // gathers (the pending batch waits; the lanes are independent). If these are all the
           // pair's slots (not the end of a pair split between chunks), the kernel also sums its resultant.
           // Read as streams, its slots need no software prefetch (with the split layout it measured no better).
           std::size_t slots[4], at[4];

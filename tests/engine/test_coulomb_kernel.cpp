@@ -1,6 +1,7 @@
 // The law kernels (engine/coulomb_kernel.hpp: 4 lanes with AVX2, 8 with AVX-512) against the scalar law path:
-// the same scene stepped with ContactModelSettings::simd on (each width the CPU runs) and off must end in a
-// bitwise identical world and contact state. The scenes
+// the same scene stepped with ContactModelSettings::simd on (each width the CPU runs, and the widest with the
+// 4-lane run form for face-face pairs beside it) and off must end in a bitwise identical world and contact
+// state. The scenes
 // are cut rock masses relaxing with the geometry update distance d = 1 mm (so most sub-contacts are kept,
 // the kernel's case) and joints that stay elastic, open, slide at the residual strength, lose a peak
 // strength (scalar fallback) or dilate (scalar fallback). Each scene also asserts that both paths were
@@ -28,14 +29,17 @@ struct Outcome {
   std::size_t separated = 0, slipping = 0, residual = 0;
 };
 
-/// simd_lanes: 0 = the scalar path, else ContactModelSettings::simd_lanes.
+/// The scalar law path (simd off), for relax()'s simd_lanes.
+constexpr int kScalar = -1;
+
+/// simd_lanes: kScalar, else ContactModelSettings::simd_lanes (0: the widest kernel, and the run form beside it).
 Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
   bench::RockMassScene scene = bench::rock_mass_scene(4, 2600.0);
   World& w = scene.world;
   ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
   cs.joint = joint;
-  cs.simd = simd_lanes != 0;
-  cs.simd_lanes = simd_lanes;
+  cs.simd = simd_lanes != kScalar;
+  cs.simd_lanes = simd_lanes == kScalar ? 0 : simd_lanes;
   ContactModel* c = install_contacts(w, cs);
   MechanicsSettings m;  // relax, local damping 0.8
   m.max_steps = 1;
@@ -91,9 +95,9 @@ bool runs(int lanes) {
 }
 
 TEST(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
-  const Outcome s = relax(coulomb(), 0, kSteps);
+  const Outcome s = relax(coulomb(), kScalar, kSteps);
   EXPECT_EQ(s.vector_lanes, 0u);
-  for (int lanes : {4, 8}) {
+  for (int lanes : {0, 4, 8}) {
     SCOPED_TRACE(lanes);
     const Outcome v = relax(coulomb(), lanes, kSteps);
     expect_identical(v, s);
@@ -120,10 +124,10 @@ TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
     j.residual_cohesion = 0.0;
     j.residual_tensile_strength = 0.0;
     j.dilation_angle = dilation;
-    const Outcome s = relax(j, 0, kSteps);
+    const Outcome s = relax(j, kScalar, kSteps);
     EXPECT_GT(s.residual, 0u);  // some joints lost their peak strength
     EXPECT_GT(s.slipping + s.separated, 0u);
-    for (int lanes : {4, 8}) {
+    for (int lanes : {0, 4, 8}) {
       SCOPED_TRACE(std::to_string(lanes) + " lanes, dilation " + std::to_string(dilation));
       const Outcome v = relax(j, lanes, kSteps);
       expect_identical(v, s);
