@@ -12,6 +12,7 @@ work=${WORK:-/tmp/talus_yade_ab}
 rounds=${ROUNDS:-2}
 command -v yade >/dev/null || { echo "yade_ab: yade is not installed (apt-get install -y yade)" >&2; exit 1; }
 [ -x "$bench" ] || { echo "yade_ab: $bench not found (build the release preset first)" >&2; exit 1; }
+bench=$(realpath "$bench")  # the rounds run in $work
 mkdir -p "$work"
 cp "$peers/yade_polyhedra.py" "$work/"
 cd "$work"
