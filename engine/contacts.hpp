@@ -75,8 +75,9 @@ struct ContactModelSettings {
   /// Step kept LinearCoulomb sub-contacts with the vector kernel where the CPU has one (engine/coulomb_kernel.hpp;
   /// bitwise the results of the scalar path); false forces the scalar path.
   bool simd = true;
-  /// Lanes of that kernel: 0 = the widest the CPU runs (8 with AVX-512, else 4 with AVX2); 4 or 8 = that one
-  /// only (the scalar path where the CPU lacks it). The results do not depend on it.
+  /// Lanes of that kernel: 0 = the widest the CPU runs (8 with AVX-512, else 4 with AVX2), with the 4-lane run
+  /// form for whole face-face pairs; 4 or 8 = that one only (the scalar path where the CPU lacks it). The
+  /// results do not depend on it.
   int simd_lanes = 0;
   /// Storage layout of the incremental path (geometry_update_distance > 0): the approach rule's pairs stored
   /// after all others (true), or the list in key order (false). The results do not depend on it; split, the law
