@@ -12,10 +12,14 @@
 //   bench_engine --benchmark_filter='CubeBed|RockMass'
 #include <algorithm>
 #include <benchmark/benchmark.h>
+#include <fstream>
+#include <string>
 
 #include <omp.h>
 
 #include "engine/contacts.hpp"
+#include "engine/coulomb_kernel.hpp"
+#include "engine/free_body_kernel.hpp"
 #include "engine/run.hpp"
 #include "scene_cubes.hpp"
 #include "scene_rock_mass.hpp"
@@ -121,4 +125,32 @@ BENCHMARK(CubeBed)->Args({20, 20, 25, 27, 0, 300})->Unit(benchmark::kMillisecond
 BENCHMARK(RockMass)->Args({22, 0, 10})->Args({22, 1000, 10})
     ->Unit(benchmark::kMillisecond)->Iterations(100);
 
-BENCHMARK_MAIN();
+// The host in the output's context: the VM's host has changed between sessions (a Zen 3 ran 2.6-2.9x slower
+// than a Zen 5, docs/performance.md), so a figure names its CPU and the kernel widths it ran.
+void add_host_context() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line, name, family, model;
+  const auto value = [&](const std::string& key, std::string& out) {
+    if (out.empty() && line.rfind(key, 0) == 0 && line.find(':') != std::string::npos) out = line.substr(line.find(':') + 2);
+  };
+  while (std::getline(cpuinfo, line) && (name.empty() || family.empty() || model.empty())) {
+    value("model name", name);
+    value("cpu family", family);
+    if (line.rfind("model\t", 0) == 0) value("model", model);
+  }
+  benchmark::AddCustomContext("cpu", name + " (family " + family + ", model " + model + ")");
+  int law = 0, free_body = 0;
+  detail::kept_coulomb_kernel(0, law);
+  detail::free_body_kernel(0, free_body);
+  benchmark::AddCustomContext("law_kernel_lanes", std::to_string(law));
+  benchmark::AddCustomContext("free_body_kernel_lanes", std::to_string(free_body));
+}
+
+int main(int argc, char** argv) {
+  add_host_context();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
