@@ -51,17 +51,17 @@ struct RunContext {
   nlohmann::json& summary;        ///< summary.json being built; a stage adds its own top-level key
   StageTimes& times;              ///< wall seconds per stage (summary `timing`)
   Progress& progress;
-  int threads = 1;                ///< OpenMP threads to use
+  int threads = 1;                     ///< OpenMP threads to use
   std::optional<blocks::Model> model;  ///< set by "cut" (or by whatever builds blocks), read by later stages
   /// results.h5 / results.xdmf of the model, opened by the stage that sets `model`; later stages add
   /// time series to it with results->add_snapshot(...).
   std::optional<io::ResultsWriter> results;
   // ---- checkpoint / restart (docs/reliability.md), set by the CLI ----
-  std::int64_t checkpoint_every = 0;         ///< mechanics steps between checkpoints; 0 = none
-  std::filesystem::path checkpoint_path{};   ///< where checkpoints are written (also on a stop request)
-  std::filesystem::path restart_from{};      ///< checkpoint to continue from; empty = start afresh
-  const std::atomic<bool>* stop = nullptr;   ///< raised by SIGINT / SIGTERM: checkpoint and stop
-  bool interrupted = false;                  ///< set by a stage that stopped on `stop`
+  std::int64_t checkpoint_every = 0;        ///< mechanics steps between checkpoints; 0 = none
+  std::filesystem::path checkpoint_path{};  ///< where checkpoints are written (also on a stop request)
+  std::filesystem::path restart_from{};     ///< checkpoint to continue from; empty = start afresh
+  const std::atomic<bool>* stop = nullptr;  ///< raised by SIGINT / SIGTERM: checkpoint and stop
+  bool interrupted = false;                 ///< set by a stage that stopped on `stop`
 };
 
 using StageFunction = std::function<void(RunContext&)>;

@@ -24,9 +24,7 @@ json sliding_planes(const keyblock::Equilibrium& e, const std::vector<keyblock::
   return a;
 }
 
-json direction(const keyblock::Equilibrium& e) {
-  return e.direction.norm() > 0 ? vec(e.direction) : json(nullptr);
-}
+json direction(const keyblock::Equilibrium& e) { return e.direction.norm() > 0 ? vec(e.direction) : json(nullptr); }
 
 keyblock::Loads make_loads(const io::Case& c, const keyblock::KeyblockSettings& k) {
   keyblock::Loads l;
@@ -34,7 +32,8 @@ keyblock::Loads make_loads(const io::Case& c, const keyblock::KeyblockSettings& 
   if (k.unit_weight) {
     l.unit_weight = *k.unit_weight;
   } else {
-    if (!(g > 0)) throw InputError(c.file, 0, "keyblock.unit_weight", "expected unit_weight when [mechanics] gravity is zero");
+    if (!(g > 0))
+      throw InputError(c.file, 0, "keyblock.unit_weight", "expected unit_weight when [mechanics] gravity is zero");
     l.unit_weight = c.rock.density * g;
   }
   if (g > 0) l.down = c.mechanics.gravity / g;
@@ -117,15 +116,21 @@ void run_keyblock(RunContext& ctx) {
   for (const keyblock::JointPlane& p : a.planes) {
     double dip = 0, dd = 0;
     dip_from_normal(p.normal, dip, dd);
-    planes.push_back({{"joint_set", p.joint_set}, {"dip", dip}, {"dip_direction", dd},
-                      {"friction_angle", p.friction_angle}, {"cohesion", p.cohesion}});
+    planes.push_back({{"joint_set", p.joint_set},
+                      {"dip", dip},
+                      {"dip_direction", dd},
+                      {"friction_angle", p.friction_angle},
+                      {"cohesion", p.cohesion}});
   }
   out["planes"] = planes;
   json pyramids = json::object();
   for (const keyblock::SurfacePyramids& s : a.surfaces) {
     json arr = json::array();
     for (const keyblock::Pyramid& p : s.pyramids)
-      arr.push_back({{"code", p.code}, {"empty", p.empty}, {"finite", p.finite}, {"removable", p.removable},
+      arr.push_back({{"code", p.code},
+                     {"empty", p.empty},
+                     {"finite", p.finite},
+                     {"removable", p.removable},
                      {"mode", keyblock::mode_name(p.equilibrium.mode)},
                      {"sliding_planes", sliding_planes(p.equilibrium, a.planes)},
                      {"sliding_direction", direction(p.equilibrium)},
@@ -140,10 +145,18 @@ void run_keyblock(RunContext& ctx) {
     for (double x : b.loads.joint_area) areas.push_back(x);
     for (double x : b.loads.water_force) water.push_back(x);
     for (double x : e.normal_reaction) reactions.push_back(x);
-    blocks.push_back({{"free_surface", b.free_surface}, {"code", b.code}, {"volume", b.volume}, {"weight", b.loads.weight},
-                      {"mode", keyblock::mode_name(e.mode)}, {"sliding_planes", sliding_planes(e, a.planes)},
-                      {"sliding_direction", direction(e)}, {"fs", fs_value(e.fs)}, {"normal_reactions", reactions},
-                      {"joint_areas", areas}, {"water_forces", water}, {"crack_water_force", b.loads.crack_water_force},
+    blocks.push_back({{"free_surface", b.free_surface},
+                      {"code", b.code},
+                      {"volume", b.volume},
+                      {"weight", b.loads.weight},
+                      {"mode", keyblock::mode_name(e.mode)},
+                      {"sliding_planes", sliding_planes(e, a.planes)},
+                      {"sliding_direction", direction(e)},
+                      {"fs", fs_value(e.fs)},
+                      {"normal_reactions", reactions},
+                      {"joint_areas", areas},
+                      {"water_forces", water},
+                      {"crack_water_force", b.loads.crack_water_force},
                       {"active_force", vec(b.loads.active)}});
   }
   out["blocks"] = blocks;
@@ -164,14 +177,20 @@ void run_keyblock(RunContext& ctx) {
     const keyblock::Screen s = keyblock::screen_blocks(*ctx.model, all, def, sl, ss);
     json exposed = json::array();
     for (const keyblock::ScreenedBlock& b : s.exposed)
-      exposed.push_back({{"block", b.block}, {"volume", b.volume}, {"weight", b.weight}, {"free_faces", b.free_faces},
-                         {"contact_faces", b.contact_faces}, {"removable", b.removable},
+      exposed.push_back({{"block", b.block},
+                         {"volume", b.volume},
+                         {"weight", b.weight},
+                         {"free_faces", b.free_faces},
+                         {"contact_faces", b.contact_faces},
+                         {"removable", b.removable},
                          {"mode", keyblock::mode_name(b.equilibrium.mode)},
                          {"sliding_direction", direction(b.equilibrium)},
                          {"fs", b.removable ? fs_value(b.equilibrium.fs) : json(nullptr)},
                          {"needs_dynamic_check", b.needs_dynamic_check}});
-    out["screen"] = {{"blocks_total", ctx.model->blocks.size()}, {"exposed", exposed},
-                     {"dynamic_check", s.dynamic_check}, {"fs_threshold", ss.fs_threshold}};
+    out["screen"] = {{"blocks_total", ctx.model->blocks.size()},
+                     {"exposed", exposed},
+                     {"dynamic_check", s.dynamic_check},
+                     {"fs_threshold", ss.fs_threshold}};
   }
   ctx.progress.end();
   ctx.summary["keyblock"] = out;

@@ -83,11 +83,11 @@ std::vector<joints::JointSettings> fracture_joints(const blocks::Model& model, c
 }
 
 void write_history(RunContext& ctx, const engine::RunReport& rep) {
-  io::CsvTable t({"step", "time_s", "ratio_max", "ratio_mean", "kinetic_J", "elastic_J", "gravity_work_J",
-                  "friction_J", "damping_J", "balance_error", "max_speed_m_per_s"});
+  io::CsvTable t({"step", "time_s", "ratio_max", "ratio_mean", "kinetic_J", "elastic_J", "gravity_work_J", "friction_J",
+                  "damping_J", "balance_error", "max_speed_m_per_s"});
   for (const engine::HistoryRecord& h : rep.history)
-    t.add_row({double(h.step), h.time, h.ratio_max, h.ratio_mean, h.kinetic, h.elastic, h.gravity, h.friction, h.damping,
-               h.balance_error, h.max_speed});
+    t.add_row({double(h.step), h.time, h.ratio_max, h.ratio_mean, h.kinetic, h.elastic, h.gravity, h.friction,
+               h.damping, h.balance_error, h.max_speed});
   t.write(ctx.out_dir / "mechanics_history.csv");
   const std::vector<double> step = t.column("step");
   auto positive = [](std::vector<double> y) {  // log axes: non-positive values become gaps
@@ -133,9 +133,10 @@ void run_mechanics(RunContext& ctx) {
   if (!ctx.model && m.blocks.empty())
     throw InputError(c.file, 0, "block",
                      "stage 'mechanics' needs blocks: run the 'cut' stage first or give [[block]] tables");
-  engine::World world = ctx.model ? engine::build_world(*ctx.model, c.rock, m.gravity)
-                                  : engine::build_world(m.blocks, c.rock, m.gravity);
-  engine::ContactModel* contacts = engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
+  engine::World world =
+      ctx.model ? engine::build_world(*ctx.model, c.rock, m.gravity) : engine::build_world(m.blocks, c.rock, m.gravity);
+  engine::ContactModel* contacts =
+      engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
   if (m.geometry_update_distance > 0.0 && ctx.model) {
     std::size_t bridges = 0;
     for (const blocks::Polyhedron& b : ctx.model->blocks)
@@ -145,7 +146,8 @@ void run_mechanics(RunContext& ctx) {
                       "[mechanics] geometry_update_distance = " + number(m.geometry_update_distance) + " m with " +
                           std::to_string(bridges) +
                           " block faces on bonded rock bridges: the incremental contact update is not verified there "
-                          "(the default case ends 21 % below d = 0 in elastic energy with d = 1e-4 m or more); use 0 (docs/engine.md, \"Limitation: masses with rock bridges\")");
+                          "(the default case ends 21 % below d = 0 in elastic energy with d = 1e-4 m or more); use 0 "
+                          "(docs/engine.md, \"Limitation: masses with rock bridges\")");
   }
 
   const bool snapshots = ctx.results.has_value() && ctx.model && world.body_count() == int(ctx.model->blocks.size());
@@ -203,21 +205,24 @@ void run_mechanics(RunContext& ctx) {
       throw std::runtime_error("cannot write checkpoint " + ctx.checkpoint_path.string() + ": " + e.what());
     }
     ++checkpoints_written;
-    ctx.summary["checkpoint"] = {{"file", ctx.checkpoint_path.string()}, {"written", checkpoints_written},
-                                 {"last_step", world.steps()}};
+    ctx.summary["checkpoint"] = {
+        {"file", ctx.checkpoint_path.string()}, {"written", checkpoints_written}, {"last_step", world.steps()}};
   };
   ctx.progress.begin("mechanics", 0);
   bool progress_total = false;
   engine::RunReport rep;
   try {
-    rep = engine::run(world, m, [&](std::int64_t done, std::int64_t total) {
-      if (!progress_total) ctx.progress.begin("mechanics", double(total)), progress_total = true;
-      ctx.progress.update(double(done));
-      if (snapshots && next_snapshot > 0 && done >= next_snapshot) {
-        take_snapshot();
-        next_snapshot += m.snapshot_interval;
-      }
-    }, control);
+    rep = engine::run(
+        world, m,
+        [&](std::int64_t done, std::int64_t total) {
+          if (!progress_total) ctx.progress.begin("mechanics", double(total)), progress_total = true;
+          ctx.progress.update(double(done));
+          if (snapshots && next_snapshot > 0 && done >= next_snapshot) {
+            take_snapshot();
+            next_snapshot += m.snapshot_interval;
+          }
+        },
+        control);
   } catch (...) {
     ctx.progress.end();
     throw;
@@ -248,14 +253,19 @@ void run_mechanics(RunContext& ctx) {
   s["max_displacement"] = max_disp;
   s["max_rotation_deg"] = rad2deg(max_rot);
   s["blocks_moving"] = moving;
-  s["damping"] = m.damping == engine::DampingKind::Local      ? "local"
-                 : m.damping == engine::DampingKind::Combined ? "combined"
-                                                              : "none";
+  s["damping"] = m.damping == engine::DampingKind::Local ? "local"
+      : m.damping == engine::DampingKind::Combined       ? "combined"
+                                                         : "none";
   s["boundary_faces"] = world.boundary_loads().size();
   const engine::EnergyLedger& e = world.energy();
-  s["energy"] = {{"kinetic", e.kinetic},   {"elastic", e.elastic}, {"friction", e.friction},
-                 {"damping", e.damping},   {"gravity", e.gravity}, {"applied", e.applied},
-                 {"contact_geometry", e.contact_geometry}, {"balance_error", e.balance_error()}};
+  s["energy"] = {{"kinetic", e.kinetic},
+                 {"elastic", e.elastic},
+                 {"friction", e.friction},
+                 {"damping", e.damping},
+                 {"gravity", e.gravity},
+                 {"applied", e.applied},
+                 {"contact_geometry", e.contact_geometry},
+                 {"balance_error", e.balance_error()}};
   s["contacts"] = {{"sub_contacts", contacts->sub_contacts().size()},
                    {"slipping", contacts->slipping_count()},
                    {"detections", contacts->detections()},

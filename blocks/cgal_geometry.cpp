@@ -13,7 +13,8 @@ namespace talus::blocks {
 int exact_classify(const Vec3& p, const Plane& plane, double tolerance) {
   using Q = CGAL::Exact_rational;
   // Every double is a rational number, so n.p - d is evaluated without rounding.
-  const Q s = Q(plane.normal.x()) * Q(p.x()) + Q(plane.normal.y()) * Q(p.y()) + Q(plane.normal.z()) * Q(p.z()) - Q(plane.offset);
+  const Q s = Q(plane.normal.x()) * Q(p.x()) + Q(plane.normal.y()) * Q(p.y()) + Q(plane.normal.z()) * Q(p.z()) -
+      Q(plane.offset);
   const Q t(tolerance);
   if (s > t) return 1;
   if (s < -t) return -1;

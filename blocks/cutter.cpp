@@ -76,7 +76,8 @@ Aabb fracture_bounds(const Fracture& f, double tol) {
   const double inf = std::numeric_limits<double>::infinity();
   if (f.shape == FractureShape::Disc) {
     const Vec3 n = f.plane.normal;
-    const Vec3 half(f.radius * std::sqrt(std::max(0.0, 1 - n.x() * n.x())), f.radius * std::sqrt(std::max(0.0, 1 - n.y() * n.y())),
+    const Vec3 half(f.radius * std::sqrt(std::max(0.0, 1 - n.x() * n.x())),
+                    f.radius * std::sqrt(std::max(0.0, 1 - n.y() * n.y())),
                     f.radius * std::sqrt(std::max(0.0, 1 - n.z() * n.z())));
     b.extend(f.center - half - Vec3::Constant(tol));
     b.extend(f.center + half + Vec3::Constant(tol));
@@ -212,7 +213,8 @@ class FractureIndex {
 
 /// Cuts every block by the explicit and DFN fractures that meet it, in fracture order. Block by block:
 /// a block's cuts do not depend on other blocks, so this equals cutting fracture by fracture.
-void cut_fractures(std::vector<Polyhedron>& blocks, const std::vector<Fracture>& fractures, const Aabb& domain, Cutter& cutter) {
+void cut_fractures(std::vector<Polyhedron>& blocks, const std::vector<Fracture>& fractures, const Aabb& domain,
+                   Cutter& cutter) {
   const FractureIndex index(fractures, domain, cutter.tolerance());
   std::vector<Polyhedron> out;
   out.reserve(blocks.size());
@@ -268,49 +270,50 @@ void merge_slivers(std::vector<Polyhedron>& pieces, Cutter& cutter) {
     // (the fracture there is dropped for this pair, as an uncut would).
     bool merged = false;
     for (int pass = 0; pass < 2 && !merged; ++pass)
-    for (std::size_t t = 0; t < pieces.size(); ++t) {
-      if (t == s || dead[t] || !grow(box[s]).overlaps(box[t])) continue;
-      // Shared face: opposite coplanar faces.
-      bool shares = false;
-      for (const Face& a : pieces[s].faces())
-        for (const Face& b : pieces[t].faces())
-          shares = shares || ((pass == 1 || (a.origin == FaceOrigin::Construction && b.origin == FaceOrigin::Construction)) &&
-                              a.plane.normal.dot(b.plane.normal) < -1.0 + 1e-9 && std::abs(a.plane.offset + b.plane.offset) <= tol);
-      if (!shares) continue;
-      std::vector<Vec3> pts = pieces[s].vertices();
-      pts.insert(pts.end(), pieces[t].vertices().begin(), pieces[t].vertices().end());
-      Polyhedron hull;
-      try {
-        hull = Polyhedron::from_points(pts, tol);  // throws when the union's hull is not a valid block
-      } catch (const InputError&) {
-        continue;
-      }
-      double area = 0.0;
-      for (int f = 0; f < int(hull.faces().size()); ++f) area += hull.face_area(f);
-      if (std::abs(hull.volume() - pieces[s].volume() - pieces[t].volume()) > tol * area) continue;
-      for (int f = 0; f < int(hull.faces().size()); ++f) {
-        Face& hf = hull.faces()[f];
-        double best = -1.0;
-        for (const Polyhedron* src : {&pieces[s], &pieces[t]})
-          for (int g = 0; g < int(src->faces().size()); ++g) {
-            const Face& of = src->faces()[g];
-            if (!same_plane(hf.plane, of.plane, tol)) continue;
-            const double a = src->face_area(g);
-            if (a > best) {
-              best = a;
-              hf.origin = of.origin;
-              hf.fracture = of.fracture;
-              hf.fracture_fraction = of.fracture_fraction;
+      for (std::size_t t = 0; t < pieces.size(); ++t) {
+        if (t == s || dead[t] || !grow(box[s]).overlaps(box[t])) continue;
+        // Shared face: opposite coplanar faces.
+        bool shares = false;
+        for (const Face& a : pieces[s].faces())
+          for (const Face& b : pieces[t].faces())
+            shares = shares ||
+                ((pass == 1 || (a.origin == FaceOrigin::Construction && b.origin == FaceOrigin::Construction)) &&
+                 a.plane.normal.dot(b.plane.normal) < -1.0 + 1e-9 && std::abs(a.plane.offset + b.plane.offset) <= tol);
+        if (!shares) continue;
+        std::vector<Vec3> pts = pieces[s].vertices();
+        pts.insert(pts.end(), pieces[t].vertices().begin(), pieces[t].vertices().end());
+        Polyhedron hull;
+        try {
+          hull = Polyhedron::from_points(pts, tol);  // throws when the union's hull is not a valid block
+        } catch (const InputError&) {
+          continue;
+        }
+        double area = 0.0;
+        for (int f = 0; f < int(hull.faces().size()); ++f) area += hull.face_area(f);
+        if (std::abs(hull.volume() - pieces[s].volume() - pieces[t].volume()) > tol * area) continue;
+        for (int f = 0; f < int(hull.faces().size()); ++f) {
+          Face& hf = hull.faces()[f];
+          double best = -1.0;
+          for (const Polyhedron* src : {&pieces[s], &pieces[t]})
+            for (int g = 0; g < int(src->faces().size()); ++g) {
+              const Face& of = src->faces()[g];
+              if (!same_plane(hf.plane, of.plane, tol)) continue;
+              const double a = src->face_area(g);
+              if (a > best) {
+                best = a;
+                hf.origin = of.origin;
+                hf.fracture = of.fracture;
+                hf.fracture_fraction = of.fracture_fraction;
+              }
             }
-          }
+        }
+        pieces[t] = std::move(hull);
+        box[t] = pieces[t].bounds();
+        dead[s] = 1;
+        cutter.count_merge();
+        merged = true;
+        break;
       }
-      pieces[t] = std::move(hull);
-      box[t] = pieces[t].bounds();
-      dead[s] = 1;
-      cutter.count_merge();
-      merged = true;
-      break;
-    }
   }
   std::vector<Polyhedron> out;
   for (std::size_t i = 0; i < pieces.size(); ++i)
@@ -393,7 +396,8 @@ double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::V
   return (b - a).x() * (c - b).y() - (b - a).y() * (c - b).x();
 }
 
-bool segments_cross(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r, const Eigen::Vector2d& s) {
+bool segments_cross(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r,
+                    const Eigen::Vector2d& s) {
   auto orient = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     const double v = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
     return (v > 0) - (v < 0);
@@ -429,7 +433,8 @@ std::vector<Poly2> convex_decomposition(const std::vector<Eigen::Vector2d>& pt) 
       idx.erase(idx.begin() + k);
       found = true;
     }
-    if (!found) throw InputError("", 0, "domain.section", "the cross-section polygon could not be triangulated (degenerate)");
+    if (!found)
+      throw InputError("", 0, "domain.section", "the cross-section polygon could not be triangulated (degenerate)");
   }
   if (cross2(pt[idx[0]], pt[idx[1]], pt[idx[2]]) > 0) parts.push_back(idx);
   // Hertel-Mehlhorn: remove a diagonal whenever the union of its two parts stays convex.
@@ -471,7 +476,8 @@ std::vector<Polyhedron> prism_domain(const DomainSettings& d, double tol) {
   n.normalize();
   const Vec3 origin = s[0];
   for (std::size_t i = 0; i < s.size(); ++i)
-    check(std::abs(n.dot(s[i] - origin)) <= tol, "domain.section", "the cross-section is not planar (vertex " + std::to_string(i) + ")");
+    check(std::abs(n.dot(s[i] - origin)) <= tol, "domain.section",
+          "the cross-section is not planar (vertex " + std::to_string(i) + ")");
   check(std::abs(d.extrusion.dot(n)) > 1e-6 * d.extrusion.norm() && d.extrusion.norm() > tol, "domain.extrusion",
         "the extrusion must be a non-zero vector not parallel to the cross-section");
   const Vec3 u = n.unitOrthogonal(), v = n.cross(u);
@@ -481,7 +487,9 @@ std::vector<Polyhedron> prism_domain(const DomainSettings& d, double tol) {
   for (int i = 0; i < m; ++i)
     for (int j = i + 1; j < m; ++j)
       if (segments_cross(pt[i], pt[(i + 1) % m], pt[j], pt[(j + 1) % m]))
-        throw InputError("", 0, "domain.section", "the cross-section polygon intersects itself (edges " + std::to_string(i) + " and " + std::to_string(j) + ")");
+        throw InputError("", 0, "domain.section",
+                         "the cross-section polygon intersects itself (edges " + std::to_string(i) + " and " +
+                             std::to_string(j) + ")");
   std::vector<Polyhedron> out;
   for (const Poly2& part : convex_decomposition(pt)) {
     std::vector<Vec3> pts;
@@ -541,15 +549,16 @@ std::vector<Polyhedron> intact_domain(const DomainSettings& d, double tol) {
   if (cutter.cut(blocks[0], upper, FaceOrigin::Domain, nullptr, false, r)) {
     blocks[0] = std::move(r.below);
   } else {
-    check(upper.signed_distance(blocks[0].mass_properties().centroid) < 0, "domain.upper_point", "the upper face lies below the whole domain");
+    check(upper.signed_distance(blocks[0].mass_properties().centroid) < 0, "domain.upper_point",
+          "the upper face lies below the whole domain");
   }
   const Vec3 nf = normal_from_dip(d.face_dip, d.face_dip_direction);
   const Plane face{nf, nf.dot(d.face_point)};
   if (std::isinf(d.toe_elevation)) {
-    if (cutter.cut(blocks[0], face, FaceOrigin::Domain, nullptr, false, r))
-      blocks[0] = std::move(r.below);
+    if (cutter.cut(blocks[0], face, FaceOrigin::Domain, nullptr, false, r)) blocks[0] = std::move(r.below);
     else
-      check(face.signed_distance(blocks[0].mass_properties().centroid) < 0, "domain.face_point", "the slope face leaves no rock in the domain");
+      check(face.signed_distance(blocks[0].mass_properties().centroid) < 0, "domain.face_point",
+            "the slope face leaves no rock in the domain");
   } else {
     excavate(blocks, {Plane{-nf, -face.offset}, Plane{-Vec3::UnitZ(), -d.toe_elevation}}, FaceOrigin::Domain, cutter);
   }
@@ -583,10 +592,11 @@ Model cut(const ModelSettings& s, std::uint64_t seed) {
     }
     const double estimate = 1.0 + e1 + e2 + e3;
     if (estimate > s.cut.max_blocks)
-      throw InputError("", 0, "cut.max_blocks",
-                       "the joint sets would cut the domain into up to " + std::to_string(static_cast<long long>(estimate)) +
-                           " blocks, more than cut.max_blocks = " + std::to_string(static_cast<long long>(s.cut.max_blocks)) +
-                           "; increase the spacings or raise cut.max_blocks");
+      throw InputError(
+          "", 0, "cut.max_blocks",
+          "the joint sets would cut the domain into up to " + std::to_string(static_cast<long long>(estimate)) +
+              " blocks, more than cut.max_blocks = " + std::to_string(static_cast<long long>(s.cut.max_blocks)) +
+              "; increase the spacings or raise cut.max_blocks");
   }
 
   Cutter cutter(tol, s.cut.min_volume * st.intact_volume, s.cut.max_aspect, s.cut.sliver_action, st);
@@ -602,7 +612,8 @@ Model cut(const ModelSettings& s, std::uint64_t seed) {
     std::vector<int> set;
     for (const Fracture& f : model.fractures)
       if (f.joint_set == int(k)) set.push_back(f.id);
-    cut_joint_set(blocks, model.fractures, set, normal_from_dip(s.joint_sets[k].dip, s.joint_sets[k].dip_direction), centre, radius, cutter);
+    cut_joint_set(blocks, model.fractures, set, normal_from_dip(s.joint_sets[k].dip, s.joint_sets[k].dip_direction),
+                  centre, radius, cutter);
   }
   cut_fractures(blocks, model.fractures, dom, cutter);
   if (s.domain.type == "tunnel") {

@@ -89,7 +89,8 @@ std::vector<Fracture> generate_fractures(const ModelSettings& s, std::uint64_t s
     // Range of the domain along the mean normal, extended so that scattered planes still cover it.
     double pmin = 1e300, pmax = -1e300;
     for (int c = 0; c < 8; ++c) {
-      const Vec3 p(c & 1 ? corner_hi.x() : corner_lo.x(), c & 2 ? corner_hi.y() : corner_lo.y(), c & 4 ? corner_hi.z() : corner_lo.z());
+      const Vec3 p(c & 1 ? corner_hi.x() : corner_lo.x(), c & 2 ? corner_hi.y() : corner_lo.y(),
+                   c & 4 ? corner_hi.z() : corner_lo.z());
       pmin = std::min(pmin, m.dot(p));
       pmax = std::max(pmax, m.dot(p));
     }
@@ -145,11 +146,13 @@ std::vector<Fracture> generate_fractures(const ModelSettings& s, std::uint64_t s
       const Vec3 c = polygon_centroid(fs.polygon);
       const double extent = (fs.polygon[0] - c).norm();
       for (std::size_t i = 0; i < fs.polygon.size(); ++i) {
-        check(std::abs(n.dot(fs.polygon[i] - c)) <= 1e-6 * extent, key + ".polygon", "the polygon is not planar (vertex " + std::to_string(i) + ")");
+        check(std::abs(n.dot(fs.polygon[i] - c)) <= 1e-6 * extent, key + ".polygon",
+              "the polygon is not planar (vertex " + std::to_string(i) + ")");
         const Vec3& a = fs.polygon[i];
         const Vec3& bb = fs.polygon[(i + 1) % fs.polygon.size()];
         const Vec3& cc = fs.polygon[(i + 2) % fs.polygon.size()];
-        check((bb - a).cross(cc - bb).dot(n) > 0, key + ".polygon", "the polygon is not strictly convex (at vertex " + std::to_string((i + 1) % fs.polygon.size()) + ")");
+        check((bb - a).cross(cc - bb).dot(n) > 0, key + ".polygon",
+              "the polygon is not strictly convex (at vertex " + std::to_string((i + 1) % fs.polygon.size()) + ")");
       }
       const Vec3 up = upward(n);
       f.polygon = fs.polygon;
@@ -176,18 +179,24 @@ std::vector<Fracture> generate_fractures(const ModelSettings& s, std::uint64_t s
     const std::string key = s.dfn.size() == 1 ? std::string("dfn") : "dfn[" + std::to_string(k) + "]";
     if (!(ds.p32 > 0)) continue;
     Vec3 lo = ds.region_min, hi = ds.region_max;
-    if (!(lo.array() <= hi.array()).all()) { lo = b.lo; hi = b.hi; }
+    if (!(lo.array() <= hi.array()).all()) {
+      lo = b.lo;
+      hi = b.hi;
+    }
     check(((hi - lo).array() > 0).all(), key + ".region_min", "the DFN region has no volume");
     // E[r^2] of the radius distribution, so that E[count] * pi E[r^2] = P32 * V.
     double mean_r2 = 0.0;
     if (ds.radius_distribution == RadiusDistribution::PowerLaw) {
-      check(ds.radius_min > 0 && ds.radius_max > ds.radius_min, key + ".radius_max", "power law needs 0 < radius_min < radius_max");
+      check(ds.radius_min > 0 && ds.radius_max > ds.radius_min, key + ".radius_max",
+            "power law needs 0 < radius_min < radius_max");
       check(ds.exponent > 1, key + ".exponent", "power-law exponent must be > 1");
       const double a = ds.exponent, r0 = ds.radius_min, r1 = ds.radius_max;
       const double c = (1.0 - a) / (std::pow(r1, 1.0 - a) - std::pow(r0, 1.0 - a));
-      mean_r2 = std::abs(a - 3.0) < 1e-12 ? c * std::log(r1 / r0) : c * (std::pow(r1, 3.0 - a) - std::pow(r0, 3.0 - a)) / (3.0 - a);
+      mean_r2 = std::abs(a - 3.0) < 1e-12 ? c * std::log(r1 / r0)
+                                          : c * (std::pow(r1, 3.0 - a) - std::pow(r0, 3.0 - a)) / (3.0 - a);
     } else {
-      check(ds.radius_mean > 0 && ds.radius_sd > 0, key + ".radius_sd", "lognormal radii need radius_mean > 0 and radius_sd > 0");
+      check(ds.radius_mean > 0 && ds.radius_sd > 0, key + ".radius_sd",
+            "lognormal radii need radius_mean > 0 and radius_sd > 0");
       mean_r2 = ds.radius_mean * ds.radius_mean + ds.radius_sd * ds.radius_sd;
     }
     const double volume = (hi - lo).prod();
@@ -206,7 +215,8 @@ std::vector<Fracture> generate_fractures(const ModelSettings& s, std::uint64_t s
       f.center = Vec3(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z()));
       if (ds.radius_distribution == RadiusDistribution::PowerLaw) {
         const double a = ds.exponent, r0 = ds.radius_min, r1 = ds.radius_max, u = rng.uniform();
-        f.radius = std::pow(std::pow(r0, 1.0 - a) + u * (std::pow(r1, 1.0 - a) - std::pow(r0, 1.0 - a)), 1.0 / (1.0 - a));
+        f.radius =
+            std::pow(std::pow(r0, 1.0 - a) + u * (std::pow(r1, 1.0 - a) - std::pow(r0, 1.0 - a)), 1.0 / (1.0 - a));
       } else {
         f.radius = std::exp(rng.normal(mu, std::sqrt(s2)));
       }
@@ -241,7 +251,8 @@ double fracture_fraction(const Fracture& f, const std::vector<Vec3>& face) {
       const double uc = u.dot(f.center), vc = v.dot(f.center);
       for (double i = std::floor(umin / h); i * h < umax; i += 1.0)
         for (double j = std::floor(vmin / h); j * h < vmax; j += 1.0) {
-          const std::uint64_t hash = mix(f.patch_seed ^ mix(std::uint64_t(std::int64_t(i)) * 0x9E37ull) ^ mix(std::uint64_t(std::int64_t(j)) * 0x85EBull + 1));
+          const std::uint64_t hash = mix(f.patch_seed ^ mix(std::uint64_t(std::int64_t(i)) * 0x9E37ull) ^
+                                         mix(std::uint64_t(std::int64_t(j)) * 0x85EBull + 1));
           const double x0 = i * h + (h - side) * unit_from(hash), y0 = j * h + (h - side) * unit_from(mix(hash));
           std::vector<Vec3> q = face;
           q = clip_polygon(q, Plane{-u, -(uc + x0)});
@@ -273,7 +284,10 @@ std::vector<Plane> tunnel_planes(const TunnelSettings& t) {
       break;
     case TunnelShape::Rectangle:
       check(t.width > 0 && t.height > 0, "domain.tunnel.width", "width and height must be > 0");
-      sec = {{-t.width / 2, -t.height / 2}, {t.width / 2, -t.height / 2}, {t.width / 2, t.height / 2}, {-t.width / 2, t.height / 2}};
+      sec = {{-t.width / 2, -t.height / 2},
+             {t.width / 2, -t.height / 2},
+             {t.width / 2, t.height / 2},
+             {-t.width / 2, t.height / 2}};
       break;
     case TunnelShape::Horseshoe:
       // Flat floor `height` below the arch centre, vertical walls, semicircular arch of `sides` segments.

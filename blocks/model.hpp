@@ -19,19 +19,19 @@ enum class FractureShape : std::int8_t {
 /// One fracture plane instance (a plane of a joint set, an explicit disc, a DFN disc).
 struct Fracture {
   FractureId id = -1;
-  int joint_set = -1;         ///< index into ModelSettings::joint_sets, or -1 for explicit / DFN fractures
-  Plane plane;                ///< unit normal is the upward normal of the fracture
-  Vec3 center = Vec3::Zero(); ///< centre of a finite fracture; a point on the plane otherwise [m]
+  int joint_set = -1;          ///< index into ModelSettings::joint_sets, or -1 for explicit / DFN fractures
+  Plane plane;                 ///< unit normal is the upward normal of the fracture
+  Vec3 center = Vec3::Zero();  ///< centre of a finite fracture; a point on the plane otherwise [m]
   double radius = std::numeric_limits<double>::infinity();  ///< disc radius; infinity = persistent [m]
-  double aperture = 1e-4;     ///< [m]
+  double aperture = 1e-4;                                   ///< [m]
   FractureShape shape = FractureShape::Persistent;
   std::vector<Vec3> polygon;  ///< vertices of a Polygon fracture, counter-clockwise about `plane.normal` [m]
   int dfn = -1;               ///< index into ModelSettings::dfn for DFN discs, else -1
   // Patches model (shape == Patches): the plane is tiled by square cells of side `patch_size` in the
   // in-plane frame (center; u = normal.unitOrthogonal(), v = normal x u); cell (i, j) holds one square
   // patch of side sqrt(persistence) * patch_size at a position drawn from `patch_seed`, i and j.
-  double persistence = 1.0;   ///< [-]
-  double patch_size = 0.0;    ///< [m]
+  double persistence = 1.0;  ///< [-]
+  double patch_size = 0.0;   ///< [m]
   std::uint64_t patch_seed = 0;
 };
 

@@ -175,7 +175,8 @@ std::string Polyhedron::validate(double tol) const {
       if (a < 0 || a >= nv) return name + " refers to vertex " + std::to_string(a) + " which does not exist";
       if (a == b) return name + " repeats vertex " + std::to_string(a);
       used[a] = 1;
-      if (++edges[{a, b}] > 1) return "edge " + std::to_string(a) + "-" + std::to_string(b) + " is used twice in the same direction";
+      if (++edges[{a, b}] > 1)
+        return "edge " + std::to_string(a) + "-" + std::to_string(b) + " is used twice in the same direction";
       const double s = std::abs(face.plane.signed_distance(vertices_[a]));
       if (s > tol) return name + " is not planar by " + fmt(s) + " m";
     }
@@ -184,7 +185,8 @@ std::string Polyhedron::validate(double tol) const {
     if (newell.dot(face.plane.normal) <= 0) return name + ": loop is not counter-clockwise about its outward normal";
     for (int i = 0; i < nv; ++i) {
       const double s = face.plane.signed_distance(vertices_[i]);
-      if (s > tol) return "not convex: vertex " + std::to_string(i) + " is " + fmt(s) + " m outside the plane of " + name;
+      if (s > tol)
+        return "not convex: vertex " + std::to_string(i) + " is " + fmt(s) + " m outside the plane of " + name;
     }
   }
   for (int i = 0; i < nv; ++i)
@@ -257,7 +259,8 @@ Polyhedron Polyhedron::from_points(const std::vector<Vec3>& input, double tol) {
     do {
       f.loop.push_back(x);
       auto it = next.find(x);
-      if (it == next.end() || f.loop.size() > next.size()) throw InputError("from_points: hull face boundary is not a single loop");
+      if (it == next.end() || f.loop.size() > next.size())
+        throw InputError("from_points: hull face boundary is not a single loop");
       x = it->second;
     } while (x != start);
     std::vector<Vec3> poly;
@@ -275,7 +278,8 @@ Polyhedron Polyhedron::from_points(const std::vector<Vec3>& input, double tol) {
   // beyond, no size-relative tolerance keeps distinct vertices apart: docs/reliability.md, limits).
   const double check_tol = out.size() > 1e6 ? tol : std::max(tol, 1e-12 * out.size());
   if (const std::string why = out.validate(check_tol); !why.empty())
-    throw InputError("from_points: the points do not bound a valid block within the tolerance " + fmt(check_tol) + " m (" + why + ")");
+    throw InputError("from_points: the points do not bound a valid block within the tolerance " + fmt(check_tol) +
+                     " m (" + why + ")");
   return out;
 }
 
@@ -283,7 +287,8 @@ Polyhedron Polyhedron::from_halfspaces(const std::vector<Plane>& planes_in, doub
   std::vector<Plane> planes;
   for (const Plane& p : planes_in) {
     const double len = p.normal.norm();
-    if (!(len > 0) || !std::isfinite(p.offset)) throw InputError("from_halfspaces: a plane has a zero or non-finite normal");
+    if (!(len > 0) || !std::isfinite(p.offset))
+      throw InputError("from_halfspaces: a plane has a zero or non-finite normal");
     planes.push_back({p.normal / len, p.offset / len});
   }
   // Candidate vertices: intersections of every triple of planes that satisfy every half-space.
@@ -325,7 +330,7 @@ int classify(const Vec3& p, const Plane& plane, double tol) {
   const double s = plane.signed_distance(p);
   // Rounding error bound of n.p - d evaluated in double precision (3 products, 3 sums).
   const double mag = std::abs(plane.normal.x() * p.x()) + std::abs(plane.normal.y() * p.y()) +
-                     std::abs(plane.normal.z() * p.z()) + std::abs(plane.offset);
+      std::abs(plane.normal.z() * p.z()) + std::abs(plane.offset);
   const double err = 8.0 * std::numeric_limits<double>::epsilon() * mag;
   const double a = std::abs(s);
   if (a > tol + err) return s > 0 ? 1 : -1;
@@ -353,12 +358,18 @@ SplitResult split(const Polyhedron& poly, const Plane& plane, double tol) {
     below = below || side[i] < 0;
     above = above || side[i] > 0;
   }
-  if (!above) { r.below = poly; return r; }
-  if (!below) { r.above = poly; return r; }
+  if (!above) {
+    r.below = poly;
+    return r;
+  }
+  if (!below) {
+    r.above = poly;
+    return r;
+  }
 
-  P.assign(V.begin(), V.end());      // original vertices followed by the new ones
+  P.assign(V.begin(), V.end());         // original vertices followed by the new ones
   on.assign(side.begin(), side.end());  // side of every vertex in P (new ones are 0)
-  made.clear();                       // edge key -> new vertex index
+  made.clear();                         // edge key -> new vertex index
   auto cross_point = [&](int a, int b) {
     const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::uint64_t(std::max(a, b));
     for (const auto& [k, idx] : made)
@@ -413,8 +424,14 @@ SplitResult split(const Polyhedron& poly, const Plane& plane, double tol) {
     }
     drop_repeats(loop_b);
     drop_repeats(loop_a);
-    if (has_b && loop_b.size() >= 3) { fb.push_back(f); fb.back().loop = loop_b; }
-    if (has_a && loop_a.size() >= 3) { fa.push_back(f); fa.back().loop = loop_a; }
+    if (has_b && loop_b.size() >= 3) {
+      fb.push_back(f);
+      fb.back().loop = loop_b;
+    }
+    if (has_a && loop_a.size() >= 3) {
+      fa.push_back(f);
+      fa.back().loop = loop_a;
+    }
   }
 
   // Cap loop of the lower part: the on-plane edges u->v of its faces, reversed and chained.

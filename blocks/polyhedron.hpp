@@ -38,24 +38,30 @@ struct Face {
 struct Aabb {
   Vec3 min = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 max = Vec3::Constant(-std::numeric_limits<double>::infinity());
-  void extend(const Vec3& p) { min = min.cwiseMin(p); max = max.cwiseMax(p); }
-  bool overlaps(const Aabb& o) const { return (min.array() <= o.max.array()).all() && (o.min.array() <= max.array()).all(); }
+  void extend(const Vec3& p) {
+    min = min.cwiseMin(p);
+    max = max.cwiseMax(p);
+  }
+  bool overlaps(const Aabb& o) const {
+    return (min.array() <= o.max.array()).all() && (o.min.array() <= max.array()).all();
+  }
   Vec3 size() const { return max - min; }
 };
 
 /// Mass properties of a homogeneous polyhedron of unit density (multiply by density for mass).
 struct MassProperties {
-  double volume = 0.0;                   ///< [m^3]
-  Vec3 centroid = Vec3::Zero();          ///< [m]
-  Mat3 inertia = Mat3::Zero();           ///< second moment about the centroid, world axes, per unit density [m^5]
-  Vec3 principal_moments = Vec3::Zero(); ///< eigenvalues of `inertia`, ascending [m^5]
-  Mat3 principal_axes = Mat3::Identity();///< columns are the principal axes (right-handed)
+  double volume = 0.0;                     ///< [m^3]
+  Vec3 centroid = Vec3::Zero();            ///< [m]
+  Mat3 inertia = Mat3::Zero();             ///< second moment about the centroid, world axes, per unit density [m^5]
+  Vec3 principal_moments = Vec3::Zero();   ///< eigenvalues of `inertia`, ascending [m^5]
+  Mat3 principal_axes = Mat3::Identity();  ///< columns are the principal axes (right-handed)
 };
 
 class Polyhedron {
  public:
   Polyhedron() = default;
-  Polyhedron(std::vector<Vec3> vertices, std::vector<Face> faces) : vertices_(std::move(vertices)), faces_(std::move(faces)) {}
+  Polyhedron(std::vector<Vec3> vertices, std::vector<Face> faces)
+      : vertices_(std::move(vertices)), faces_(std::move(faces)) {}
 
   /// Axis-aligned box [lo, hi].
   static Polyhedron box(const Vec3& lo, const Vec3& hi);

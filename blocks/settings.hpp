@@ -35,8 +35,8 @@ struct JointSetSettings {
   double persistence = 1.0;    ///< fraction of each plane that is real fracture [-], (0, 1]
   /// Side of the square cells of the persistence model (one fracture patch per cell); 0 = spacing [m].
   double patch_size = 0.0;
-  double fisher_k = 0.0;       ///< Fisher concentration; 0 = no scatter [-]
-  double aperture = 1e-4;      ///< hydraulic aperture at zero stress [m]
+  double fisher_k = 0.0;   ///< Fisher concentration; 0 = no scatter [-]
+  double aperture = 1e-4;  ///< hydraulic aperture at zero stress [m]
   JointStrengthOverride strength;
 };
 
@@ -56,15 +56,15 @@ enum class RadiusDistribution { PowerLaw, Lognormal };
 struct DfnSettings {
   double p32 = 0.0;  ///< fracture area per unit volume [m^2/m^3]; 0 = no DFN
   RadiusDistribution radius_distribution = RadiusDistribution::PowerLaw;
-  double radius_min = 1.0;         ///< power law: smallest radius [m]
-  double radius_max = 10.0;        ///< power law: largest radius [m]
-  double exponent = 2.5;           ///< power law: density ∝ r^-exponent, exponent > 1 [-]
-  double radius_mean = 2.0;        ///< lognormal: mean radius [m]
-  double radius_sd = 1.0;          ///< lognormal: standard deviation of the radius [m]
-  double dip = 0.0;                ///< mean orientation [deg]
-  double dip_direction = 0.0;      ///< [deg]
-  double fisher_k = 0.0;           ///< Fisher concentration; 0 = isotropic (uniform) orientations [-]
-  double aperture = 1e-4;          ///< [m]
+  double radius_min = 1.0;     ///< power law: smallest radius [m]
+  double radius_max = 10.0;    ///< power law: largest radius [m]
+  double exponent = 2.5;       ///< power law: density ∝ r^-exponent, exponent > 1 [-]
+  double radius_mean = 2.0;    ///< lognormal: mean radius [m]
+  double radius_sd = 1.0;      ///< lognormal: standard deviation of the radius [m]
+  double dip = 0.0;            ///< mean orientation [deg]
+  double dip_direction = 0.0;  ///< [deg]
+  double fisher_k = 0.0;       ///< Fisher concentration; 0 = isotropic (uniform) orientations [-]
+  double aperture = 1e-4;      ///< [m]
   /// Box the centres are drawn in; empty (min > max) = the domain bounding box [m].
   Vec3 region_min = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 region_max = Vec3::Constant(-std::numeric_limits<double>::infinity());
@@ -75,13 +75,13 @@ struct DfnSettings {
 enum class TunnelShape { Circle, Horseshoe, Rectangle };
 struct TunnelSettings {
   TunnelShape shape = TunnelShape::Circle;
-  Vec3 center = Vec3::Zero();   ///< a point on the axis [m] (circle/arch centre; rectangle centre)
-  double trend = 0.0;           ///< axis trend [deg], clockwise from North
-  double plunge = 0.0;          ///< axis plunge [deg], down from horizontal
-  double radius = 1.0;          ///< circle radius; horseshoe arch radius [m]
-  int sides = 16;               ///< sides of the polygon approximating the circle or the arch (>= 3)
-  double width = 2.0;           ///< rectangle width [m]
-  double height = 2.0;          ///< rectangle height; horseshoe: wall height below the arch centre [m]
+  Vec3 center = Vec3::Zero();  ///< a point on the axis [m] (circle/arch centre; rectangle centre)
+  double trend = 0.0;          ///< axis trend [deg], clockwise from North
+  double plunge = 0.0;         ///< axis plunge [deg], down from horizontal
+  double radius = 1.0;         ///< circle radius; horseshoe arch radius [m]
+  int sides = 16;              ///< sides of the polygon approximating the circle or the arch (>= 3)
+  double width = 2.0;          ///< rectangle width [m]
+  double height = 2.0;         ///< rectangle height; horseshoe: wall height below the arch centre [m]
 };
 
 /// The intact rock volume before fractures and excavation.
@@ -91,12 +91,12 @@ struct DomainSettings {
   Vec3 max = Vec3::Ones();   ///< box corner [m]
   // slope: rock = box below the slope-face plane and below the upper-face plane (air side removed);
   // with a toe, the air in front of the face is only above the toe elevation.
-  double face_dip = 60.0;                ///< slope-face dip [deg]
-  double face_dip_direction = 0.0;       ///< slope-face dip direction (the direction it faces) [deg]
-  Vec3 face_point = Vec3::Zero();        ///< a point on the slope face [m]
-  double upper_dip = 0.0;                ///< upper face (crest) dip [deg]
-  double upper_dip_direction = 0.0;      ///< [deg]
-  Vec3 upper_point = Vec3::Zero();       ///< a point on the upper face [m]
+  double face_dip = 60.0;            ///< slope-face dip [deg]
+  double face_dip_direction = 0.0;   ///< slope-face dip direction (the direction it faces) [deg]
+  Vec3 face_point = Vec3::Zero();    ///< a point on the slope face [m]
+  double upper_dip = 0.0;            ///< upper face (crest) dip [deg]
+  double upper_dip_direction = 0.0;  ///< [deg]
+  Vec3 upper_point = Vec3::Zero();   ///< a point on the upper face [m]
   double toe_elevation = -std::numeric_limits<double>::infinity();  ///< toe floor z [m]; -inf = no toe
   // prism: a planar (possibly non-convex) simple polygon swept by `extrusion`.
   std::vector<Vec3> section;             ///< cross-section vertices, in order [m]
@@ -111,9 +111,9 @@ enum class SliverAction {
 };
 
 struct CutSettings {
-  double tolerance = 1e-9;       ///< geometric tolerance relative to the domain diagonal [-]
-  double min_volume = 1e-9;      ///< sliver volume threshold relative to the intact volume [-]
-  double max_aspect = 1e3;       ///< sliver aspect-ratio threshold (Polyhedron::aspect_ratio) [-]
+  double tolerance = 1e-9;   ///< geometric tolerance relative to the domain diagonal [-]
+  double min_volume = 1e-9;  ///< sliver volume threshold relative to the intact volume [-]
+  double max_aspect = 1e3;   ///< sliver aspect-ratio threshold (Polyhedron::aspect_ratio) [-]
   SliverAction sliver_action = SliverAction::Uncut;
   /// Refuse to cut when the joint sets would make more blocks than this (about 1 kB of memory each) [-].
   double max_blocks = 5e6;

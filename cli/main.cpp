@@ -43,10 +43,10 @@ struct Options {
   std::vector<std::string> sets;  ///< --set key.path=value, in order
   int threads = 0;                ///< 0 = OpenMP default
   bool quiet = false;
-  std::string json;               ///< summary.json path; default <out>/summary.json
+  std::string json;                   ///< summary.json path; default <out>/summary.json
   std::int64_t checkpoint_every = 0;  ///< --checkpoint-every N (mechanics steps; 0 = none)
-  std::string checkpoint;         ///< --checkpoint FILE; default <out>/checkpoint.h5
-  std::string restart;            ///< --restart FILE
+  std::string checkpoint;             ///< --checkpoint FILE; default <out>/checkpoint.h5
+  std::string restart;                ///< --restart FILE
 };
 
 // SIGINT / SIGTERM only raise this flag (an atomic store is async-signal-safe); the mechanics step loop
@@ -86,7 +86,7 @@ std::string version_text() {
 #ifdef _OPENMP
     << "  OpenMP        " << _OPENMP << "\n"
 #endif
-    ;
+      ;
   std::string t = s.str();
   t.pop_back();  // CLI11 adds the final newline
   return t;
@@ -108,7 +108,8 @@ std::string located(const std::string& what, const std::string& file, const std:
 std::vector<std::string> stages_for(const std::string& command, const io::Case& c) {
   if (command == "run" || command == "check") return c.stages;
   std::vector<std::string> s;
-  const bool cuts = std::find(c.stages.begin(), c.stages.end(), "cut") != c.stages.end() || c.resolved.contains("domain");
+  const bool cuts =
+      std::find(c.stages.begin(), c.stages.end(), "cut") != c.stages.end() || c.resolved.contains("domain");
   if (command != "cut" && cuts) s.push_back("cut");
   s.push_back(command);
   return s;
@@ -139,7 +140,8 @@ int execute(const std::string& command, const Options& o) {
     for (const auto& s : stages) (void)app::find_stage(s);  // unknown names fail before anything runs
     summary["stages"] = stages;
     if (check) {
-      std::cout << "ok: " << o.case_path << " is a valid case '" << kase->name << "' (stages: " << join(stages) << ")\n";
+      std::cout << "ok: " << o.case_path << " is a valid case '" << kase->name << "' (stages: " << join(stages)
+                << ")\n";
     } else {
 #ifdef _OPENMP
       if (o.threads > 0) omp_set_num_threads(o.threads);

@@ -14,7 +14,7 @@ bool BroadPhase::update(const std::vector<Aabb>& bounds) {
   bool rebuild = stored_.size() != bounds.size();
   for (std::size_t i = 0; i < bounds.size() && !rebuild; ++i) {
     const bool inside = ((bounds[i].min.array() - half) >= stored_[i].min.array()).all() &&
-                        ((bounds[i].max.array() + half) <= stored_[i].max.array()).all();
+        ((bounds[i].max.array() + half) <= stored_[i].max.array()).all();
     rebuild = !inside;
   }
   if (!rebuild) return false;
@@ -43,7 +43,8 @@ void BroadPhase::sort_pairs() {
   sorted.resize(pairs_.size());
   sort_fill_.assign(start.begin(), start.end() - 1);
   for (const BodyPair& p : pairs_) sorted[sort_fill_[std::size_t(p.a)]++] = p;
-  for (std::size_t i = 0; i < n; ++i) std::sort(sorted.begin() + std::ptrdiff_t(start[i]), sorted.begin() + std::ptrdiff_t(start[i + 1]));
+  for (std::size_t i = 0; i < n; ++i)
+    std::sort(sorted.begin() + std::ptrdiff_t(start[i]), sorted.begin() + std::ptrdiff_t(start[i + 1]));
   pairs_.swap(sorted);
 }
 
@@ -112,7 +113,10 @@ class CellGrid final : public BroadPhase {
         c1[k] = std::int64_t(std::floor((b.max[k] - lo[k]) * inv));
         big = big || c1[k] - c0[k] >= kMaxSpan || c1[k] >= kAxis;
       }
-      if (big) { large_.push_back(i); continue; }
+      if (big) {
+        large_.push_back(i);
+        continue;
+      }
       first_cell_[std::size_t(i)] = {c0[0], c0[1], c0[2]};
       for (std::int64_t x = c0[0]; x <= c1[0]; ++x)
         for (std::int64_t y = c0[1]; y <= c1[1]; ++y)

@@ -47,7 +47,7 @@ class BroadPhase {
   std::vector<blocks::Aabb> stored_;
   std::vector<BodyPair> pairs_;
   std::uint64_t rebuilds_ = 0;
-  std::vector<BodyPair> sort_buffer_;             // scratch of sort_pairs()
+  std::vector<BodyPair> sort_buffer_;  // scratch of sort_pairs()
   std::vector<std::size_t> sort_start_, sort_fill_;
 };
 

@@ -96,7 +96,8 @@ void exact_overlap(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const V
   std::vector<Polygon> faces;
   for (int f = 0; f < t.face_count(); ++f) {
     Polygon g;
-    for (int k = t.face_begin[f]; k < t.face_begin[f + 1]; ++k) g.push_back(a.vertices[t.face_vertex[k]].cast<long double>());
+    for (int k = t.face_begin[f]; k < t.face_begin[f + 1]; ++k)
+      g.push_back(a.vertices[t.face_vertex[k]].cast<long double>());
     faces.push_back(std::move(g));
   }
   const long double eps = 1e-15L * (a.radius + b.radius);
@@ -111,7 +112,11 @@ void exact_overlap(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const V
   if (faces.size() < 4) return;
   LVec ref = LVec::Zero();
   std::size_t count = 0;
-  for (const Polygon& f : faces) for (const LVec& p : f) { ref += p; ++count; }
+  for (const Polygon& f : faces)
+    for (const LVec& p : f) {
+      ref += p;
+      ++count;
+    }
   ref /= (long double)count;
   long double vol = 0, area2 = 0;
   LVec first = LVec::Zero();
@@ -166,7 +171,8 @@ ExactResult exact_reference(const ConvexPolyhedron& a, const ConvexPolyhedron& b
     }
     Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
     const double len = n.norm();
-    const double edge2 = std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm()});
+    const double edge2 =
+        std::max({(p[1] - p[0]).squaredNorm(), (p[2] - p[0]).squaredNorm(), (p[2] - p[1]).squaredNorm()});
     // Sliver facets (nearly collinear corners, common when faces of a and b are parallel) have a plane that
     // double arithmetic cannot resolve; their neighbours bound the depth, so they are skipped for it (the
     // exact inside test and the distance to the triangle still use them).
@@ -181,9 +187,15 @@ ExactResult exact_reference(const ConvexPolyhedron& a, const ConvexPolyhedron& b
                           Point(0, 0, 0)) == CGAL::POSITIVE) {
       inside = false;
     }
-    if (!sliver && h < min_depth) { min_depth = h; depth_normal = n; }
+    if (!sliver && h < min_depth) {
+      min_depth = h;
+      depth_normal = n;
+    }
     const Vec3 c = closest_on_triangle(origin, p[0], p[1], p[2]);
-    if (c.norm() < min_dist) { min_dist = c.norm(); closest = c; }
+    if (c.norm() < min_dist) {
+      min_dist = c.norm();
+      closest = c;
+    }
   }
   if (inside) {
     // Translating b by t m moves D by t m; the origin leaves D soonest through the nearest facet when m is

@@ -76,7 +76,10 @@ void ccd_support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
   double hbest = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < vs.size(); ++i) {
     const double h = vs[i].dot(d);
-    if (h > hbest) { hbest = h; best = i; }
+    if (h > hbest) {
+      hbest = h;
+      best = i;
+    }
   }
   Vec3 p = vs[best];
   const double len = d.norm();
@@ -107,7 +110,8 @@ int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron&
   // never is (a 0.1 m-thin needle 1e12 m long looped in the fuzzer, finding 8). Such extreme pairs are left
   // to the common plane (counted fallback) without spending the support budget, and the tolerances are
   // kept above the coordinates' round-off.
-  const double extent = std::max({a.center.cwiseAbs().maxCoeff() + a.radius, b.center.cwiseAbs().maxCoeff() + b.radius});
+  const double extent =
+      std::max({a.center.cwiseAbs().maxCoeff() + a.radius, b.center.cwiseAbs().maxCoeff() + b.radius});
   if (!(size > kMaxScaleRatioInverse * extent)) return -1;
   const double roundoff = 64.0 * std::numeric_limits<double>::epsilon() * extent;
   const double inflate = range + 1e-3 * size;
@@ -126,7 +130,7 @@ int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron&
   ccd_vec3_t dir, pos;
   const int res = ccdGJKPenetration(&ba, &bb, &ccd, &depth, &dir, &pos);
   if (budget.exhausted) return -1;  // EPA did not converge within the budget
-  if (res != 0) return 0;  // the inflated bodies do not overlap: gap > inflate > range
+  if (res != 0) return 0;           // the inflated bodies do not overlap: gap > inflate > range
   Vec3 n(dir.v[0], dir.v[1], dir.v[2]);
   const double len = n.norm();
   if (!(len > 0) || !std::isfinite(depth)) return -1;

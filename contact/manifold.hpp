@@ -18,7 +18,7 @@ enum class ContactType : std::uint8_t {
   VertexEdge,    ///< vertex against an edge (either order)
   VertexVertex,  ///< two vertices
   SphereSphere,
-  SphereFace,    ///< sphere against a polyhedron face or a half-space
+  SphereFace,  ///< sphere against a polyhedron face or a half-space
   SphereEdge,
   SphereVertex,
 };
@@ -41,23 +41,23 @@ inline std::uint64_t feature_id(FeatureKind ka, int ia, FeatureKind kb, int ib) 
 inline std::uint64_t swap_feature_id(std::uint64_t id) { return (id << 32) | (id >> 32); }
 
 struct SubContact {
-  Vec3 point = Vec3::Zero();   ///< world point, midway between the two surfaces [m]
-  double area = 0.0;           ///< area weight [m^2]; 0 for point-like contacts
-  double gap = 0.0;            ///< gap along the normal at this point, negative = overlap [m]
-  std::uint64_t feature = 0;   ///< stable id of the generating feature pair (see feature_id)
+  Vec3 point = Vec3::Zero();  ///< world point, midway between the two surfaces [m]
+  double area = 0.0;          ///< area weight [m^2]; 0 for point-like contacts
+  double gap = 0.0;           ///< gap along the normal at this point, negative = overlap [m]
+  std::uint64_t feature = 0;  ///< stable id of the generating feature pair (see feature_id)
 };
 
 struct Manifold {
   BodyId a = -1, b = -1;
   Vec3 normal = Vec3::UnitZ();  ///< unit normal of the common plane, pointing from a to b [-]
   ContactType type = ContactType::None;
-  double gap = 0.0;             ///< smallest gap, negative = overlap (penetration depth) [m]
+  double gap = 0.0;  ///< smallest gap, negative = overlap (penetration depth) [m]
   /// Contact polygon in the common plane for FaceFace (area > 0) and the two-point segment for EdgeFace,
   /// counter-clockwise seen from b looking towards a (i.e. about +normal) [m].
   std::vector<Vec3> polygon;
-  double area = 0.0;            ///< polygon area = sum of sub-contact area weights [m^2]
+  double area = 0.0;  ///< polygon area = sum of sub-contact area weights [m^2]
   std::vector<SubContact> points;
-  bool fallback = false;        ///< produced by the fallback method (see NarrowPhaseCounters)
+  bool fallback = false;  ///< produced by the fallback method (see NarrowPhaseCounters)
   /// The sub-contacts come from two (nearly) coplanar faces: their area weights are the whole of their area,
   /// and vanish with the polygon when it degenerates to a segment or a point (faces side by side). False for
   /// point-like contacts by nature (a vertex, an edge or a ridge against a face, two crossing edges), which

@@ -68,14 +68,20 @@ Feature classify(const ConvexPolyhedron& p, const Vec3& dir, double cos_tol, dou
   double cbest = -2.0;
   for (int f = 0; f < int(p.face_normals.size()); ++f) {
     const double c = p.face_normals[f].dot(dir);
-    if (c > cbest) { cbest = c; fbest = f; }
+    if (c > cbest) {
+      cbest = c;
+      fbest = f;
+    }
   }
   if (cbest >= cos_tol) return {FeatureKind::Face, fbest};
   int vbest = 0;
   double hbest = -kInf;
   for (int v = 0; v < int(p.vertices.size()); ++v) {
     const double h = p.vertices[v].dot(dir);
-    if (h > hbest) { hbest = h; vbest = v; }
+    if (h > hbest) {
+      hbest = h;
+      vbest = v;
+    }
   }
   const PolyhedronTopology& t = *p.topology;
   int ebest = -1;
@@ -86,7 +92,10 @@ Feature classify(const ConvexPolyhedron& p, const Vec3& dir, double cos_tol, dou
     const double len = d.norm();
     if (len <= 0) continue;
     const double r = std::abs(d.dot(dir)) / len;
-    if (r < rbest) { rbest = r; ebest = t.vertex_edge[k]; }
+    if (r < rbest) {
+      rbest = r;
+      ebest = t.vertex_edge[k];
+    }
   }
   if (ebest >= 0 && rbest <= sin_tol) return {FeatureKind::Edge, ebest};
   return {FeatureKind::Vertex, vbest};
@@ -103,22 +112,38 @@ void closest_segments(const Vec3& p0, const Vec3& p1, const Vec3& q0, const Vec3
   const Vec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
   const double tiny = 1e-300;
-  if (a <= tiny && e <= tiny) { s = t = 0; return; }
-  if (a <= tiny) { s = 0; t = std::clamp(f / e, 0.0, 1.0); return; }
+  if (a <= tiny && e <= tiny) {
+    s = t = 0;
+    return;
+  }
+  if (a <= tiny) {
+    s = 0;
+    t = std::clamp(f / e, 0.0, 1.0);
+    return;
+  }
   const double c = d1.dot(r);
-  if (e <= tiny) { t = 0; s = std::clamp(-c / a, 0.0, 1.0); return; }
+  if (e <= tiny) {
+    t = 0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+    return;
+  }
   const double b = d1.dot(d2), denom = a * e - b * b;
   s = denom > 1e-14 * a * e ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
   t = (b * s + f) / e;
-  if (t < 0) { t = 0; s = std::clamp(-c / a, 0.0, 1.0); }
-  else if (t > 1) { t = 1; s = std::clamp((b - c) / a, 0.0, 1.0); }
+  if (t < 0) {
+    t = 0;
+    s = std::clamp(-c / a, 0.0, 1.0);
+  } else if (t > 1) {
+    t = 1;
+    s = std::clamp((b - c) / a, 0.0, 1.0);
+  }
 }
 
 /// A segment of a feature with the ids of its pieces: for an edge, (edge, its end vertices); for a vertex,
 /// a zero-length segment.
 struct FeatureSegment {
   Vec3 p0, p1;
-  int edge = -1;   // -1 for a vertex
+  int edge = -1;  // -1 for a vertex
   int v0, v1;
 };
 
@@ -158,8 +183,8 @@ ContactType type_of(FeatureKind a, FeatureKind b) {
 }
 
 /// One point contact between the closest points of two features' boundaries.
-void closest_feature_contact(const ConvexPolyhedron& a, const Feature& fa, const ConvexPolyhedron& b,
-                             const Feature& fb, const Vec3& n, Manifold& out) {
+void closest_feature_contact(const ConvexPolyhedron& a, const Feature& fa, const ConvexPolyhedron& b, const Feature& fb,
+                             const Vec3& n, Manifold& out) {
   static thread_local std::vector<FeatureSegment> sa, sb;
   feature_segments(a, fa, sa);
   feature_segments(b, fb, sb);
@@ -289,12 +314,18 @@ Feature boundary_feature(const ConvexPolyhedron& p, int f, const Frame& fr, cons
     const Vec2 u = fr.project(p.vertices[t.face_vertex[b0 + k]]);
     const Vec2 w = fr.project(p.vertices[t.face_vertex[b0 + next_index(k, m)]]);
     const double d = (u - q).lpNorm<Eigen::Infinity>();
-    if (d <= dv) { dv = d; vbest = t.face_vertex[b0 + k]; }
+    if (d <= dv) {
+      dv = d;
+      vbest = t.face_vertex[b0 + k];
+    }
     const Vec2 e = w - u;
     const double len2 = e.squaredNorm();
     const double s = len2 > 0 ? std::clamp(e.dot(q - u) / len2, 0.0, 1.0) : 0.0;
     const double dseg = (u + s * e - q).lpNorm<Eigen::Infinity>();
-    if (dseg <= de) { de = dseg; ebest = t.face_edge[b0 + k]; }
+    if (dseg <= de) {
+      de = dseg;
+      ebest = t.face_edge[b0 + k];
+    }
   }
   if (vbest >= 0) return {FeatureKind::Vertex, vbest};
   if (ebest >= 0) return {FeatureKind::Edge, ebest};
@@ -303,8 +334,7 @@ Feature boundary_feature(const ConvexPolyhedron& p, int f, const Frame& fr, cons
 
 /// Face-face: clip the two faces in the common plane; sub-contacts at the polygon vertices carry the
 /// area weights of vertex_area_weights().
-bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int fb, const Frame& fr,
-               Manifold& out) {
+bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int fb, const Frame& fr, Manifold& out) {
   static thread_local std::vector<PolyVertex> subject, clip;
   face_polygon(a, fa, fr, false, subject);
   face_polygon(b, fb, fr, true, clip);
@@ -337,7 +367,8 @@ bool face_face(const ConvexPolyhedron& a, int fa, const ConvexPolyhedron& b, int
     if (m != 2) {
       id = vertex_id(a, fa, b, fb, lin, lout);
     } else {
-      const Feature on_a = boundary_feature(a, fa, fr, q, 1e-9 * scale), on_b = boundary_feature(b, fb, fr, q, 1e-9 * scale);
+      const Feature on_a = boundary_feature(a, fa, fr, q, 1e-9 * scale),
+                    on_b = boundary_feature(b, fb, fr, q, 1e-9 * scale);
       id = feature_id(on_a.kind, on_a.index, on_b.kind, on_b.index);
     }
     out.points.push_back({x, has_area ? w[i] : 0.0, hb - ha, id});
@@ -371,10 +402,16 @@ bool edge_face(const ConvexPolyhedron& a, const ConvexPolyhedron& b, bool edge_o
     const int line = poly[j].line < 0 ? dec_b(poly[j].line) : poly[j].line;
     if (d0 < -eps) {
       const double t = d0 / (d0 - d1);
-      if (t > t0) { t0 = t; l0 = line; }
+      if (t > t0) {
+        t0 = t;
+        l0 = line;
+      }
     } else if (d1 < -eps) {
       const double t = d0 / (d0 - d1);
-      if (t < t1) { t1 = t; l1 = line; }
+      if (t < t1) {
+        t1 = t;
+        l1 = line;
+      }
     }
   }
   if (t0 > t1) return false;
@@ -438,7 +475,10 @@ bool parallel_edges(const ConvexPolyhedron& a, int ea, const ConvexPolyhedron& b
   if (len2 <= 0) return false;
   double sb0 = d.dot(b.vertices[B.v0] - a0) / len2, sb1 = d.dot(b.vertices[B.v1] - a0) / len2;
   int vb0 = B.v0, vb1 = B.v1;
-  if (sb0 > sb1) { std::swap(sb0, sb1); std::swap(vb0, vb1); }
+  if (sb0 > sb1) {
+    std::swap(sb0, sb1);
+    std::swap(vb0, vb1);
+  }
   const double lo = std::max(0.0, sb0), hi = std::min(1.0, sb1);
   if (lo > hi) return false;
   const Vec3 b0 = b.vertices[B.v0], db = b.vertices[B.v1] - b0;
@@ -449,11 +489,13 @@ bool parallel_edges(const ConvexPolyhedron& a, int ea, const ConvexPolyhedron& b
     out.points.push_back({0.5 * (pa + pb), 0.0, n.dot(pb - pa), id});
   };
   out.type = ContactType::EdgeEdge;
-  emit(lo, lo == 0.0 ? feature_id(FeatureKind::Vertex, A.v0, FeatureKind::Edge, eb)
-                     : feature_id(FeatureKind::Edge, ea, FeatureKind::Vertex, vb0));
+  emit(lo,
+       lo == 0.0 ? feature_id(FeatureKind::Vertex, A.v0, FeatureKind::Edge, eb)
+                 : feature_id(FeatureKind::Edge, ea, FeatureKind::Vertex, vb0));
   if ((hi - lo) * std::sqrt(len2) > 1e-12 * std::sqrt(len2))
-    emit(hi, hi == 1.0 ? feature_id(FeatureKind::Vertex, A.v1, FeatureKind::Edge, eb)
-                       : feature_id(FeatureKind::Edge, ea, FeatureKind::Vertex, vb1));
+    emit(hi,
+         hi == 1.0 ? feature_id(FeatureKind::Vertex, A.v1, FeatureKind::Edge, eb)
+                   : feature_id(FeatureKind::Edge, ea, FeatureKind::Vertex, vb1));
   return true;
 }
 
@@ -468,7 +510,7 @@ bool cpu_has_avx2() {
 /// `lo = std::min(lo, n.dot(v))` does (_mm256_min_pd(h, lo) is h < lo ? h : lo), so bitwise the scalar
 /// result.
 __attribute__((target("avx2"))) void face_minima_avx2(const ConvexPolyhedron& faces, const ConvexPolyhedron& other,
-                                                       double* lo) {
+                                                      double* lo) {
   alignas(32) double n[3][8] = {};
   const int count = int(faces.face_normals.size());
   for (int f = 0; f < count; ++f)
@@ -478,8 +520,10 @@ __attribute__((target("avx2"))) void face_minima_avx2(const ConvexPolyhedron& fa
   __m256d lo0 = _mm256_set1_pd(kInf), lo1 = lo0;
   for (const Vec3& v : other.vertices) {
     const __m256d x = _mm256_set1_pd(v.x()), y = _mm256_set1_pd(v.y()), z = _mm256_set1_pd(v.z());
-    const __m256d h0 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx0, x), _mm256_mul_pd(ny0, y)), _mm256_mul_pd(nz0, z));
-    const __m256d h1 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx1, x), _mm256_mul_pd(ny1, y)), _mm256_mul_pd(nz1, z));
+    const __m256d h0 =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx0, x), _mm256_mul_pd(ny0, y)), _mm256_mul_pd(nz0, z));
+    const __m256d h1 =
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(nx1, x), _mm256_mul_pd(ny1, y)), _mm256_mul_pd(nz1, z));
     lo0 = _mm256_min_pd(h0, lo0);
     lo1 = _mm256_min_pd(h1, lo1);
   }
@@ -495,7 +539,7 @@ __attribute__((target("avx2"))) void face_minima_avx2(const ConvexPolyhedron& fa
 /// the two registers holding row i by a lane permutation, so both bodies may have at most 8 faces; b at
 /// most 64 edges. Returns false (nothing written) for larger shapes.
 __attribute__((target("avx2"))) bool gauss_crossings_avx2(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
-                                                           std::uint64_t* crossing) {
+                                                          std::uint64_t* crossing) {
   // (No lambdas here: they would not inherit the target attribute.)
   const int fa = int(a.face_normals.size()), fb = int(b.face_normals.size());
   const auto& ea = a.topology->edges;
@@ -503,9 +547,9 @@ __attribute__((target("avx2"))) bool gauss_crossings_avx2(const ConvexPolyhedron
   const int na = int(ea.size()), nb = int(eb.size());
   if (fa > 8 || fb > 8 || nb > 64) return false;
   const int groups = (nb + 3) / 4;
-  alignas(32) double bn[3][8] = {};       // b's face normals, by axis
-  alignas(32) double arc_b[3][64] = {};   // b's edge arcs n_right x n_left, by axis
-  alignas(32) double vb[8][64];           // vb[g][j] = n_ag . arc_j
+  alignas(32) double bn[3][8] = {};         // b's face normals, by axis
+  alignas(32) double arc_b[3][64] = {};     // b's edge arcs n_right x n_left, by axis
+  alignas(32) double vb[8][64];             // vb[g][j] = n_ag . arc_j
   alignas(32) std::int32_t pick[2][64][2];  // per edge j of b and side (left, right): float lanes of the face
   alignas(32) double high[2][64];           // ... and whether the face is in the upper register (all ones)
   for (int f = 0; f < fb; ++f)
@@ -550,17 +594,16 @@ __attribute__((target("avx2"))) bool gauss_crossings_avx2(const ConvexPolyhedron
     for (int q = 0; q < groups; ++q) {
       const __m256i pl = _mm256_load_si256(reinterpret_cast<const __m256i*>(&pick[0][4 * q][0]));
       const __m256i pr = _mm256_load_si256(reinterpret_cast<const __m256i*>(&pick[1][4 * q][0]));
-      const __m256d cba = _mm256_blendv_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(va0, pl)),
-                                           _mm256_castps_pd(_mm256_permutevar8x32_ps(va1, pl)),
-                                           _mm256_load_pd(&high[0][4 * q]));
-      const __m256d dba = _mm256_blendv_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(va0, pr)),
-                                           _mm256_castps_pd(_mm256_permutevar8x32_ps(va1, pr)),
-                                           _mm256_load_pd(&high[1][4 * q]));
+      const __m256d cba =
+          _mm256_blendv_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(va0, pl)),
+                           _mm256_castps_pd(_mm256_permutevar8x32_ps(va1, pl)), _mm256_load_pd(&high[0][4 * q]));
+      const __m256d dba =
+          _mm256_blendv_pd(_mm256_castps_pd(_mm256_permutevar8x32_ps(va0, pr)),
+                           _mm256_castps_pd(_mm256_permutevar8x32_ps(va1, pr)), _mm256_load_pd(&high[1][4 * q]));
       const __m256d adc = _mm256_load_pd(vbl + 4 * q), bdc = _mm256_load_pd(vbr + 4 * q);
-      const __m256d cross = _mm256_and_pd(
-          _mm256_and_pd(_mm256_cmp_pd(_mm256_mul_pd(cba, dba), zero, _CMP_LT_OQ),
-                        _mm256_cmp_pd(_mm256_mul_pd(adc, bdc), zero, _CMP_LT_OQ)),
-          _mm256_cmp_pd(_mm256_mul_pd(cba, bdc), zero, _CMP_GT_OQ));
+      const __m256d cross = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(_mm256_mul_pd(cba, dba), zero, _CMP_LT_OQ),
+                                                        _mm256_cmp_pd(_mm256_mul_pd(adc, bdc), zero, _CMP_LT_OQ)),
+                                          _mm256_cmp_pd(_mm256_mul_pd(cba, bdc), zero, _CMP_GT_OQ));
       mask |= std::uint64_t(_mm256_movemask_pd(cross)) << (4 * q);
     }
     crossing[i] = mask;
@@ -602,7 +645,8 @@ void build_manifold(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const 
     const Edge& ea = a.topology->edges[fa.index];
     const Edge& eb = b.topology->edges[fb.index];
     const Vec3 da = a.vertices[ea.v1] - a.vertices[ea.v0], db = b.vertices[eb.v1] - b.vertices[eb.v0];
-    if (da.cross(db).norm() <= sin_tol * da.norm() * db.norm()) done = parallel_edges(a, fa.index, b, fb.index, normal, out);
+    if (da.cross(db).norm() <= sin_tol * da.norm() * db.norm())
+      done = parallel_edges(a, fa.index, b, fb.index, normal, out);
   }
   if (!done) {
     out.points.clear();
@@ -823,13 +867,16 @@ bool sphere_polyhedron(const Sphere& a, const ConvexPolyhedron& b, double range,
   double smax = -kInf;
   for (int f = 0; f < int(b.face_normals.size()); ++f) {
     const double sd = b.face_normals[f].dot(c) - b.face_offsets[f];
-    if (sd > smax) { smax = sd; fmax = f; }
+    if (sd > smax) {
+      smax = sd;
+      fmax = f;
+    }
   }
   if (smax - a.radius > range) return false;
   out.clear();
   out.type = ContactType::SphereFace;
   out.normal_margin = kInf;  // closest-point normal: continuous in the pose outside the block
-  if (smax <= 0) {  // centre inside the block: push out through the nearest face
+  if (smax <= 0) {           // centre inside the block: push out through the nearest face
     // Another face takes over once its signed distance overtakes the nearest one's.
     double runner_up = -kInf;
     for (int f = 0; f < int(b.face_normals.size()); ++f)
@@ -858,7 +905,11 @@ bool sphere_polyhedron(const Sphere& a, const ConvexPolyhedron& b, double range,
       const Vec3& w = b.vertices[e.v0 == t.face_vertex[k] ? e.v1 : e.v0];
       inside = (w - u).cross(q - u).dot(n) >= 0;
     }
-    if (inside) { best = sd; p = q; feat = {FeatureKind::Face, f}; }
+    if (inside) {
+      best = sd;
+      p = q;
+      feat = {FeatureKind::Face, f};
+    }
   }
   for (int e = 0; e < int(t.edges.size()); ++e) {
     const Vec3& u = b.vertices[t.edges[e].v0];
@@ -877,16 +928,15 @@ bool sphere_polyhedron(const Sphere& a, const ConvexPolyhedron& b, double range,
   if (gap > range) return false;
   out.normal = (p - c) / best;
   out.gap = gap;
-  out.type = feat.kind == FeatureKind::Face ? ContactType::SphereFace
-                                            : (feat.kind == FeatureKind::Edge ? ContactType::SphereEdge
-                                                                              : ContactType::SphereVertex);
-  out.points.push_back({c + out.normal * (a.radius + 0.5 * gap), 0.0, gap,
-                        feature_id(FeatureKind::None, 0, feat.kind, feat.index)});
+  out.type = feat.kind == FeatureKind::Face
+      ? ContactType::SphereFace
+      : (feat.kind == FeatureKind::Edge ? ContactType::SphereEdge : ContactType::SphereVertex);
+  out.points.push_back(
+      {c + out.normal * (a.radius + 0.5 * gap), 0.0, gap, feature_id(FeatureKind::None, 0, feat.kind, feat.index)});
   return true;
 }
 
-bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s,
-                          Manifold& out) {
+bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s, Manifold& out) {
   const Vec3& n = a.normal;
   double gap = kInf;
   for (const Vec3& v : b.vertices) gap = std::min(gap, n.dot(v) - a.offset);
@@ -910,7 +960,8 @@ bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const N
     std::vector<int> loop(m);
     for (int j = 0; j < m; ++j) loop[j] = t.face_vertex[b0 + (j == 0 ? 0 : m - j)];
     std::vector<Vec2> q(static_cast<std::size_t>(m));
-    for (int j = 0; j < m; ++j) q[static_cast<std::size_t>(j)] = fr.project(b.vertices[loop[static_cast<std::size_t>(j)]]);
+    for (int j = 0; j < m; ++j)
+      q[static_cast<std::size_t>(j)] = fr.project(b.vertices[loop[static_cast<std::size_t>(j)]]);
     std::vector<double> w;
     const double area = vertex_area_weights(q, w);
     out.type = ContactType::FaceFace;

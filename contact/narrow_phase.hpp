@@ -16,10 +16,10 @@ namespace talus::contact {
 
 /// What the narrow phase did; reported in summary.json (docs/summary/contact.md).
 struct NarrowPhaseCounters {
-  std::uint64_t pairs_tested = 0;   ///< detect() calls
-  std::uint64_t contacts = 0;       ///< calls that returned a contact
-  std::uint64_t fallbacks = 0;      ///< GJK result rejected (failed / ambiguous) and replaced by common plane
-  std::uint64_t failures = 0;       ///< no method produced a valid result (pair reported as no contact)
+  std::uint64_t pairs_tested = 0;  ///< detect() calls
+  std::uint64_t contacts = 0;      ///< calls that returned a contact
+  std::uint64_t fallbacks = 0;     ///< GJK result rejected (failed / ambiguous) and replaced by common plane
+  std::uint64_t failures = 0;      ///< no method produced a valid result (pair reported as no contact)
   std::array<std::uint64_t, kContactTypeCount> by_type{};  ///< contacts per ContactType
   void add(const NarrowPhaseCounters& o);
 };
@@ -50,12 +50,12 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
                                         const NarrowPhaseSettings& s, Manifold& out);
 /// libccd GJK/EPA/MPR on range-inflated supports. Returns 1 = contact, 0 = no contact, -1 = failed or
 /// ambiguous (caller falls back).
-int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
-                              const NarrowPhaseSettings& s, Manifold& out);
+int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s,
+                              Manifold& out);
 /// Exact reference (contact/exact_reference.cpp): normal and gap from the exact hull of the Minkowski
 /// difference, then the same feature classification and clipping as build_manifold(). ~1 ms per pair.
-bool polyhedron_polyhedron_exact(const ConvexPolyhedron& a, const ConvexPolyhedron& b,
-                                 const NarrowPhaseSettings& s, Manifold& out);
+bool polyhedron_polyhedron_exact(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s,
+                                 Manifold& out);
 /// Contact of a and b given the common-plane normal (from a to b) and gap found by any method: classifies
 /// the touching features, clips faces into the contact polygon and fills the sub-contacts.
 void build_manifold(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const Vec3& normal, double gap,
@@ -71,8 +71,7 @@ void build_manifold(const ConvexPolyhedron& a, const ConvexPolyhedron& b, const 
 double vertex_area_weights(const std::vector<Eigen::Vector2d>& polygon, std::vector<double>& weights);
 bool sphere_sphere(const Sphere& a, const Sphere& b, double range, Manifold& out);
 bool sphere_polyhedron(const Sphere& a, const ConvexPolyhedron& b, double range, Manifold& out);
-bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s,
-                          Manifold& out);
+bool halfspace_polyhedron(const HalfSpace& a, const ConvexPolyhedron& b, const NarrowPhaseSettings& s, Manifold& out);
 bool halfspace_sphere(const HalfSpace& a, const Sphere& b, double range, Manifold& out);
 
 }  // namespace talus::contact

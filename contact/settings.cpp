@@ -23,24 +23,33 @@ const char* to_string(BroadPhaseKind k) {
 }
 bool parse_method(const std::string& w, Method& out) {
   for (Method m : {Method::CommonPlane, Method::Gjk, Method::Exact})
-    if (w == to_string(m)) { out = m; return true; }
+    if (w == to_string(m)) {
+      out = m;
+      return true;
+    }
   return false;
 }
 bool parse_fallback(const std::string& w, FallbackPolicy& out) {
   for (FallbackPolicy p : {FallbackPolicy::CommonPlane, FallbackPolicy::None})
-    if (w == to_string(p)) { out = p; return true; }
+    if (w == to_string(p)) {
+      out = p;
+      return true;
+    }
   return false;
 }
 bool parse_broad_phase(const std::string& w, BroadPhaseKind& out) {
   for (BroadPhaseKind k : {BroadPhaseKind::CellGrid, BroadPhaseKind::DynamicAabbTree, BroadPhaseKind::BruteForce})
-    if (w == to_string(k)) { out = k; return true; }
+    if (w == to_string(k)) {
+      out = k;
+      return true;
+    }
   return false;
 }
 
 const char* to_string(ContactType t) {
-  static const char* names[kContactTypeCount] = {"none", "vertex_face", "edge_edge", "edge_face", "face_face",
-                                                 "vertex_edge", "vertex_vertex", "sphere_sphere", "sphere_face",
-                                                 "sphere_edge", "sphere_vertex"};
+  static const char* names[kContactTypeCount] = {"none",        "vertex_face", "edge_edge",     "edge_face",
+                                                 "face_face",   "vertex_edge", "vertex_vertex", "sphere_sphere",
+                                                 "sphere_face", "sphere_edge", "sphere_vertex"};
   const int i = int(t);
   return i >= 0 && i < kContactTypeCount ? names[i] : "?";
 }

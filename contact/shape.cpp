@@ -39,7 +39,7 @@ ConvexPolyhedron ConvexPolyhedron::from_block(const blocks::Polyhedron& block, c
         Edge& ed = topo->edges[e];
         if (ed.right != -1 || ed.v0 != w)
           throw InputError("contact shape: edge " + std::to_string(u) + "-" + std::to_string(w) +
-                               " is not shared by exactly two consistently oriented faces");
+                           " is not shared by exactly two consistently oriented faces");
         ed.right = f;
       }
       topo->face_vertex.push_back(u);
@@ -53,7 +53,10 @@ ConvexPolyhedron ConvexPolyhedron::from_block(const blocks::Polyhedron& block, c
     if (e.right == -1) throw InputError("contact shape: the block is not closed (an edge has one face)");
   // Vertex -> incident edges.
   std::vector<int> count(nv, 0);
-  for (const Edge& e : topo->edges) { ++count[e.v0]; ++count[e.v1]; }
+  for (const Edge& e : topo->edges) {
+    ++count[e.v0];
+    ++count[e.v1];
+  }
   topo->vertex_begin.assign(nv + 1, 0);
   for (int v = 0; v < nv; ++v) topo->vertex_begin[v + 1] = topo->vertex_begin[v] + count[v];
   topo->vertex_edge.assign(topo->vertex_begin.back(), -1);
@@ -69,7 +72,10 @@ ConvexPolyhedron ConvexPolyhedron::from_block(const blocks::Polyhedron& block, c
   s.min_width = std::numeric_limits<double>::infinity();
   for (const Vec3& n : s.face_normals) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Vec3& v : s.vertices) { lo = std::min(lo, n.dot(v)); hi = std::max(hi, n.dot(v)); }
+    for (const Vec3& v : s.vertices) {
+      lo = std::min(lo, n.dot(v));
+      hi = std::max(hi, n.dot(v));
+    }
     s.min_width = std::min(s.min_width, hi - lo);
   }
   s.update_finite();
@@ -106,7 +112,7 @@ void ConvexPolyhedron::update_finite() {
   for (const Vec3& n : face_normals) z += (n.x() - n.x()) + (n.y() - n.y()) + (n.z() - n.z());
   for (const double d : face_offsets) z += d - d;
   finite = topology != nullptr && !vertices.empty() && face_offsets.size() == face_normals.size() && z == 0 &&
-           std::isfinite(radius);
+      std::isfinite(radius);
 }
 
 blocks::Aabb ConvexPolyhedron::bounds() const {

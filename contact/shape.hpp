@@ -14,8 +14,8 @@ namespace talus::contact {
 
 /// Rigid placement of a body: world x = position + orientation * x_local.
 struct Pose {
-  Vec3 position = Vec3::Zero();           ///< world position of the body's reference point (centroid) [m]
-  Quat orientation = Quat::Identity();    ///< unit quaternion, local -> world
+  Vec3 position = Vec3::Zero();         ///< world position of the body's reference point (centroid) [m]
+  Quat orientation = Quat::Identity();  ///< unit quaternion, local -> world
   Vec3 apply(const Vec3& local) const { return position + orientation * local; }
 };
 
@@ -32,8 +32,8 @@ struct PolyhedronTopology {
   std::vector<int> face_vertex;  ///< loop vertex indices, counter-clockwise seen from outside
   std::vector<int> face_edge;    ///< face_edge[k]: edge from face_vertex[k] to the next loop vertex
   std::vector<Edge> edges;
-  std::vector<int> vertex_begin; ///< CSR offsets into vertex_edge, size vertices+1
-  std::vector<int> vertex_edge;  ///< edges incident to each vertex
+  std::vector<int> vertex_begin;  ///< CSR offsets into vertex_edge, size vertices+1
+  std::vector<int> vertex_edge;   ///< edges incident to each vertex
   int face_count() const { return int(face_begin.size()) - 1; }
   int loop_size(int f) const { return face_begin[f + 1] - face_begin[f]; }
 };
@@ -42,12 +42,12 @@ struct PolyhedronTopology {
 /// relative to the body's reference point; in a posed shape they are world coordinates.
 struct ConvexPolyhedron {
   std::shared_ptr<const PolyhedronTopology> topology;
-  std::vector<Vec3> vertices;      ///< [m]
-  std::vector<Vec3> face_normals;  ///< outward unit normals [-]
-  std::vector<double> face_offsets;///< n.x = offset on each face [m]
-  Vec3 center = Vec3::Zero();      ///< reference point (origin of local coordinates; world centroid when posed) [m]
-  double radius = 0.0;             ///< bounding-sphere radius about `center` [m]
-  double min_width = 0.0;          ///< smallest width over the face normals (thickness of a sliver) [m]
+  std::vector<Vec3> vertices;        ///< [m]
+  std::vector<Vec3> face_normals;    ///< outward unit normals [-]
+  std::vector<double> face_offsets;  ///< n.x = offset on each face [m]
+  Vec3 center = Vec3::Zero();        ///< reference point (origin of local coordinates; world centroid when posed) [m]
+  double radius = 0.0;               ///< bounding-sphere radius about `center` [m]
+  double min_width = 0.0;            ///< smallest width over the face normals (thickness of a sliver) [m]
   /// Every vertex, normal and offset and the radius are finite, and the arrays agree in size: set by
   /// from_block() and pose_into() (so that the narrow phase checks a shape once per pose, not once per
   /// pair); call update_finite() after editing the members by hand.
@@ -68,8 +68,8 @@ struct ConvexPolyhedron {
 
 /// Sphere centred at the body's reference point.
 struct Sphere {
-  double radius = 0.0;          ///< [m]
-  Vec3 center = Vec3::Zero();   ///< zero in a local shape; world centre when posed [m]
+  double radius = 0.0;         ///< [m]
+  Vec3 center = Vec3::Zero();  ///< zero in a local shape; world centre when posed [m]
 };
 
 /// Infinite half-space (a fixed wall): the solid is {x : normal.x <= offset}; `normal` points out of the

@@ -16,7 +16,7 @@ namespace talus::engine {
 
 namespace {
 
-constexpr std::size_t kChunk = 1024;  // fixed chunk of the deterministic energy sums
+constexpr std::size_t kChunk = 1024;       // fixed chunk of the deterministic energy sums
 constexpr std::size_t kHistoryAhead = 16;  // prefetch distance of the history records [slots]
 /// Loops shorter than this run on one thread: a parallel region costs more than it saves, and on a
 /// loaded machine a barrier can wait for a descheduled thread for a whole time slice.
@@ -34,7 +34,9 @@ inline bool is_inert(double area, std::uint8_t law_uses_area) { return area == 0
 // the normal-margin rule (its drift bounds any relative displacement of the blocks) and the approach rule (its
 // drift bounds how much deeper the pair got along its normal: re-detected once it could be tolerance / 2 deep).
 inline bool margin_exceeded(double drift, double margin, double tolerance) { return 2.0 * drift > margin + tolerance; }
-inline bool approach_exceeded(double overlap, double drift, double tolerance) { return overlap + drift > 0.5 * tolerance; }
+inline bool approach_exceeded(double overlap, double drift, double tolerance) {
+  return overlap + drift > 0.5 * tolerance;
+}
 
 /// A new sub-contact first detected across a gap (interaction range > 0) was never in contact [overlap m,
 /// radii r_a + r_b m]: it is not bonded and carries no in-situ stress.
@@ -83,7 +85,6 @@ void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count
 
 }  // namespace
 
-
 void SubContactArrays::clear() { resize(0); }
 
 void SubContactArrays::reserve(std::size_t n) {
@@ -105,10 +106,12 @@ constexpr double kTensionRangeFactor = 2.0;
 /// opening at failure). A contact lost by detection earlier would drop its tension without failing.
 double tension_interaction_range(const World& world, const ContactModelSettings& s) {
   double sigma0 = 0.0;
-  if (s.initial_stress) sigma0 = std::max(0.0, -Eigen::SelfAdjointEigenSolver<Mat3>(*s.initial_stress).eigenvalues().minCoeff());
+  if (s.initial_stress)
+    sigma0 = std::max(0.0, -Eigen::SelfAdjointEigenSolver<Mat3>(*s.initial_stress).eigenvalues().minCoeff());
   double opening = 0.0;
   const auto joint_opening = [&](const joints::JointSettings& j) {
-    if (j.model == "coulomb" && j.tensile_strength > 0) opening = std::max(opening, (j.tensile_strength + sigma0) / j.normal_stiffness);
+    if (j.model == "coulomb" && j.tensile_strength > 0)
+      opening = std::max(opening, (j.tensile_strength + sigma0) / j.normal_stiffness);
   };
   joint_opening(s.joint);
   for (const joints::JointSettings& j : s.fracture_joint) joint_opening(j);
@@ -118,7 +121,8 @@ double tension_interaction_range(const World& world, const ContactModelSettings&
       if (!f.on_rock_bridge() || f.fracture >= static_cast<int>(s.fracture_joint.size())) continue;
       const joints::JointSettings& j = s.fracture_joint[static_cast<std::size_t>(f.fracture)];
       if (j.bridge_tensile_strength > 0)
-        opening = std::max(opening, (j.bridge_tensile_strength + sigma0) / j.bridge_normal_stiffness.value_or(j.normal_stiffness));
+        opening = std::max(
+            opening, (j.bridge_tensile_strength + sigma0) / j.bridge_normal_stiffness.value_or(j.normal_stiffness));
     }
   return kTensionRangeFactor * opening;
 }
@@ -136,7 +140,7 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
   if (settings.simd_lanes != 0 && settings.simd_lanes != 4 && settings.simd_lanes != 8)
     throw InputError("simd lanes must be 0 (the widest), 4 or 8, got " + std::to_string(settings.simd_lanes));
   const double range = std::max({settings.detection.narrow.interaction_range, 2.0 * settings.geometry_update_distance,
-                                  tension_interaction_range(world, settings)});
+                                 tension_interaction_range(world, settings)});
   settings_.detection.narrow.interaction_range = range;
   // The re-detection rule of a kept pair needs the margin of its normal (see compute()).
   settings_.detection.narrow.track_normal_margin = settings.geometry_update_distance > 0.0;
@@ -177,10 +181,12 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
   for (const joints::JointSettings& j : settings.fracture_joint)
     stiffness_scale_ = std::max({stiffness_scale_, j.normal_stiffness, j.shear_stiffness,
                                  j.model == "barton_bandis" ? j.bb_initial_normal_stiffness : 0.0});
-  if (settings.joint.model == "barton_bandis") stiffness_scale_ = std::max(stiffness_scale_, settings.joint.bb_initial_normal_stiffness);
+  if (settings.joint.model == "barton_bandis")
+    stiffness_scale_ = std::max(stiffness_scale_, settings.joint.bb_initial_normal_stiffness);
   bounds_.resize(n);
   broad_ = contact::make_broad_phase(settings_.detection.broad);
-  narrow_.assign(static_cast<std::size_t>(std::max(1, omp_get_max_threads())), contact::NarrowPhase(settings_.detection.narrow));
+  narrow_.assign(static_cast<std::size_t>(std::max(1, omp_get_max_threads())),
+                 contact::NarrowPhase(settings_.detection.narrow));
   detected_position_.resize(n);
   detected_orientation_.resize(n);
   posed_position_.resize(n);
@@ -195,7 +201,6 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
       if (volume_[i] > 0.0 && std::isfinite(volume_[i]))
         point_area_[static_cast<std::size_t>(i)] = joints::point_contact_area(volume_[i], volume_[i], fraction);
 }
-
 
 int ContactModel::law_index(BodyId a, BodyId b, std::uint64_t feature) const {
   // feature id: a's (kind << 30 | index) in the high 32 bits, b's in the low 32 bits (contact/manifold.hpp).
@@ -250,7 +255,9 @@ const SubContactArrays& ContactModel::sub_contacts() const {
     view_ = SubContactArrays{};
     view_.resize(live_);
     for_each_run([](std::size_t) { return true; }, 0,
-                 [&](std::size_t from, std::size_t count, std::size_t to) { copy_slots(current_, from, count, view_, to, true); });
+                 [&](std::size_t from, std::size_t count, std::size_t to) {
+                   copy_slots(current_, from, count, view_, to, true);
+                 });
     view_valid_ = true;
   }
   return view_;
@@ -272,7 +279,8 @@ bool ContactModel::kept_by_approach(const World& world, std::size_t k, bool law_
 
 void ContactModel::compute(World& world, double dt) {
   const int n = world.body_count();
-  if (n != static_cast<int>(local_.size())) throw NumericalError("contact model built for a different number of blocks");
+  if (n != static_cast<int>(local_.size()))
+    throw NumericalError("contact model built for a different number of blocks");
   view_valid_ = false;
   // Which blocks have moved (or turned) by more than the update distance since their last detection?
   const double d = settings_.geometry_update_distance;
@@ -281,7 +289,8 @@ void ContactModel::compute(World& world, double dt) {
   if (!any)
     for (BodyId i = 0; i < n; ++i) {
       const double turn = 2.0 * (world.orientation(i) * detected_orientation_[i].conjugate()).vec().norm();
-      if ((world.position(i) - detected_position_[i]).norm() + turn * world.radius(i) > d) moved_[static_cast<std::size_t>(i)] = 1, any = true;
+      if ((world.position(i) - detected_position_[i]).norm() + turn * world.radius(i) > d)
+        moved_[static_cast<std::size_t>(i)] = 1, any = true;
     }
   // Pairs whose normal could have changed since their detection (drift beyond half the normal margin).
   redetect_.clear();
@@ -305,11 +314,14 @@ void ContactModel::compute(World& world, double dt) {
       if (tested) {
         for (std::size_t s = begin; s < end && !flagged; ++s) flagged = exceeded[s] != 0;
       } else {
-        const double tolerance = settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
+        const double tolerance =
+            settings_.normal_margin_tolerance * (world.radius(pairs[k].a) + world.radius(pairs[k].b));
         if (flags ? pair_rule_[k] == kPairApproach : kept_by_approach(world, k, false)) {
-          for (std::size_t s = begin; s < end && !flagged; ++s) flagged = approach_exceeded(overlap[s], drift[s], tolerance);
+          for (std::size_t s = begin; s < end && !flagged; ++s)
+            flagged = approach_exceeded(overlap[s], drift[s], tolerance);
         } else {
-          for (std::size_t s = begin; s < end && !flagged; ++s) flagged = margin_exceeded(drift[s], margin[s], tolerance);
+          for (std::size_t s = begin; s < end && !flagged; ++s)
+            flagged = margin_exceeded(drift[s], margin[s], tolerance);
         }
       }
       if (flagged) {
@@ -352,13 +364,12 @@ void ContactModel::pose(const World& world, BodyId i) {
   // A block whose pose is bitwise the one it was last posed at (a fixed block at rest) keeps its
   // posed shape and bounds; the others are posed into the storage of their previous posed shape.
   const std::size_t u = static_cast<std::size_t>(i);
-  if (!posed_valid_[u] || !(posed_position_[u] == pose.position) || !(posed_orientation_[u].coeffs() == pose.orientation.coeffs())) {
+  if (!posed_valid_[u] || !(posed_position_[u] == pose.position) ||
+      !(posed_orientation_[u].coeffs() == pose.orientation.coeffs())) {
     const auto* local = std::get_if<contact::ConvexPolyhedron>(&local_[u]);
     auto* target = std::get_if<contact::ConvexPolyhedron>(&posed_[u]);
-    if (local && target)
-      local->pose_into(pose, *target);
-    else
-      posed_[u] = contact::posed(local_[u], pose);
+    if (local && target) local->pose_into(pose, *target);
+    else posed_[u] = contact::posed(local_[u], pose);
     bounds_[u] = contact::bounds(posed_[u]);
     posed_position_[u] = pose.position;
     posed_orientation_[u] = pose.orientation;
@@ -376,7 +387,8 @@ double ContactModel::sub_contact_area(const contact::Manifold& m, const contact:
   return joints::point_contact_area(volume_[m.a], volume_[m.b], settings_.joint.point_contact_area_fraction);
 }
 
-void ContactModel::write_sub_contact_geometry(const contact::Manifold& m, const contact::SubContact& sc, std::size_t s) {
+void ContactModel::write_sub_contact_geometry(const contact::Manifold& m, const contact::SubContact& sc,
+                                              std::size_t s) {
   current_.type[s] = m.type;
   current_.point[s] = sc.point;
   current_.normal[s] = m.normal;
@@ -603,14 +615,17 @@ void ContactModel::detect(World& world, bool full) {
     Stopwatch sw;
     manifolds_.resize(pairs.size());
     hit_.assign(pairs.size(), 0);
-#pragma omp parallel for schedule(dynamic, 64) if (static_cast<std::ptrdiff_t>(pairs.size()) >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 64) if (static_cast <std::ptrdiff_t>(pairs.size()) >= kParallelMin)
     for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t>(pairs.size()); ++k) {
       const contact::BodyPair& p = pairs[static_cast<std::size_t>(k)];
       if (world.fixed(p.a) && world.fixed(p.b)) continue;
       // A pair of two blocks that both stayed within the update distance keeps its sub-contacts.
-      if (!moved_[static_cast<std::size_t>(p.a)] && !moved_[static_cast<std::size_t>(p.b)] && !redetect_pair_[static_cast<std::size_t>(k)]) continue;
+      if (!moved_[static_cast<std::size_t>(p.a)] && !moved_[static_cast<std::size_t>(p.b)] &&
+          !redetect_pair_[static_cast<std::size_t>(k)])
+        continue;
       contact::NarrowPhase& np = narrow_[static_cast<std::size_t>(omp_get_thread_num())];
-      hit_[static_cast<std::size_t>(k)] = np.detect(p.a, posed_[p.a], p.b, posed_[p.b], manifolds_[static_cast<std::size_t>(k)]) ? 1 : 0;
+      hit_[static_cast<std::size_t>(k)] =
+          np.detect(p.a, posed_[p.a], p.b, posed_[p.b], manifolds_[static_cast<std::size_t>(k)]) ? 1 : 0;
     }
     world.stage_times().add("contacts.narrow_phase", sw.seconds());
   }
@@ -674,9 +689,11 @@ void ContactModel::detect(World& world, bool full) {
       const std::size_t e = previous_range(j, pairs[k]);
       copy_slots(previous_, j, e - j, current_, s, true);  // with the outputs: see evaluate_laws, inert
       pair_count_[k] = static_cast<std::uint32_t>(e - j);
-      std::copy(previous_.normal.begin() + static_cast<std::ptrdiff_t>(j), previous_.normal.begin() + static_cast<std::ptrdiff_t>(e),
+      std::copy(previous_.normal.begin() + static_cast<std::ptrdiff_t>(j),
+                previous_.normal.begin() + static_cast<std::ptrdiff_t>(e),
                 normal_old_.begin() + static_cast<std::ptrdiff_t>(s));
-      std::fill(keep_.begin() + static_cast<std::ptrdiff_t>(s), keep_.begin() + static_cast<std::ptrdiff_t>(s + (e - j)), 1);
+      std::fill(keep_.begin() + static_cast<std::ptrdiff_t>(s),
+                keep_.begin() + static_cast<std::ptrdiff_t>(s + (e - j)), 1);
       s += e - j;
       j = e;
       continue;
@@ -724,7 +741,7 @@ void ContactModel::redetect_in_place(World& world) {
     Stopwatch sw;
     manifolds_.resize(pairs.size());
     hit_.resize(pairs.size());
-#pragma omp parallel for schedule(dynamic, 64) if (static_cast<std::ptrdiff_t>(r) >= kParallelMin)
+#pragma omp parallel for schedule(dynamic, 64) if (static_cast <std::ptrdiff_t>(r) >= kParallelMin)
     for (std::ptrdiff_t q = 0; q < static_cast<std::ptrdiff_t>(r); ++q) {
       const std::size_t k = redetect_pairs_[static_cast<std::size_t>(q)];
       const contact::BodyPair& p = pairs[k];
@@ -802,7 +819,8 @@ void ContactModel::write_pairs(World& world, const std::vector<std::size_t>& det
       continue;
     }
     const std::size_t last = write_detected(
-        manifolds_[k], Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), old_area_.data(), old_elastic_.data(), old},
+        manifolds_[k],
+        Slots{old_feature_.data(), old_normal_.data(), old_history_.data(), old_area_.data(), old_elastic_.data(), old},
         first);
     const double mass = pair_effective_mass(world, pairs[k].a, pairs[k].b);
     for (std::size_t s = first; s < last; ++s) {
@@ -822,7 +840,8 @@ void ContactModel::reindex_pairs(const World& world) {
   const std::vector<contact::BodyPair>& pairs = broad_->pairs();
   // A pair the broad phase dropped leaves a hole; its springs take their energy with them.
   const auto drop_pair = [&](std::size_t j) {
-    for (std::size_t s = pair_begin_[j]; s < pair_begin_[j] + pair_count_[j]; ++s) geometry_step_ -= current_.elastic[s];
+    for (std::size_t s = pair_begin_[j]; s < pair_begin_[j] + pair_count_[j]; ++s)
+      geometry_step_ -= current_.elastic[s];
     live_ -= pair_count_[j];
     compact_ = false;
   };
@@ -934,7 +953,8 @@ void ContactModel::list_active(BodyId i) {
   for (int q = body_begin_[u]; q < body_begin_[u + 1]; ++q) {
     const std::size_t k = static_cast<std::size_t>(body_pairs_[static_cast<std::size_t>(q)]);
     if (pair_active_[k] != 0)
-      active_pairs_[static_cast<std::size_t>(body_begin_[u] + n++)] = 2 * static_cast<int>(k) + (pairs[k].b == i ? 1 : 0);
+      active_pairs_[static_cast<std::size_t>(body_begin_[u] + n++)] =
+          2 * static_cast<int>(k) + (pairs[k].b == i ? 1 : 0);
   }
   body_active_[u] = n;
 }
@@ -988,19 +1008,39 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   // independent). The vector kernel steps kept LinearCoulomb sub-contacts eight or four at a time, bitwise as the scalar path
   // (engine/coulomb_kernel.hpp); it has no dashpot and no in-situ stress.
   int width = 0;
-  const detail::KeptCoulombKernel step_lanes =
-      settings_.simd && zeta == 0.0 && !initial_stress ? detail::kept_coulomb_kernel(settings_.simd_lanes, width) : nullptr;
+  const detail::KeptCoulombKernel step_lanes = settings_.simd && zeta == 0.0 && !initial_stress
+      ? detail::kept_coulomb_kernel(settings_.simd_lanes, width)
+      : nullptr;
   const bool vector_kernel = step_lanes != nullptr;
   // The run form (4 lanes, AVX2) steps each whole face-face pair, also beside the 8-lane kernel unless 8 lanes
   // were asked for: its contiguous loads and in-register resultant beat the 8-lane kernel's gathers (docs/
   // performance/engine.md, "Session 14"). Bitwise alike: each width is bitwise the scalar path.
   int run_width = 0;
-  const bool run_form = vector_kernel && settings_.simd_lanes != 8 && detail::kept_coulomb_kernel(4, run_width) != nullptr;
+  const bool run_form =
+      vector_kernel && settings_.simd_lanes != 8 && detail::kept_coulomb_kernel(4, run_width) != nullptr;
   detail::KeptCoulombArgs kernel{};
   if (vector_kernel && m > 0)
-    kernel = {A, B, world.position(0).data(), world.velocity(0).data(), world.angular_velocity(0).data(),
-              world.radius_data(), point->data(), normal->data(), area, overlap, drift, reinterpret_cast<double*>(history),
-              force->data(), normal_force, elastic, events, law_of, detail::view(coulomb_table_), h, margin, exceeded,
+    kernel = {A,
+              B,
+              world.position(0).data(),
+              world.velocity(0).data(),
+              world.angular_velocity(0).data(),
+              world.radius_data(),
+              point->data(),
+              normal->data(),
+              area,
+              overlap,
+              drift,
+              reinterpret_cast<double*>(history),
+              force->data(),
+              normal_force,
+              elastic,
+              events,
+              law_of,
+              detail::view(coulomb_table_),
+              h,
+              margin,
+              exceeded,
               tolerance_factor};
   const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
   if (!pair_rule_valid_ || pair_rule_.size() != pair_total) classify_pairs(world);
@@ -1016,8 +1056,12 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       if (rule[k] != kPairApproach || pair_count[k] == 0) continue;
       const std::size_t first = pair_begin[k];
       const Vec3& nk = normal[first];
-      approach_.push_back({{nk.x(), nk.y(), nk.z()}, tolerance_factor * (world.radius(A[first]) + world.radius(B[first])),
-                           first, pair_count[k], A[first], B[first]});
+      approach_.push_back({{nk.x(), nk.y(), nk.z()},
+                           tolerance_factor * (world.radius(A[first]) + world.radius(B[first])),
+                           first,
+                           pair_count[k],
+                           A[first],
+                           B[first]});
     }
     approach_valid_ = true;
   }
@@ -1108,8 +1152,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       double geometry = 0.0;
       if (!advanced && book_geometry) {
         const double a_old = area_old[s];
-        if (a_old == 0.0)
-          geometry = r.elastic_energy;
+        if (a_old == 0.0) geometry = r.elastic_energy;
         else if (law_uses_area_[static_cast<std::size_t>(law_of[s])])
           // energy per area at the mean of the old and the new state (trapezoid rule: second order in dt;
           // a sub-contact of area 0 is inert, above)
@@ -1135,7 +1178,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         }
         drift[s] += pair_drift;
       } else {
-        if (fresh_flag[s] != 0 && born_across_gap(overlap[s], world.radius(a) + world.radius(b))) history[s].state |= kNeverBonded;
+        if (fresh_flag[s] != 0 && born_across_gap(overlap[s], world.radius(a) + world.radius(b)))
+          history[s].state |= kNeverBonded;
         // Written once, at the evaluation after the detection; kept, the slot holds these zeros (the merge and
         // the compaction copy them, a checkpoint restores them).
         force[s] = Vec3::Zero();
@@ -1143,7 +1187,10 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         elastic[s] = 0.0;
         events[s] = 0;
       }
-      exceeded[s] = (by_approach ? approach_exceeded(overlap[s], drift[s], tolerance) : margin_exceeded(drift[s], margin[s], tolerance)) ? 1 : 0;
+      exceeded[s] = (by_approach ? approach_exceeded(overlap[s], drift[s], tolerance)
+                                 : margin_exceeded(drift[s], margin[s], tolerance))
+          ? 1
+          : 0;
       elastic_at[q] = slip_at[q] = viscous_at[q] = 0.0;
       geometry_at[q] = !advanced && book_geometry && area_old[s] != 0.0 ? -elastic_old[s] : 0.0;
     };
@@ -1153,10 +1200,12 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     const auto prefetch_history = [&](std::size_t s) {
       if (s + kHistoryAhead >= storage) return;
       __builtin_prefetch(history + s + kHistoryAhead, 1);
-      if (events[s + kHistoryAhead] & joints::kSlipping) __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
+      if (events[s + kHistoryAhead] & joints::kSlipping)
+        __builtin_prefetch(&history[s + kHistoryAhead].plastic_shear, 1);
     };
     // The energies of `count` sub-contacts the kernel stepped (`done`: its mask); the others by the scalar path.
-    const auto finish = [&](const std::size_t* slots, const std::size_t* at, int count, unsigned done, const double* slip) {
+    const auto finish = [&](const std::size_t* slots, const std::size_t* at, int count, unsigned done,
+                            const double* slip) {
       vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
       for (int l = 0; l < count; ++l) {
         if (done >> l & 1u) {
@@ -1201,7 +1250,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           for (int l = 0; l < 4; ++l)
             slots[l] = first + offset + static_cast<std::size_t>(l), at[l] = q + static_cast<std::size_t>(l);
           double slip[4];
-          double* pair_sum = offset == 0 && pair_count[pair] == 4 ? resultant + detail::kResultantDoubles * (first / 4) : nullptr;
+          double* pair_sum =
+              offset == 0 && pair_count[pair] == 4 ? resultant + detail::kResultantDoubles * (first / 4) : nullptr;
           finish(slots, at, 4, detail::kept_coulomb_run_avx2(kernel, first + offset, slip, pair_sum, stamp), slip);
           q += 4;
           left -= 4;
@@ -1254,7 +1304,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     const ApproachPair& p = approach[j];
     if (!advance_all && keep[p.first] == 0) continue;  // detected this step: stepped by the chunk loop
     const Vec3 n(p.normal[0], p.normal[1], p.normal[2]);
-    const double pair_drift = (n.dot(world.velocity(p.a) - world.velocity(p.b)) + spin_reach[p.a] + spin_reach[p.b]) * h;
+    const double pair_drift =
+        (n.dot(world.velocity(p.a) - world.velocity(p.b)) + spin_reach[p.a] + spin_reach[p.b]) * h;
     for (std::size_t s = p.first; s < p.first + p.count; ++s) {
       drift[s] += pair_drift;
       exceeded[s] = approach_exceeded(overlap[s], drift[s], p.tolerance) ? 1 : 0;
@@ -1379,8 +1430,8 @@ void ContactModel::import_state(const ContactModelState& s) {
   };
   const SubContactArrays& c = s.current;
   for (std::size_t size : {c.b.size(), c.feature.size(), c.type.size(), c.point.size(), c.normal.size(), c.area.size(),
-                           c.overlap.size(), c.history.size(), c.force.size(), c.normal_force.size(),
-                           c.elastic.size(), c.events.size(), c.normal_margin.size(), c.drift.size()})
+                           c.overlap.size(), c.history.size(), c.force.size(), c.normal_force.size(), c.elastic.size(),
+                           c.events.size(), c.normal_margin.size(), c.drift.size()})
     check(size, m, "sub_contacts");
   check(s.normal_old.size(), m, "normal_old");
   check(s.fresh.size(), m, "fresh");
@@ -1420,8 +1471,9 @@ void ContactModel::import_state(const ContactModelState& s) {
   pair_rule_valid_ = false;
   exceeded_valid_ = false;  // the re-detection tests are evaluated on the restored list
   if (!build_pair_index())
-    throw InputError("contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "
-                     "that is not a candidate pair of the restored broad phase");
+    throw InputError(
+        "contact state: the sub-contacts are not sorted by (block a, block b) or name a pair of blocks "
+        "that is not a candidate pair of the restored broad phase");
 }
 
 }  // namespace talus::engine

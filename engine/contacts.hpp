@@ -56,7 +56,7 @@ struct ContactModelSettings {
   /// The joint law of every contact ([joint]); point-like sub-contacts (area weight 0) get the equivalent
   /// area joints::point_contact_area(V_a, V_b, joint.point_contact_area_fraction).
   joints::JointSettings joint;
-  double contact_damping = 0.0;        ///< zeta, fraction of critical damping [-], in [0, 1]
+  double contact_damping = 0.0;           ///< zeta, fraction of critical damping [-], in [0, 1]
   double geometry_update_distance = 0.0;  ///< see above [m]; 0 = narrow phase every step
   /// A kept pair is re-detected once 2 drift > normal margin + this x (r_a + r_b) [-]. The slack keeps
   /// rounding drift of blocks at rest from re-detecting every exact tie (margin 0) every step; a larger one
@@ -92,10 +92,10 @@ struct SubContactArrays {
   HugePageVector<BodyId> a, b;
   HugePageVector<std::uint64_t> feature;
   HugePageVector<contact::ContactType> type;
-  HugePageVector<Vec3> point;            ///< world point [m]
-  HugePageVector<Vec3> normal;           ///< from a to b [-]
-  HugePageVector<double> area;           ///< area used by the law [m^2]
-  HugePageVector<double> overlap;        ///< closing positive [m]
+  HugePageVector<Vec3> point;      ///< world point [m]
+  HugePageVector<Vec3> normal;     ///< from a to b [-]
+  HugePageVector<double> area;     ///< area used by the law [m^2]
+  HugePageVector<double> overlap;  ///< closing positive [m]
   HugePageVector<joints::ContactHistory> history;
   HugePageVector<Vec3> force;            ///< total force on b (law + dashpot) [N]
   HugePageVector<double> normal_force;   ///< law normal force on b, compressive positive [N]
@@ -141,7 +141,9 @@ class ContactModel : public Interactions {
   /// Sum of the narrow-phase counters of all threads.
   contact::NarrowPhaseCounters counters() const;
   std::uint64_t detections() const { return detections_; }
-  std::uint64_t broad_phase_rebuilds() const { return broad_->rebuilds() + static_cast<std::uint64_t>(rebuilds_offset_); }
+  std::uint64_t broad_phase_rebuilds() const {
+    return broad_->rebuilds() + static_cast<std::uint64_t>(rebuilds_offset_);
+  }
   /// Sub-contact steps done by the vector kernel (engine/coulomb_kernel.hpp) since construction.
   std::uint64_t vector_lanes() const { return vector_lanes_; }
   /// Sub-contacts that are slipping (kSlipping in the last step).
@@ -226,34 +228,34 @@ class ContactModel : public Interactions {
 
   ContactModelSettings settings_;
   joints::JointLaw law_;
-  std::vector<joints::JointLaw> laws_;        // [0] = law_, then per fracture: joint law, bridge law
-  detail::CoulombTable coulomb_table_{{}};    // LinearCoulomb parameters of laws_ (the vector kernel)
-  std::vector<std::uint8_t> law_uses_area_;  // per law of laws_: joints::uses_area
+  std::vector<joints::JointLaw> laws_;          // [0] = law_, then per fracture: joint law, bridge law
+  detail::CoulombTable coulomb_table_{{}};      // LinearCoulomb parameters of laws_ (the vector kernel)
+  std::vector<std::uint8_t> law_uses_area_;     // per law of laws_: joints::uses_area
   std::vector<std::uint8_t> law_tension_free_;  // per law of laws_: an area law that never carries tension
-  std::vector<std::vector<int>> face_law_;    // per block, per face: index into laws_
+  std::vector<std::vector<int>> face_law_;      // per block, per face: index into laws_
   int law_index(BodyId a, BodyId b, std::uint64_t feature) const;
   double stiffness_scale_ = 0.0;  // largest stiffness per area of the law [Pa/m]
   std::vector<contact::Shape> local_, posed_;
-  std::vector<Vec3> posed_position_;      // pose of posed_[i] (skip re-posing an unmoved block)
+  std::vector<Vec3> posed_position_;  // pose of posed_[i] (skip re-posing an unmoved block)
   std::vector<Quat> posed_orientation_;
   std::vector<std::uint8_t> posed_valid_;
   std::vector<blocks::Aabb> bounds_;
-  std::vector<double> volume_;        // per block [m^3] (point-contact area)
+  std::vector<double> volume_;  // per block [m^3] (point-contact area)
   std::unique_ptr<contact::BroadPhase> broad_;
   std::vector<contact::NarrowPhase> narrow_;  // one per thread
   std::vector<contact::Manifold> manifolds_;  // one per candidate pair
   std::vector<std::uint8_t> hit_;
   SubContactArrays current_, previous_;
-  HugePageVector<Vec3> normal_old_;    // normal of the previous step, per sub-contact
+  HugePageVector<Vec3> normal_old_;  // normal of the previous step, per sub-contact
   // Area and elastic energy of the previous step, per sub-contact, valid for the slots written by this
   // step's detection (0 for a new one): the law pass books the energy a change of area puts into the springs.
   HugePageVector<double> area_old_, elastic_old_;  // [m^2], [J]
-  HugePageVector<std::uint8_t> fresh_;  // 1 = new this step (no shear increment yet)
-  HugePageVector<std::uint8_t> keep_;   // 1 = kept from the previous step without re-detection
-  std::vector<std::uint8_t> moved_;    // per block: moved beyond the update distance (re-detect its pairs)
-  std::vector<contact::BodyPair> redetect_;  // pairs whose drift reached half their normal margin, sorted
-  std::vector<std::size_t> redetect_pairs_;  // the same pairs as indices into broad_->pairs()
-  std::vector<std::uint8_t> redetect_pair_;  // per broad-phase pair: in redetect_
+  HugePageVector<std::uint8_t> fresh_;             // 1 = new this step (no shear increment yet)
+  HugePageVector<std::uint8_t> keep_;              // 1 = kept from the previous step without re-detection
+  std::vector<std::uint8_t> moved_;                // per block: moved beyond the update distance (re-detect its pairs)
+  std::vector<contact::BodyPair> redetect_;        // pairs whose drift reached half their normal margin, sorted
+  std::vector<std::size_t> redetect_pairs_;        // the same pairs as indices into broad_->pairs()
+  std::vector<std::uint8_t> redetect_pair_;        // per broad-phase pair: in redetect_
   // Storage: the sub-contacts of pair k of broad_->pairs() are the slots [pair_begin_[k], pair_begin_[k] +
   // pair_count_[k]) of current_ and of the per-slot arrays (normal_old_, fresh_, keep_, law_of_,
   // effective_mass_), in feature order; the list in key order is the pairs' ranges in pair order (the pairs
@@ -264,10 +266,10 @@ class ContactModel : public Interactions {
   std::vector<std::uint32_t> pair_count_;
   std::vector<contact::BodyPair> indexed_pairs_;  // the pair list pair_begin_ refers to
   std::vector<std::size_t> detected_pairs_;       // scratch of detect()
-  std::size_t live_ = 0;  // sub-contacts in the list (current_ may be larger)
-  bool compact_ = true;   // current_ is the list in key order
-  bool split_ = false;          // storage_split()
-  bool split_pending_ = false;  // the list was rebuilt in key order; the next write_pairs() splits it
+  std::size_t live_ = 0;                          // sub-contacts in the list (current_ may be larger)
+  bool compact_ = true;                           // current_ is the list in key order
+  bool split_ = false;                            // storage_split()
+  bool split_pending_ = false;                    // the list was rebuilt in key order; the next write_pairs() splits it
   // Whether compactions split the layout: ContactModelSettings::split_layout, on the incremental path only.
   bool splits() const { return settings_.split_layout && settings_.geometry_update_distance > 0.0; }
   bool pair_index_valid_ = false;
@@ -289,8 +291,8 @@ class ContactModel : public Interactions {
   std::vector<double> point_area_;  // per block: point-contact area against an equal block [m^2] (0 = compute)
   // Derived from the sub-contact list, valid while layout_changed_ is false (set by detect() and at
   // construction, so a model whose list was restored from a checkpoint rebuilds them at its first step):
-  HugePageVector<int> law_of_;            // per sub-contact: index into laws_
-  HugePageVector<double> effective_mass_; // per sub-contact: m_a m_b / (m_a + m_b) (inertial) [kg]
+  HugePageVector<int> law_of_;             // per sub-contact: index into laws_
+  HugePageVector<double> effective_mass_;  // per sub-contact: m_a m_b / (m_a + m_b) (inertial) [kg]
   // per-body gather lists (CSR): the indices of the pairs that name the block, in pair order (so the
   // block's sub-contacts are visited in sub-contact order)
   std::vector<int> body_begin_, body_pairs_;
@@ -353,8 +355,8 @@ class ContactModel : public Interactions {
   void import_state(const ContactModelState& state);
 
  private:
-  std::vector<blocks::Aabb> rebuild_bounds_;  // tight bounds given to the last broad-phase rebuild
-  std::int64_t rebuilds_offset_ = 0;          // restored broad-phase rebuild count minus the live one
+  std::vector<blocks::Aabb> rebuild_bounds_;      // tight bounds given to the last broad-phase rebuild
+  std::int64_t rebuilds_offset_ = 0;              // restored broad-phase rebuild count minus the live one
   contact::NarrowPhaseCounters counters_offset_;  // counters restored from a checkpoint
 };
 
@@ -364,19 +366,19 @@ class ContactModel : public Interactions {
 /// `broad_phase_bounds` (its pair list and Verlet boxes are a function of the bounds of its last rebuild).
 /// A new ContactModel member that carries over between steps must be added here and in io/checkpoint.cpp.
 struct ContactModelState {
-  SubContactArrays current;                 ///< sub-contacts with their joints::ContactHistory
-  std::vector<Vec3> normal_old;             ///< per sub-contact
-  std::vector<std::uint8_t> fresh, keep;    ///< per sub-contact
-  std::vector<Vec3> detected_position;      ///< per block, at its last detection [m]
-  std::vector<Quat> detected_orientation;   ///< per block, at its last detection
+  SubContactArrays current;                      ///< sub-contacts with their joints::ContactHistory
+  std::vector<Vec3> normal_old;                  ///< per sub-contact
+  std::vector<std::uint8_t> fresh, keep;         ///< per sub-contact
+  std::vector<Vec3> detected_position;           ///< per block, at its last detection [m]
+  std::vector<Quat> detected_orientation;        ///< per block, at its last detection
   std::vector<blocks::Aabb> broad_phase_bounds;  ///< bounds of the last broad-phase rebuild (empty: none yet)
   std::uint64_t broad_phase_rebuilds = 0;
   contact::NarrowPhaseCounters counters;
   bool need_detection = true, first_evaluation = true;
   std::uint64_t detections = 0;
-  double last_dt = 0.0;                     ///< [s]
+  double last_dt = 0.0;                                 ///< [s]
   double elastic = 0.0, friction = 0.0, viscous = 0.0;  ///< [J]
-  double geometry = 0.0;                    ///< ContactModel::geometry_energy() [J]
+  double geometry = 0.0;                                ///< ContactModel::geometry_energy() [J]
 };
 
 /// Builds a ContactModel for `world` and installs it (World::set_interactions); returns a pointer to it

@@ -18,7 +18,8 @@ static_assert(offsetof(ContactHistory, normal_shift) == kHistoryNormalShift * si
 static_assert(offsetof(ContactHistory, state) == kHistoryState * sizeof(double) && sizeof(ContactHistory::state) == 4);
 static_assert(offsetof(ContactHistory, padding) == kHistoryState * sizeof(double) + 4);  // zero: the 64-bit compare
 static_assert(offsetof(ContactHistory, plastic_shear) == kHistoryPlasticShear * sizeof(double));
-static_assert(joints::kResidual == kStateResidual && joints::kSlipping == kEventSlipping && joints::kSeparated == kEventSeparated);
+static_assert(joints::kResidual == kStateResidual && joints::kSlipping == kEventSlipping &&
+              joints::kSeparated == kEventSeparated);
 
 CoulombTable::CoulombTable(const std::vector<joints::JointLaw>& laws) {
   const std::size_t n = laws.size();
@@ -47,8 +48,10 @@ CoulombTable::CoulombTable(const std::vector<joints::JointLaw>& laws) {
 }
 
 CoulombLaws view(const CoulombTable& t) {
-  return {t.kn.data(),       t.ks.data(),      t.tan_phi.data(),          t.tan_phi_residual.data(),
-          t.cohesion.data(), t.cohesion_residual.data(), t.tensile.data(), t.tensile_residual.data(),
+  return {t.kn.data(),       t.ks.data(),
+          t.tan_phi.data(),  t.tan_phi_residual.data(),
+          t.cohesion.data(), t.cohesion_residual.data(),
+          t.tensile.data(),  t.tensile_residual.data(),
           t.dilates.data()};
 }
 

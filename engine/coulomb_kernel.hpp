@@ -22,12 +22,12 @@ namespace talus::engine::detail {
 
 /// The LinearCoulomb parameters of the law table, by law index (entries of other laws are unused).
 struct CoulombTable {
-  std::vector<double> kn, ks;                    ///< [Pa/m]
-  std::vector<double> tan_phi, tan_phi_residual; ///< [-]
+  std::vector<double> kn, ks;                       ///< [Pa/m]
+  std::vector<double> tan_phi, tan_phi_residual;    ///< [-]
   std::vector<double> cohesion, cohesion_residual;  ///< [Pa]
   std::vector<double> tensile, tensile_residual;    ///< [Pa]
-  std::vector<double> dilates;                   ///< all bits set if tan(psi) > 0 (a slip mask), else 0
-  std::vector<std::uint8_t> is_coulomb;          ///< 1 if laws[i] is a LinearCoulomb
+  std::vector<double> dilates;                      ///< all bits set if tan(psi) > 0 (a slip mask), else 0
+  std::vector<std::uint8_t> is_coulomb;             ///< 1 if laws[i] is a LinearCoulomb
   explicit CoulombTable(const std::vector<joints::JointLaw>& laws);
 };
 

@@ -22,37 +22,37 @@ inline constexpr std::uint8_t kEventSeparated = 16;  ///< joints::kSeparated
 
 /// The LinearCoulomb parameters of the law table, by law index (CoulombTable's arrays).
 struct CoulombLaws {
-  const double *kn, *ks;                          ///< [Pa/m]
-  const double *tan_phi, *tan_phi_residual;       ///< [-]
-  const double *cohesion, *cohesion_residual;     ///< [Pa]
-  const double *tensile, *tensile_residual;       ///< [Pa]
-  const double* dilates;                          ///< all bits set if tan(psi) > 0, else 0
+  const double *kn, *ks;                       ///< [Pa/m]
+  const double *tan_phi, *tan_phi_residual;    ///< [-]
+  const double *cohesion, *cohesion_residual;  ///< [Pa]
+  const double *tensile, *tensile_residual;    ///< [Pa]
+  const double* dilates;                       ///< all bits set if tan(psi) > 0, else 0
 };
 
 /// Everything a kernel reads and writes; the 3-vector arrays are 3 doubles per element.
 struct KeptCoulombArgs {
-  const int* a;                ///< body a per slot
-  const int* b;                ///< body b per slot
-  const double* position;      ///< per body [m]
-  const double* velocity;      ///< per body [m/s]
-  const double* omega;         ///< per body [rad/s]
-  const double* radius;        ///< per body [m]
-  double* point;               ///< per slot [m], advanced
-  const double* normal;        ///< per slot [-]
-  const double* area;          ///< per slot [m^2]
-  double* overlap;             ///< per slot [m], advanced
-  double* drift;               ///< per slot [m], advanced
-  double* history;             ///< per slot, kHistoryDoubles each (joints::ContactHistory)
-  double* force;               ///< per slot [N]
-  double* normal_force;        ///< per slot [N]
-  double* elastic;             ///< per slot [J]
-  std::uint8_t* events;        ///< per slot
-  const int* law_of;           ///< law index per slot
+  const int* a;            ///< body a per slot
+  const int* b;            ///< body b per slot
+  const double* position;  ///< per body [m]
+  const double* velocity;  ///< per body [m/s]
+  const double* omega;     ///< per body [rad/s]
+  const double* radius;    ///< per body [m]
+  double* point;           ///< per slot [m], advanced
+  const double* normal;    ///< per slot [-]
+  const double* area;      ///< per slot [m^2]
+  double* overlap;         ///< per slot [m], advanced
+  double* drift;           ///< per slot [m], advanced
+  double* history;         ///< per slot, kHistoryDoubles each (joints::ContactHistory)
+  double* force;           ///< per slot [N]
+  double* normal_force;    ///< per slot [N]
+  double* elastic;         ///< per slot [J]
+  std::uint8_t* events;    ///< per slot
+  const int* law_of;       ///< law index per slot
   CoulombLaws laws;
-  double h;                    ///< the last step [s] (the motion that advances the geometry)
-  const double* margin;        ///< per slot: the normal margin [m]
-  std::uint8_t* exceeded;      ///< per slot: 1 = 2 drift > margin + tolerance (r_a + r_b), the re-detection test
-  double tolerance;            ///< normal_margin_tolerance [-]
+  double h;                ///< the last step [s] (the motion that advances the geometry)
+  const double* margin;    ///< per slot: the normal margin [m]
+  std::uint8_t* exceeded;  ///< per slot: 1 = 2 drift > margin + tolerance (r_a + r_b), the re-detection test
+  double tolerance;        ///< normal_margin_tolerance [-]
 };
 
 /// The resultant of one pair's forces (ContactModel's pair resultants, read by its gather), 12 doubles: the
@@ -78,6 +78,7 @@ unsigned kept_coulomb_avx512(const KeptCoulombArgs& g, const std::size_t* slots,
 /// above; if `resultant` is not null, the slots are all the pair's slots, and the kernel completes all four, it
 /// also writes the pair's resultant there (kResultantDoubles), stamped `stamp`, else it leaves it as it is.
 /// Call only where kept_coulomb_avx2 may be called.
-unsigned kept_coulomb_run_avx2(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant, double stamp);
+unsigned kept_coulomb_run_avx2(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant,
+                               double stamp);
 
 }  // namespace talus::engine::detail

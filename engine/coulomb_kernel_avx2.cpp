@@ -9,7 +9,8 @@ unsigned kept_coulomb_avx2(const KeptCoulombArgs& g, const std::size_t* slots, i
   return lanes::kept_coulomb<Avx2>(g, slots, count, slip);
 }
 
-unsigned kept_coulomb_run_avx2(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant, double stamp) {
+unsigned kept_coulomb_run_avx2(const KeptCoulombArgs& g, std::size_t first, double* slip, double* resultant,
+                               double stamp) {
   return lanes::kept_coulomb_run<Avx2>(g, first, slip, resultant, stamp);
 }
 

@@ -102,35 +102,27 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
   }
   const D h = S::set1(g.h), half = S::set1(0.5), zero = S::set1(0.0);
   const auto table = [&](const double* t) { return S::law(t, law, same); };
-  const auto body3 = [&](const double* base, const long long (&index3)[W], long long body) {
-    if constexpr (kRun)
-      return V3<S>{S::set1(base[3 * body]), S::set1(base[3 * body + 1]), S::set1(base[3 * body + 2])};
-    else
-      return gather3<S>(base, S::index(index3));
+  const auto body3 = [&](const double* base, const long long(&index3)[W], long long body) {
+    if constexpr (kRun) return V3<S>{S::set1(base[3 * body]), S::set1(base[3 * body + 1]), S::set1(base[3 * body + 2])};
+    else return gather3<S>(base, S::index(index3));
   };
   const auto slot_v3 = [&](const double* base) {
     V3<S> v;
-    if constexpr (kRun)
-      S::load3(base + 3 * i1s[0], v.x, v.y, v.z);
-    else
-      v = gather3<S>(base, S::index(i3s));
+    if constexpr (kRun) S::load3(base + 3 * i1s[0], v.x, v.y, v.z);
+    else v = gather3<S>(base, S::index(i3s));
     return v;
   };
   const auto slot_d = [&](const double* base) {
-    if constexpr (kRun)
-      return S::loadu(base + i1s[0]);
-    else
-      return S::gather(base, S::index(i1s));
+    if constexpr (kRun) return S::loadu(base + i1s[0]);
+    else return S::gather(base, S::index(i1s));
   };
 
   const V3<S> xa = body3(g.position, i3a, ia[0]), xb = body3(g.position, i3b, ib[0]);
   const V3<S> ua = body3(g.velocity, i3a, ia[0]), ub = body3(g.velocity, i3b, ib[0]);
   const V3<S> wa = body3(g.omega, i3a, ia[0]), wb = body3(g.omega, i3b, ib[0]);
   D radii;
-  if constexpr (kRun)
-    radii = S::add(S::set1(g.radius[ia[0]]), S::set1(g.radius[ib[0]]));
-  else
-    radii = S::add(S::gather(g.radius, S::index(ia)), S::gather(g.radius, S::index(ib)));
+  if constexpr (kRun) radii = S::add(S::set1(g.radius[ia[0]]), S::set1(g.radius[ib[0]]));
+  else radii = S::add(S::gather(g.radius, S::index(ia)), S::gather(g.radius, S::index(ib)));
   // (w_b - w_a).norm() * 2 * (r_a + r_b)
   const V3<S> dw = sub<S>(wb, wa);
   const D spin_drift = S::mul(S::mul(S::sqrt(dot<S>(dw, dw)), S::set1(2.0)), radii);
@@ -188,13 +180,13 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
   const D cap = S::max(S::add(cohesion, S::mul(sigma, tan_phi)), zero);
   // Sliding at the residual strength without dilation: radial return to the cap.
   const M slide = S::mandnot(open, S::gt(a, cap));
-  done = S::mandnot(S::mandnot(residual, S::mor(open, slide)), done);  // peak lost: scalar
+  done = S::mandnot(S::mandnot(residual, S::mor(open, slide)), done);       // peak lost: scalar
   done = S::mandnot(S::mand(slide, S::ones(table(g.laws.dilates))), done);  // dilation: scalar
   const unsigned mask = S::bits(done) & ((1u << count) - 1u);
   if (mask == 0) return 0;
   // The re-detection test of the normal-margin rule on the advanced drift: 2 drift > margin + t (r_a + r_b).
-  const unsigned exceeded_mask = S::bits(
-      S::gt(S::mul(S::set1(2.0), drift), S::add(slot_d(g.margin), S::mul(S::set1(g.tolerance), radii))));
+  const unsigned exceeded_mask =
+      S::bits(S::gt(S::mul(S::set1(2.0), drift), S::add(slot_d(g.margin), S::mul(S::set1(g.tolerance), radii))));
   // The quantities of sliding and of opening lanes are computed only when some lane slides or opens: each
   // costs divisions, the slowest vector operations, and most batches do neither.
   const unsigned open_mask = S::bits(open), slide_mask = S::bits(slide);
@@ -219,8 +211,8 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
   }
   const D normal_force = S::zero_where(open, S::mul(sigma, area));
   const V3<S> shear_force = scale<S>(area, tau);
-  const D elastic = S::zero_where(
-      open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
+  const D elastic =
+      S::zero_where(open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
   const V3<S> f = zero_where<S>(open, add<S>(scale<S>(normal_force, n), shear_force));
   const V3<S> tau_kept = zero_where<S>(open, tau);
   if (kRun && mask == (1u << W) - 1u) {
@@ -257,8 +249,8 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
     return mask;
   }
   alignas(64) double out[18][W];
-  const D rows[18] = {p.x,      p.y,      p.z,      overlap, drift, tau_kept.x,   tau_kept.y, tau_kept.z, us_new.x,
-                      us_new.y, us_new.z, f.x,      f.y,     f.z,   normal_force, elastic,    slip_energy, plastic};
+  const D rows[18] = {p.x,      p.y,      p.z, overlap, drift, tau_kept.x,   tau_kept.y, tau_kept.z,  us_new.x,
+                      us_new.y, us_new.z, f.x, f.y,     f.z,   normal_force, elastic,    slip_energy, plastic};
   for (int row = 0; row < 18; ++row) S::store(out[row], rows[row]);
   for (int l = 0; l < count; ++l) {
     if (!(mask >> l & 1u)) continue;

@@ -12,15 +12,15 @@
 namespace talus::engine {
 
 struct EnergyLedger {
-  double kinetic = 0.0;           ///< current kinetic energy (translation + rotation) [J]
-  double kinetic_initial = 0.0;   ///< kinetic energy at the start [J]
-  double elastic = 0.0;           ///< current elastic energy stored in the joint springs [J]
-  double elastic_initial = 0.0;   ///< elastic energy of the initial configuration (pre-stressed contacts) [J]
-  double gravity = 0.0;           ///< cumulative work done by gravity [J]
-  double applied = 0.0;           ///< cumulative work of applied forces and prescribed (moving) blocks [J]
-  double friction = 0.0;          ///< cumulative frictional (plastic slip) dissipation, >= 0 [J]
-  double damping = 0.0;           ///< cumulative dissipation by local and contact viscous damping, >= 0 [J]
-  double contact_work = 0.0;      ///< cumulative work of contact forces on the free blocks [J]
+  double kinetic = 0.0;          ///< current kinetic energy (translation + rotation) [J]
+  double kinetic_initial = 0.0;  ///< kinetic energy at the start [J]
+  double elastic = 0.0;          ///< current elastic energy stored in the joint springs [J]
+  double elastic_initial = 0.0;  ///< elastic energy of the initial configuration (pre-stressed contacts) [J]
+  double gravity = 0.0;          ///< cumulative work done by gravity [J]
+  double applied = 0.0;          ///< cumulative work of applied forces and prescribed (moving) blocks [J]
+  double friction = 0.0;         ///< cumulative frictional (plastic slip) dissipation, >= 0 [J]
+  double damping = 0.0;          ///< cumulative dissipation by local and contact viscous damping, >= 0 [J]
+  double contact_work = 0.0;     ///< cumulative work of contact forces on the free blocks [J]
   /// Cumulative elastic energy the contact geometry put into the springs without work (Interactions::
   /// geometry_energy(); negative when it took energy out) [J].
   double contact_geometry = 0.0;

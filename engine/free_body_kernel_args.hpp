@@ -38,8 +38,14 @@ struct FreeBodyArgs {
 /// A block's contributions to World::integrate's energy sums [J], in the order the scalar path adds them: rows of
 /// a kernel's `energy` output (row r of lane l at energy[r * lanes + l]).
 enum FreeBodyEnergyRow : int {
-  kGravityWork, kAppliedForceWork, kDampingForceWork, kContactForceWork,
-  kAppliedTorqueWork, kDampingTorqueWork, kContactTorqueWork, kKinetic,
+  kGravityWork,
+  kAppliedForceWork,
+  kDampingForceWork,
+  kContactForceWork,
+  kAppliedTorqueWork,
+  kDampingTorqueWork,
+  kContactTorqueWork,
+  kKinetic,
   kFreeBodyEnergies  ///< the number of rows
 };
 

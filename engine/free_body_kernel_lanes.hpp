@@ -39,7 +39,8 @@ inline V3<S> transform(const V3<S>& u, typename S::D w, const V3<S>& v) {
 template <class S>
 inline V3<S> angular_velocity_of(const Q4<S>& q, const V3<S>& angular_momentum, const V3<S>& inertia) {
   const V3<S> pi = transform<S>({S::neg(q.x), S::neg(q.y), S::neg(q.z)}, q.w, angular_momentum);
-  return transform<S>({q.x, q.y, q.z}, q.w, {S::div(pi.x, inertia.x), S::div(pi.y, inertia.y), S::div(pi.z, inertia.z)});
+  return transform<S>({q.x, q.y, q.z}, q.w,
+                      {S::div(pi.x, inertia.x), S::div(pi.y, inertia.y), S::div(pi.z, inertia.z)});
 }
 
 // a * b in the order of Eigen's SSE2 quaternion product for double (Eigen/src/Geometry/arch/Geometry_SIMD.h):
@@ -168,9 +169,9 @@ inline unsigned step_free_bodies(const FreeBodyArgs& g, int first, double* energ
   const V3<S> w = angular_velocity_of<S>(q, L, inertia);
   const D kinetic = S::add(S::div(S::mul(half, dot<S>(v, v)), inv_mass), S::mul(half, dot<S>(w, L)));
 
-  const D energies[kFreeBodyEnergies] = {gravity_work,        applied_force_work,  damping_force_work,
-                                         contact_force_work,  applied_torque_work, damping_torque_work,
-                                         contact_torque_work, kinetic};
+  const D energies[kFreeBodyEnergies] = {
+      gravity_work,        applied_force_work,  damping_force_work,  contact_force_work,
+      applied_torque_work, damping_torque_work, contact_torque_work, kinetic};
   for (int row = 0; row < kFreeBodyEnergies; ++row) S::store(energy + row * W, energies[row]);
   if (done == (1u << W) - 1) {
     const auto put = [&](double* p, const V3<S>& a) { S::store3(p + at3, a.x, a.y, a.z); };
@@ -180,8 +181,8 @@ inline unsigned step_free_bodies(const FreeBodyArgs& g, int first, double* energ
     return done;
   }
   alignas(64) double out[22][W];
-  const D rows[22] = {f.x, f.y, f.z, t.x, t.y, t.z, v.x, v.y, v.z, x.x, x.y, x.z,
-                      L.x, L.y, L.z, q.x, q.y, q.z, q.w, w.x, w.y, w.z};
+  const D rows[22] = {f.x, f.y, f.z, t.x, t.y, t.z, v.x, v.y, v.z, x.x, x.y,
+                      x.z, L.x, L.y, L.z, q.x, q.y, q.z, q.w, w.x, w.y, w.z};
   for (int row = 0; row < 22; ++row) S::store(out[row], rows[row]);
   for (int l = 0; l < W; ++l) {
     if (!(done >> l & 1u)) continue;

@@ -72,19 +72,24 @@ struct Avx512 {
                                _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15), c);
   }
   static void store3(double* p, D x, D y, D z) {
-    _mm512_storeu_pd(p, _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y),
-                                               _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z));
-    _mm512_storeu_pd(p + 8, _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y),
-                                                   _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z));
-    _mm512_storeu_pd(p + 16, _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y),
-                                                    _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z));
+    _mm512_storeu_pd(p,
+                     _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y),
+                                            _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z));
+    _mm512_storeu_pd(p + 8,
+                     _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y),
+                                            _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z));
+    _mm512_storeu_pd(p + 16,
+                     _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y),
+                                            _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z));
   }
   // W consecutive 4-vectors (32 doubles at p, lane l at p + 4 l): an 8 x 4 transpose in two rounds of
   // permutations (pairs of components of 4 lanes, then the components).
   static void load4(const double* p, D& x, D& y, D& z, D& w) {
     const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), zw = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
-    const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-    const D a = _mm512_loadu_pd(p), b = _mm512_loadu_pd(p + 8), c = _mm512_loadu_pd(p + 16), d = _mm512_loadu_pd(p + 24);
+    const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11),
+                  high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+    const D a = _mm512_loadu_pd(p), b = _mm512_loadu_pd(p + 8), c = _mm512_loadu_pd(p + 16),
+            d = _mm512_loadu_pd(p + 24);
     const D xy_0123 = _mm512_permutex2var_pd(a, xy, b), zw_0123 = _mm512_permutex2var_pd(a, zw, b);
     const D xy_4567 = _mm512_permutex2var_pd(c, xy, d), zw_4567 = _mm512_permutex2var_pd(c, zw, d);
     x = _mm512_permutex2var_pd(xy_0123, low, xy_4567);
@@ -93,8 +98,10 @@ struct Avx512 {
     w = _mm512_permutex2var_pd(zw_0123, high, zw_4567);
   }
   static void store4(double* p, D x, D y, D z, D w) {
-    const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11), high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
-    const __m512i even = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), odd = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
+    const __m512i low = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11),
+                  high = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+    const __m512i even = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13),
+                  odd = _mm512_setr_epi64(2, 6, 10, 14, 3, 7, 11, 15);
     const D xy_0123 = _mm512_permutex2var_pd(x, low, y), xy_4567 = _mm512_permutex2var_pd(x, high, y);
     const D zw_0123 = _mm512_permutex2var_pd(z, low, w), zw_4567 = _mm512_permutex2var_pd(z, high, w);
     _mm512_storeu_pd(p, _mm512_permutex2var_pd(xy_0123, even, zw_0123));

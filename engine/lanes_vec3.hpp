@@ -13,11 +13,17 @@ struct V3 {
 // Each helper does, per lane, the operations of the Eigen expression it stands for in the same order:
 // cross (a1 b2 - a2 b1, a2 b0 - a0 b2, a0 b1 - a1 b0), dot ((a0 b0 + a1 b1) + a2 b2).
 template <class S>
-inline V3<S> add(const V3<S>& a, const V3<S>& b) { return {S::add(a.x, b.x), S::add(a.y, b.y), S::add(a.z, b.z)}; }
+inline V3<S> add(const V3<S>& a, const V3<S>& b) {
+  return {S::add(a.x, b.x), S::add(a.y, b.y), S::add(a.z, b.z)};
+}
 template <class S>
-inline V3<S> sub(const V3<S>& a, const V3<S>& b) { return {S::sub(a.x, b.x), S::sub(a.y, b.y), S::sub(a.z, b.z)}; }
+inline V3<S> sub(const V3<S>& a, const V3<S>& b) {
+  return {S::sub(a.x, b.x), S::sub(a.y, b.y), S::sub(a.z, b.z)};
+}
 template <class S>
-inline V3<S> scale(typename S::D s, const V3<S>& a) { return {S::mul(s, a.x), S::mul(s, a.y), S::mul(s, a.z)}; }
+inline V3<S> scale(typename S::D s, const V3<S>& a) {
+  return {S::mul(s, a.x), S::mul(s, a.y), S::mul(s, a.z)};
+}
 template <class S>
 inline V3<S> cross(const V3<S>& a, const V3<S>& b) {
   return {S::sub(S::mul(a.y, b.z), S::mul(a.z, b.y)), S::sub(S::mul(a.z, b.x), S::mul(a.x, b.z)),

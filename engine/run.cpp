@@ -39,8 +39,8 @@ double choose_time_step(const World& world, const MechanicsSettings& s, Critical
   return s.dt_safety * critical.dt;
 }
 
-RunReport run(World& world, const MechanicsSettings& s,
-              const std::function<void(std::int64_t, std::int64_t)>& progress, const RunControl& control) {
+RunReport run(World& world, const MechanicsSettings& s, const std::function<void(std::int64_t, std::int64_t)>& progress,
+              const RunControl& control) {
   if (!(s.dt_safety > 0 && s.dt_safety <= 1)) throw InputError("dt_safety must be in (0, 1]");
   if (s.max_steps < 1) throw InputError("max_steps must be >= 1");
   if (s.history_interval < 1) throw InputError("history_interval must be >= 1");

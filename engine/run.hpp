@@ -15,26 +15,26 @@ namespace talus::engine {
 /// One row of the time series (every history_interval steps, and the last step).
 struct HistoryRecord {
   std::int64_t step = 0;
-  double time = 0.0;          ///< [s]
-  double ratio_max = 0.0;     ///< max unbalanced-force ratio [-]
-  double ratio_mean = 0.0;    ///< mean unbalanced-force ratio [-]
-  double kinetic = 0.0;       ///< [J]
-  double elastic = 0.0;       ///< [J]
-  double gravity = 0.0;       ///< cumulative work of gravity [J]
-  double friction = 0.0;      ///< cumulative [J]
-  double damping = 0.0;       ///< cumulative [J]
-  double balance_error = 0.0; ///< [-]
-  double max_speed = 0.0;     ///< largest block speed [m/s]
+  double time = 0.0;           ///< [s]
+  double ratio_max = 0.0;      ///< max unbalanced-force ratio [-]
+  double ratio_mean = 0.0;     ///< mean unbalanced-force ratio [-]
+  double kinetic = 0.0;        ///< [J]
+  double elastic = 0.0;        ///< [J]
+  double gravity = 0.0;        ///< cumulative work of gravity [J]
+  double friction = 0.0;       ///< cumulative [J]
+  double damping = 0.0;        ///< cumulative [J]
+  double balance_error = 0.0;  ///< [-]
+  double max_speed = 0.0;      ///< largest block speed [m/s]
 };
 
 struct RunReport {
   std::int64_t steps = 0;
-  double time = 0.0;              ///< simulated time [s]
-  double dt = 0.0;                ///< time step used [s]
-  CriticalStep critical;          ///< critical step estimate (real masses)
-  bool converged = false;         ///< Relax: both ratios below their limits; Dynamic: reached `time`
+  double time = 0.0;                         ///< simulated time [s]
+  double dt = 0.0;                           ///< time step used [s]
+  CriticalStep critical;                     ///< critical step estimate (real masses)
+  bool converged = false;                    ///< Relax: both ratios below their limits; Dynamic: reached `time`
   double ratio_max = 0.0, ratio_mean = 0.0;  ///< at the end
-  std::string stop_reason;        ///< "converged", "time reached", "step limit", "interrupted"
+  std::string stop_reason;                   ///< "converged", "time reached", "step limit", "interrupted"
   std::vector<HistoryRecord> history;
 };
 

@@ -21,7 +21,8 @@ namespace {
 
 /// Convex hull of a case block's vertices, with errors prefixed by `what`.
 blocks::Polyhedron hull(const std::vector<Vec3>& points, const std::string& what) {
-  if (points.size() < 4) throw InputError(what + ": a polyhedron needs at least 4 vertices, got " + std::to_string(points.size()));
+  if (points.size() < 4)
+    throw InputError(what + ": a polyhedron needs at least 4 vertices, got " + std::to_string(points.size()));
   double scale = 0.0;
   for (const Vec3& p : points) {
     if (!std::isfinite(p.squaredNorm())) throw InputError(what + ": non-finite vertex coordinate");
@@ -56,12 +57,11 @@ blocks::Polyhedron block_shape(const BlockSettings& b, int index) {
       shape = hull(pts, what + ": key 'vertices'");
       // The hull of a non-convex base would silently differ from what was asked for.
       if (static_cast<std::size_t>(shape.vertices().size()) != pts.size())
-        throw InputError(what + ": key 'vertices': the base polygon must be convex with no repeated or collinear vertices");
+        throw InputError(what +
+                         ": key 'vertices': the base polygon must be convex with no repeated or collinear vertices");
       break;
     }
-    case BlockShape::Polyhedron:
-      shape = hull(b.vertices, what + ": key 'vertices'");
-      break;
+    case BlockShape::Polyhedron: shape = hull(b.vertices, what + ": key 'vertices'"); break;
   }
   const blocks::MassProperties mp = shape.mass_properties();
   if (!(mp.volume > 0)) throw InputError(what + ": the block has no volume");
@@ -103,7 +103,8 @@ World build_world(const blocks::Model& model, const RockSettings& rock, const Ve
   return w;
 }
 
-std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world, const std::vector<BoundarySettings>& boundaries) {
+std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
+                                                    const std::vector<BoundarySettings>& boundaries) {
   const double cos_tol = std::cos(deg2rad(1.0));
   std::vector<BoundaryFaceLoad> loads;
   for (const BoundarySettings& b : boundaries) {
@@ -137,8 +138,9 @@ std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world, const st
     if (selected == 0) {
       std::ostringstream msg;
       msg << "the plane through (" << b.point.x() << ", " << b.point.y() << ", " << b.point.z() << ") with normal ("
-          << b.normal.x() << ", " << b.normal.y() << ", " << b.normal.z() << ") selects no block face (a face must lie within "
-          << b.tolerance << " m of the plane with its outward normal within 1 degree of `normal`)";
+          << b.normal.x() << ", " << b.normal.y() << ", " << b.normal.z()
+          << ") selects no block face (a face must lie within " << b.tolerance
+          << " m of the plane with its outward normal within 1 degree of `normal`)";
       throw InputError(b.file, b.line, b.key, msg.str());
     }
   }

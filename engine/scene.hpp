@@ -24,7 +24,8 @@ World build_world(const std::vector<BlockSettings>& blocks, const RockSettings& 
 /// every face whose vertices all lie within `tolerance` of the plane and whose outward normal is within
 /// 1 degree of the entry's normal. Throws InputError (at the entry's file, line and key) when an entry's
 /// plane selects no face.
-std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world, const std::vector<BoundarySettings>& boundaries);
+std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
+                                                    const std::vector<BoundarySettings>& boundaries);
 
 /// World of a cut model, density of [rock]. Blocks with a domain face whose outward normal has z < 0.5
 /// (base and sides of the domain) are fixed; the others are free.

@@ -31,20 +31,20 @@ enum class DampingKind : std::int8_t {
 enum class BlockShape : std::int8_t { Box = 0, Prism = 1, Polyhedron = 2 };
 
 struct BlockSettings {
-  std::string name;                ///< optional label (defaults to "block<i>")
+  std::string name;  ///< optional label (defaults to "block<i>")
   BlockShape shape = BlockShape::Box;
-  Vec3 size = Vec3::Ones();        ///< box edge lengths [m] (Box)
+  Vec3 size = Vec3::Ones();  ///< box edge lengths [m] (Box)
   /// Prism: base polygon (convex, z ignored) extruded by `height` along z; Polyhedron: points whose
   /// convex hull is the block [m], in the block's own frame (moved so that the centroid is at `position`).
   std::vector<Vec3> vertices;
-  double height = 1.0;             ///< prism height [m]
-  Vec3 position = Vec3::Zero();    ///< centroid [m]
-  Vec3 rotation = Vec3::Zero();    ///< rotation about x, then y, then z (fixed axes) [deg]
-  bool fixed = false;              ///< fixed blocks move only with their prescribed velocity
-  double density = 0.0;            ///< [kg/m^3]; 0 = use [rock]
-  Vec3 velocity = Vec3::Zero();    ///< initial velocity; for fixed blocks the prescribed velocity [m/s]
+  double height = 1.0;                   ///< prism height [m]
+  Vec3 position = Vec3::Zero();          ///< centroid [m]
+  Vec3 rotation = Vec3::Zero();          ///< rotation about x, then y, then z (fixed axes) [deg]
+  bool fixed = false;                    ///< fixed blocks move only with their prescribed velocity
+  double density = 0.0;                  ///< [kg/m^3]; 0 = use [rock]
+  Vec3 velocity = Vec3::Zero();          ///< initial velocity; for fixed blocks the prescribed velocity [m/s]
   Vec3 angular_velocity = Vec3::Zero();  ///< initial / prescribed angular velocity, world frame [deg/s]
-  Vec3 force = Vec3::Zero();       ///< applied force at the centroid [N]
+  Vec3 force = Vec3::Zero();             ///< applied force at the centroid [N]
 };
 
 /// A load on the block faces of a boundary plane ([[boundary]]), as the boundary stress conditions of
@@ -57,17 +57,17 @@ enum class BoundaryLoadKind : std::int8_t {
 };
 
 struct BoundarySettings {
-  Vec3 point = Vec3::Zero();       ///< a point of the plane [m]
-  Vec3 normal = Vec3::UnitZ();     ///< outward normal of the loaded faces (unit after reading) [-]
-  double tolerance = 1e-6;         ///< largest distance of a face vertex from the plane [m]
+  Vec3 point = Vec3::Zero();    ///< a point of the plane [m]
+  Vec3 normal = Vec3::UnitZ();  ///< outward normal of the loaded faces (unit after reading) [-]
+  double tolerance = 1e-6;      ///< largest distance of a face vertex from the plane [m]
   BoundaryLoadKind kind = BoundaryLoadKind::Pressure;
-  Vec3 traction = Vec3::Zero();    ///< [Pa] (Traction)
-  double pressure = 0.0;           ///< [Pa] (Pressure)
-  Mat3 stress = Mat3::Zero();      ///< [Pa] (Stress)
+  Vec3 traction = Vec3::Zero();  ///< [Pa] (Traction)
+  double pressure = 0.0;         ///< [Pa] (Pressure)
+  Mat3 stress = Mat3::Zero();    ///< [Pa] (Stress)
   /// Where the entry was given, for the error when the plane selects no face.
   std::string file;
   int line = 0;
-  std::string key;                 ///< dotted key, e.g. "boundary[0].plane"
+  std::string key;  ///< dotted key, e.g. "boundary[0].plane"
 };
 
 struct MechanicsSettings {

@@ -126,7 +126,8 @@ void World::set_damping(DampingKind kind, double alpha) {
 
 void World::set_boundary_loads(std::vector<BoundaryFaceLoad> loads) {
   for (const BoundaryFaceLoad& l : loads) {
-    if (l.body < 0 || l.body >= body_count()) throw InputError("boundary load: body " + std::to_string(l.body) + " does not exist");
+    if (l.body < 0 || l.body >= body_count())
+      throw InputError("boundary load: body " + std::to_string(l.body) + " does not exist");
     if (l.face < 0 || l.face >= static_cast<int>(local_shape_[l.body].faces().size()))
       throw InputError("boundary load: block '" + name_[l.body] + "' has no face " + std::to_string(l.face));
     if (!finite(l.traction) || !std::isfinite(l.pressure) || !l.stress.allFinite())
@@ -141,7 +142,8 @@ void World::set_boundary_loads(std::vector<BoundaryFaceLoad> loads) {
 
 World::BoundaryFaceGeometry World::boundary_face_geometry(const BoundaryFaceLoad& load) const {
   const blocks::Polyhedron& p = local_shape_[load.body];
-  return {p.face_area(load.face) * p.faces()[static_cast<std::size_t>(load.face)].plane.normal, p.face_centroid(load.face)};
+  return {p.face_area(load.face) * p.faces()[static_cast<std::size_t>(load.face)].plane.normal,
+          p.face_centroid(load.face)};
 }
 
 FaceResultant World::boundary_face_resultant(const BoundaryFaceLoad& load) const {
@@ -228,7 +230,8 @@ void World::start_ledger() {
 }
 
 void World::step(double dt) {
-  if (!(dt > 0) || !std::isfinite(dt)) throw NumericalError("time step must be positive and finite, got " + std::to_string(dt));
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw NumericalError("time step must be positive and finite, got " + std::to_string(dt));
   if (steps_ == 0) start_ledger();
   compute_boundary_loads();
   std::fill(contact_force_.begin(), contact_force_.end(), Vec3::Zero());
@@ -276,7 +279,7 @@ void World::integrate(double dt) {
   detail::FreeBodyArgs args{};
   if (kernel && n > 0) {
     const detail::FreeBodyDamping damping = !(alpha > 0) ? detail::FreeBodyDamping::None
-                                            : combined   ? detail::FreeBodyDamping::Combined
+        : combined                                       ? detail::FreeBodyDamping::Combined
                                                          : detail::FreeBodyDamping::Local;
     args = {.fixed = fixed_.data(),
             .mass = mass_.data(),
@@ -424,8 +427,8 @@ void World::check_stability(double dt) const {
     if (std::isfinite(cs.dt)) suggested = std::min(suggested, 0.5 * cs.dt);
   }
   std::ostringstream msg;
-  msg << "mechanics became unstable at step " << steps_ << " (t = " << time_ << " s, dt = " << dt << " s): "
-      << (not_finite ? "non-finite state" : "kinetic + elastic energy grew beyond the work of the loads")
+  msg << "mechanics became unstable at step " << steps_ << " (t = " << time_ << " s, dt = " << dt
+      << " s): " << (not_finite ? "non-finite state" : "kinetic + elastic energy grew beyond the work of the loads")
       << " (kinetic + elastic " << mechanical << " J, input " << energy_.input() << " J)";
   if (worst >= 0) msg << "; fastest block '" << name_[worst] << "' (id " << worst << ")";
   msg << "; suggested time step <= " << suggested << " s";
@@ -505,8 +508,8 @@ void World::import_state(const WorldState& s) {
   const std::size_t n = position_.size();
   const auto check = [n](std::size_t size, const char* what) {
     if (size != n)
-      throw InputError(std::string("state array '") + what + "' has " + std::to_string(size) + " entries, the world has " +
-                       std::to_string(n) + " blocks");
+      throw InputError(std::string("state array '") + what + "' has " + std::to_string(size) +
+                       " entries, the world has " + std::to_string(n) + " blocks");
   };
   check(s.position.size(), "position");
   check(s.velocity.size(), "velocity");

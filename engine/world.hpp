@@ -30,24 +30,24 @@ struct WorldState;
 
 /// How a block enters the world.
 struct BodyDefinition {
-  blocks::Polyhedron shape;                 ///< in world coordinates at t = 0 [m]
-  double density = 2600.0;                  ///< [kg/m^3]
-  bool fixed = false;                       ///< moves only with its prescribed velocity
-  Vec3 velocity = Vec3::Zero();             ///< initial (or prescribed, if fixed) velocity [m/s]
-  Vec3 angular_velocity = Vec3::Zero();     ///< initial (or prescribed) angular velocity, world frame [rad/s]
-  Vec3 applied_force = Vec3::Zero();        ///< constant force at the centroid [N]
-  Vec3 applied_torque = Vec3::Zero();       ///< constant torque [N m]
-  std::string name;                         ///< label for messages ("block<id>" if empty)
+  blocks::Polyhedron shape;              ///< in world coordinates at t = 0 [m]
+  double density = 2600.0;               ///< [kg/m^3]
+  bool fixed = false;                    ///< moves only with its prescribed velocity
+  Vec3 velocity = Vec3::Zero();          ///< initial (or prescribed, if fixed) velocity [m/s]
+  Vec3 angular_velocity = Vec3::Zero();  ///< initial (or prescribed) angular velocity, world frame [rad/s]
+  Vec3 applied_force = Vec3::Zero();     ///< constant force at the centroid [N]
+  Vec3 applied_torque = Vec3::Zero();    ///< constant torque [N m]
+  std::string name;                      ///< label for messages ("block<id>" if empty)
 };
 
 /// A uniform load on one face of one block ([[boundary]], selected by engine::select_boundary_faces).
 struct BoundaryFaceLoad {
   BodyId body = -1;
-  int face = -1;                   ///< index into local_shape(body).faces()
+  int face = -1;  ///< index into local_shape(body).faces()
   BoundaryLoadKind kind = BoundaryLoadKind::Pressure;
-  Vec3 traction = Vec3::Zero();    ///< [Pa] (Traction)
-  double pressure = 0.0;           ///< [Pa], compressive positive (Pressure)
-  Mat3 stress = Mat3::Zero();      ///< [Pa], tension positive (Stress)
+  Vec3 traction = Vec3::Zero();  ///< [Pa] (Traction)
+  double pressure = 0.0;         ///< [Pa], compressive positive (Pressure)
+  Mat3 stress = Mat3::Zero();    ///< [Pa], tension positive (Stress)
 };
 
 /// Resultant of a uniform traction over a plane face: force, and torque about the block centroid.
@@ -83,9 +83,9 @@ class Interactions {
 
 /// Critical time step of one block and what limits it.
 struct CriticalStep {
-  double dt = 0.0;        ///< [s]
-  BodyId body = -1;       ///< the block with the smallest critical step
-  bool rotational = false;///< limited by rotation rather than translation
+  double dt = 0.0;          ///< [s]
+  BodyId body = -1;         ///< the block with the smallest critical step
+  bool rotational = false;  ///< limited by rotation rather than translation
 };
 
 class World {
@@ -100,21 +100,21 @@ class World {
   int body_count() const { return static_cast<int>(position_.size()); }
 
   // ---- per-body state (read) ----
-  const Vec3& position(BodyId i) const { return position_[i]; }        ///< centroid [m]
-  const Quat& orientation(BodyId i) const { return orientation_[i]; }  ///< principal frame -> world
-  const Vec3& velocity(BodyId i) const { return velocity_[i]; }        ///< at the last half step [m/s]
-  const Vec3& angular_velocity(BodyId i) const { return omega_[i]; }   ///< world frame [rad/s]
-  const Vec3& angular_momentum(BodyId i) const { return angular_momentum_[i]; }  ///< world [kg m^2/s]
+  const Vec3& position(BodyId i) const { return position_[i]; }                      ///< centroid [m]
+  const Quat& orientation(BodyId i) const { return orientation_[i]; }                ///< principal frame -> world
+  const Vec3& velocity(BodyId i) const { return velocity_[i]; }                      ///< at the last half step [m/s]
+  const Vec3& angular_velocity(BodyId i) const { return omega_[i]; }                 ///< world frame [rad/s]
+  const Vec3& angular_momentum(BodyId i) const { return angular_momentum_[i]; }      ///< world [kg m^2/s]
   Vec3 displacement(BodyId i) const { return position_[i] - initial_position_[i]; }  ///< [m]
   /// Rotation since t = 0 (world frame): R such that x_now - c_now = R (x_0 - c_0).
   Quat rotation_since_start(BodyId i) const { return orientation_[i] * initial_orientation_[i].conjugate(); }
   /// Angle of rotation_since_start [rad], in [0, pi].
   double rotation_angle(BodyId i) const;
-  double mass(BodyId i) const { return mass_[i]; }                      ///< real mass [kg]
+  double mass(BodyId i) const { return mass_[i]; }  ///< real mass [kg]
   /// Inertial mass used in the equation of motion (differs from mass() only with density scaling) [kg].
   double inertial_mass(BodyId i) const { return inv_mass_[i] > 0 ? 1.0 / inv_mass_[i] : mass_[i]; }
-  const Vec3& principal_inertia(BodyId i) const { return inertia_[i]; } ///< [kg m^2] (inertial)
-  Mat3 inertia_world(BodyId i) const;                                   ///< [kg m^2]
+  const Vec3& principal_inertia(BodyId i) const { return inertia_[i]; }  ///< [kg m^2] (inertial)
+  Mat3 inertia_world(BodyId i) const;                                    ///< [kg m^2]
   bool fixed(BodyId i) const { return fixed_[i] != 0; }
   const std::string& name(BodyId i) const { return name_[i]; }
   /// Shape in the body (principal) frame [m].
@@ -223,8 +223,8 @@ class World {
   std::vector<Vec3> force_, torque_;                  // total of the last step, before damping
   std::vector<Vec3> contact_force_, contact_torque_;  // written by Interactions
   std::vector<double> contact_force_abs_;
-  std::vector<double> inv_mass_;                      // inertial; 0 for fixed blocks
-  std::vector<Vec3> inertia_;                         // principal moments (inertial) [kg m^2]
+  std::vector<double> inv_mass_;  // inertial; 0 for fixed blocks
+  std::vector<Vec3> inertia_;     // principal moments (inertial) [kg m^2]
   std::vector<std::uint8_t> fixed_;
   // per-body data read every step but rarely changed
   std::vector<double> mass_;
@@ -243,14 +243,14 @@ class World {
   double alpha_ = 0.0;
   int integrate_simd_lanes_ = 0;
   std::uint64_t integrate_vector_lanes_ = 0;
-  std::vector<BoundaryFaceLoad> boundary_loads_;  // [[boundary]] face loads (state for checkpoints)
+  std::vector<BoundaryFaceLoad> boundary_loads_;         // [[boundary]] face loads (state for checkpoints)
   std::vector<BoundaryFaceGeometry> boundary_geometry_;  // one per boundary_loads_ entry (derived)
   std::unique_ptr<Interactions> interactions_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   EnergyLedger energy_;
   double local_dissipation_ = 0.0;  // cumulative work removed by local damping [J]
-  double energy_floor_ = 0.0;  // energy below which growth is not judged [J]
+  double energy_floor_ = 0.0;       // energy below which growth is not judged [J]
   StageTimes stage_times_;
 
  public:
@@ -273,24 +273,24 @@ class World {
 struct WorldState {
   std::vector<Vec3> position, velocity, angular_momentum, omega;  ///< [m], [m/s], [kg m^2/s], [rad/s]
   std::vector<Quat> orientation;
-  std::vector<Vec3> force, torque;                  ///< last step, before damping [N], [N m]
-  std::vector<Vec3> contact_force, contact_torque;  ///< last step [N], [N m]
-  std::vector<double> contact_force_abs;            ///< [N]
-  std::vector<double> inv_mass;                     ///< inertial [1/kg]
-  std::vector<Vec3> inertia;                        ///< inertial principal moments [kg m^2]
-  std::vector<Vec3> applied_force, applied_torque;  ///< [N], [N m]
+  std::vector<Vec3> force, torque;                          ///< last step, before damping [N], [N m]
+  std::vector<Vec3> contact_force, contact_torque;          ///< last step [N], [N m]
+  std::vector<double> contact_force_abs;                    ///< [N]
+  std::vector<double> inv_mass;                             ///< inertial [1/kg]
+  std::vector<Vec3> inertia;                                ///< inertial principal moments [kg m^2]
+  std::vector<Vec3> applied_force, applied_torque;          ///< [N], [N m]
   std::vector<Vec3> prescribed_velocity, prescribed_omega;  ///< [m/s], [rad/s]
-  std::vector<Vec3> initial_position;               ///< [m]
+  std::vector<Vec3> initial_position;                       ///< [m]
   std::vector<Quat> initial_orientation;
-  Vec3 gravity = Vec3::Zero();                      ///< [m/s^2]
+  Vec3 gravity = Vec3::Zero();  ///< [m/s^2]
   DampingKind damping = DampingKind::None;
-  double alpha = 0.0;                               ///< local damping coefficient [-]
-  double time = 0.0;                                ///< [s]
+  double alpha = 0.0;  ///< local damping coefficient [-]
+  double time = 0.0;   ///< [s]
   std::int64_t steps = 0;
   EnergyLedger energy;
-  double local_dissipation = 0.0;                   ///< [J]
-  double energy_floor = 0.0;                        ///< [J]
-  std::vector<BoundaryFaceLoad> boundary_loads;     ///< [[boundary]] loads on their selected faces
+  double local_dissipation = 0.0;                ///< [J]
+  double energy_floor = 0.0;                     ///< [J]
+  std::vector<BoundaryFaceLoad> boundary_loads;  ///< [[boundary]] loads on their selected faces
 };
 
 }  // namespace talus::engine

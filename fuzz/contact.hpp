@@ -12,7 +12,6 @@
 #include "core/error.hpp"
 #include "fuzz_input.hpp"
 
-
 namespace talus::fuzz {
 
 namespace contact_detail {

@@ -14,7 +14,6 @@
 #include "core/error.hpp"
 #include "fuzz_input.hpp"
 
-
 namespace talus::fuzz {
 
 /// Largest volume error [m^3] that the faces of `b` allow: sum over its faces of d_f A_f, d_f the largest
@@ -28,7 +27,8 @@ inline double volume_slack(const blocks::Polyhedron& b) {
   for (int f = 0; f < int(b.faces().size()); ++f) {
     const blocks::Face& face = b.faces()[static_cast<std::size_t>(f)];
     double off = 0.0;
-    for (int v : face.loop) off = std::max(off, std::abs(face.plane.signed_distance(b.vertices()[static_cast<std::size_t>(v)])));
+    for (int v : face.loop)
+      off = std::max(off, std::abs(face.plane.signed_distance(b.vertices()[static_cast<std::size_t>(v)])));
     slack += off * b.face_area(f);
   }
   return slack;

@@ -50,10 +50,19 @@ class Input {
     static constexpr double kHostile[] = {std::numeric_limits<double>::quiet_NaN(),
                                           std::numeric_limits<double>::infinity(),
                                           -std::numeric_limits<double>::infinity(),
-                                          1e300, -1e300, 1e-300, -0.0, 1e-12, 1e12,
+                                          1e300,
+                                          -1e300,
+                                          1e-300,
+                                          -0.0,
+                                          1e-12,
+                                          1e12,
                                           std::numeric_limits<double>::denorm_min(),
-                                          std::numeric_limits<double>::max(), 0.5 + 1e-15, 1.0 - 1e-16,
-                                          1e150, -1e-9, 3.0};
+                                          std::numeric_limits<double>::max(),
+                                          0.5 + 1e-15,
+                                          1.0 - 1e-16,
+                                          1e150,
+                                          -1e-9,
+                                          3.0};
     return kHostile[(sel - 240) % 16];
   }
   Vec3 vec3() {

@@ -13,7 +13,6 @@
 #include "core/error.hpp"
 #include "fuzz_input.hpp"
 
-
 namespace talus::fuzz {
 
 namespace polyhedron_detail {

@@ -14,7 +14,7 @@ bool valid_name(const std::string& s) {
   if (s.empty() || s == "." || s == "..") return false;
   return std::all_of(s.begin(), s.end(), [](char ch) {
     return (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '.' || ch == '_' ||
-           ch == '-';
+        ch == '-';
   });
 }
 
@@ -33,8 +33,9 @@ void read_case_table(CaseTable& root, Case& c) {
   if (t) {
     c.name = t->string("name", stem);
     if (!valid_name(c.name))
-      throw t->error("name", "expected a name made of letters, digits, '.', '_' or '-' (it names the output folder), got \"" +
-                                 c.name + "\"");
+      throw t->error("name",
+                     "expected a name made of letters, digits, '.', '_' or '-' (it names the output folder), got \"" +
+                         c.name + "\"");
     t->string("description", "");
     if (t->has("stages")) {
       stages_given = true;
@@ -43,7 +44,8 @@ void read_case_table(CaseTable& root, Case& c) {
       for (std::size_t i = 0; i < stages.size(); ++i) {
         if (std::find(kStageNames.begin(), kStageNames.end(), stages[i]) == kStageNames.end())
           throw t->error("stages", "expected stages out of " + stage_list() + ", got \"" + stages[i] + "\"");
-        if (std::find(stages.begin(), stages.begin() + static_cast<long>(i), stages[i]) != stages.begin() + static_cast<long>(i))
+        if (std::find(stages.begin(), stages.begin() + static_cast<long>(i), stages[i]) !=
+            stages.begin() + static_cast<long>(i))
           throw t->error("stages", "stage \"" + stages[i] + "\" is listed twice");
       }
     }

@@ -20,17 +20,17 @@ namespace talus::io {
 inline constexpr std::array<std::string_view, 3> kStageNames = {"cut", "keyblock", "mechanics"};
 
 struct Case {
-  std::string file;                 ///< path of the case file as given
-  std::string name;                 ///< [case] name; the file stem unless set ([A-Za-z0-9._-]+)
-  std::uint64_t seed = 1;           ///< seed of every random generator
-  std::vector<std::string> stages;  ///< stages `talus run` executes, in order
-  blocks::ModelSettings model;      ///< [domain], [[joint_set]], [[fracture]], ...
-  joints::JointSettings joint;      ///< [joint]
-  engine::RockSettings rock;        ///< [rock]
+  std::string file;                     ///< path of the case file as given
+  std::string name;                     ///< [case] name; the file stem unless set ([A-Za-z0-9._-]+)
+  std::uint64_t seed = 1;               ///< seed of every random generator
+  std::vector<std::string> stages;      ///< stages `talus run` executes, in order
+  blocks::ModelSettings model;          ///< [domain], [[joint_set]], [[fracture]], ...
+  joints::JointSettings joint;          ///< [joint]
+  engine::RockSettings rock;            ///< [rock]
   engine::MechanicsSettings mechanics;  ///< [mechanics], [[block]]
   contact::ContactSettings contact;     ///< [contact]
   keyblock::KeyblockSettings keyblock;  ///< [keyblock]
-  TomlValue resolved;               ///< the case after --set overrides (echoed into summary.json)
+  TomlValue resolved;                   ///< the case after --set overrides (echoed into summary.json)
 };
 
 /// Loads a case file, applies the `key.path=value` overrides in order, reads the common keys (`seed`,

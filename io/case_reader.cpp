@@ -24,7 +24,8 @@ std::string type_name(const TomlValue& v) {
 
 std::string Range::describe() const {
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
-  if (has_lo && has_hi) return std::string("a number in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  if (has_lo && has_hi)
+    return std::string("a number in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
   if (has_lo) return std::string("a number ") + (lo_open ? "> " : ">= ") + num(lo);
   if (has_hi) return std::string("a number ") + (hi_open ? "< " : "<= ") + num(hi);
   return "a finite number";
@@ -92,12 +93,16 @@ std::int64_t CaseTable::integer(const std::string& key, std::int64_t fallback, s
   if (!v) return fallback;
   if (!v->is_integer()) throw error(key, "expected an integer, got " + type_name(*v));
   const std::int64_t x = v->as_integer();
-  if (x < lo || x > hi) throw error(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
+  if (x < lo || x > hi)
+    throw error(
+        key,
+        "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(x));
   return x;
 }
 
 std::int64_t CaseTable::integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
-  if (!has(key)) throw error(key, "missing; expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  if (!has(key))
+    throw error(key, "missing; expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return integer(key, 0, lo, hi);
 }
 
@@ -120,7 +125,8 @@ std::string CaseTable::string(const std::string& key) {
   return string(key, "");
 }
 
-std::string CaseTable::choice(const std::string& key, const std::string& fallback, const std::vector<std::string>& choices) {
+std::string CaseTable::choice(const std::string& key, const std::string& fallback,
+                              const std::vector<std::string>& choices) {
   const std::string s = string(key, fallback);
   for (const auto& c : choices)
     if (s == c) return s;
@@ -150,7 +156,8 @@ std::vector<double> CaseTable::numbers(const std::string& key, std::size_t min_s
   const TomlValue* v = find(key);
   std::vector<double> out;
   if (!v) {
-    if (min_size > 0) throw error(key, "missing; expected an array of at least " + std::to_string(min_size) + " numbers");
+    if (min_size > 0)
+      throw error(key, "missing; expected an array of at least " + std::to_string(min_size) + " numbers");
     return out;
   }
   if (!v->is_array()) throw error(key, "expected an array of numbers, got " + type_name(*v));
@@ -159,7 +166,8 @@ std::vector<double> CaseTable::numbers(const std::string& key, std::size_t min_s
     if (!r.contains(x)) throw error(key, "expected each entry to be " + r.describe() + ", got " + num(x));
     out.push_back(x);
   }
-  if (out.size() < min_size) throw error(key, "expected at least " + std::to_string(min_size) + " numbers, got " + std::to_string(out.size()));
+  if (out.size() < min_size)
+    throw error(key, "expected at least " + std::to_string(min_size) + " numbers, got " + std::to_string(out.size()));
   return out;
 }
 
@@ -167,7 +175,9 @@ std::vector<Vec3> CaseTable::vec3s(const std::string& key, std::size_t min_size)
   const TomlValue* v = find(key);
   std::vector<Vec3> out;
   if (!v) {
-    if (min_size > 0) throw error(key, "missing; expected an array of at least " + std::to_string(min_size) + " points [[x, y, z], ...]");
+    if (min_size > 0)
+      throw error(key,
+                  "missing; expected an array of at least " + std::to_string(min_size) + " points [[x, y, z], ...]");
     return out;
   }
   if (!v->is_array()) throw error(key, "expected an array of points [[x, y, z], ...]");
@@ -180,7 +190,8 @@ std::vector<Vec3> CaseTable::vec3s(const std::string& key, std::size_t min_size)
     }
     out.push_back(p);
   }
-  if (out.size() < min_size) throw error(key, "expected at least " + std::to_string(min_size) + " points, got " + std::to_string(out.size()));
+  if (out.size() < min_size)
+    throw error(key, "expected at least " + std::to_string(min_size) + " points, got " + std::to_string(out.size()));
   return out;
 }
 
@@ -255,7 +266,8 @@ std::optional<TextFault> find_deep_nesting(const std::string& text) {
     else if (c == '"' || c == '\'') quote = c;
     else if (c == '[' || c == '{') {
       if (++depth > kMaxNesting)
-        return TextFault{line, "arrays or inline tables nested more than " + std::to_string(kMaxNesting) + " levels deep"};
+        return TextFault{line,
+                         "arrays or inline tables nested more than " + std::to_string(kMaxNesting) + " levels deep"};
     } else if (c == ']' || c == '}') {
       depth = std::max(0, depth - 1);
     }
@@ -299,8 +311,9 @@ std::optional<TextFault> find_invalid_utf8(const std::string& text) {
     if (!valid) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02X", static_cast<unsigned>(c));
-      return TextFault{line, "not valid TOML: byte " + std::string(hex) + " at column " + std::to_string(i - line_start + 1) +
-                                 " is not valid UTF-8 (TOML text must be UTF-8)"};
+      return TextFault{line,
+                       "not valid TOML: byte " + std::string(hex) + " at column " + std::to_string(i - line_start + 1) +
+                           " is not valid UTF-8 (TOML text must be UTF-8)"};
     }
     i += n;
   }
@@ -349,7 +362,8 @@ std::vector<Step> split_path(const std::string& path, const std::string& assignm
     auto lb = cur.find('[');
     if (lb != std::string::npos) {
       auto rb = cur.find(']', lb);
-      if (rb == std::string::npos || rb != cur.size() - 1) throw InputError("--set", 0, path, "malformed index in '" + assignment + "'");
+      if (rb == std::string::npos || rb != cur.size() - 1)
+        throw InputError("--set", 0, path, "malformed index in '" + assignment + "'");
       s.name = cur.substr(0, lb);
       try {
         s.index = std::stol(cur.substr(lb + 1, rb - lb - 1));
@@ -373,7 +387,8 @@ std::vector<Step> split_path(const std::string& path, const std::string& assignm
 
 void apply_override(TomlValue& doc, const std::string& assignment) {
   const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError("--set", 0, "", "expected key.path=value, got '" + assignment + "'");
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set", 0, "", "expected key.path=value, got '" + assignment + "'");
   const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
   if (const auto fault = find_text_fault(text)) throw InputError("--set", 0, path, fault->what);
   TomlValue parsed;
@@ -389,14 +404,19 @@ void apply_override(TomlValue& doc, const std::string& assignment) {
   TomlValue* node = &doc;
   for (std::size_t i = 0; i < steps.size(); ++i) {
     const Step& st = steps[i];
-    if (!node->is_table()) throw InputError("--set", 0, path, "'" + st.name + "' is inside a value that is not a table");
+    if (!node->is_table())
+      throw InputError("--set", 0, path, "'" + st.name + "' is inside a value that is not a table");
     auto& tab = node->as_table();
     const bool last = i + 1 == steps.size();
     if (st.index >= 0) {
       auto it = tab.find(st.name);
-      if (it == tab.end() || !it->second.is_array()) throw InputError("--set", 0, path, "'" + st.name + "' is not an array in the case");
+      if (it == tab.end() || !it->second.is_array())
+        throw InputError("--set", 0, path, "'" + st.name + "' is not an array in the case");
       auto& arr = it->second.as_array();
-      if (st.index >= static_cast<long>(arr.size())) throw InputError("--set", 0, path, "index " + std::to_string(st.index) + " is out of range (array has " + std::to_string(arr.size()) + " entries)");
+      if (st.index >= static_cast<long>(arr.size()))
+        throw InputError("--set", 0, path,
+                         "index " + std::to_string(st.index) + " is out of range (array has " +
+                             std::to_string(arr.size()) + " entries)");
       node = &arr[static_cast<std::size_t>(st.index)];
       if (last) *node = parsed;
     } else if (last) {

@@ -85,7 +85,8 @@ class CaseTable {
   const TomlValue& value() const { return *value_; }
 
  private:
-  CaseTable(const TomlValue* v, std::string file, std::string path) : value_(v), file_(std::move(file)), path_(std::move(path)) {}
+  CaseTable(const TomlValue* v, std::string file, std::string path)
+      : value_(v), file_(std::move(file)), path_(std::move(path)) {}
   const TomlValue* find(const std::string& key);  // marks used; nullptr if absent
   std::string dotted(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   double as_number(const TomlValue& v, const std::string& key) const;

@@ -32,7 +32,10 @@ std::string quoted(const std::string& s) {
 }
 
 void append_number(std::string& out, double x) {
-  if (!std::isfinite(x)) { out += "NaN"; return; }  // gnuplot: a missing point
+  if (!std::isfinite(x)) {
+    out += "NaN";
+    return;
+  }  // gnuplot: a missing point
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, x);
   out.append(buf, r.ptr);
@@ -65,8 +68,9 @@ std::optional<std::string> write_chart_png(const Chart& chart, const std::filesy
   std::size_t points = 0;
   for (const auto& s : chart.series) {
     if (s.x.size() != s.y.size())
-      throw std::invalid_argument("chart '" + png.string() + "': series '" + s.label + "' has " + std::to_string(s.x.size()) +
-                                  " x values and " + std::to_string(s.y.size()) + " y values");
+      throw std::invalid_argument("chart '" + png.string() + "': series '" + s.label + "' has " +
+                                  std::to_string(s.x.size()) + " x values and " + std::to_string(s.y.size()) +
+                                  " y values");
     points += s.x.size();
   }
   if (points == 0) return what + "no data";
@@ -104,8 +108,8 @@ std::optional<std::string> write_chart_png(const Chart& chart, const std::filesy
   gp << "plot ";
   for (std::size_t k = 0; k < chart.series.size(); ++k) {
     const auto& s = chart.series[k];
-    gp << (k ? ", \\\n     " : "") << quoted(dat.string()) << " index " << k << " using 1:2 with " << style_name(s.style)
-       << " title " << quoted(s.label);
+    gp << (k ? ", \\\n     " : "") << quoted(dat.string()) << " index " << k << " using 1:2 with "
+       << style_name(s.style) << " title " << quoted(s.label);
   }
   gp << "\nset output\n";
   write_file_atomic(script, gp.str());

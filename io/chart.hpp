@@ -16,9 +16,9 @@ namespace talus::io {
 
 struct ChartSeries {
   enum class Style { Lines, Points, LinesPoints };
-  std::string label;       ///< legend entry
-  std::vector<double> x;   ///< abscissae (same length as y)
-  std::vector<double> y;   ///< ordinates; NaN = gap in the line
+  std::string label;      ///< legend entry
+  std::vector<double> x;  ///< abscissae (same length as y)
+  std::vector<double> y;  ///< ordinates; NaN = gap in the line
   Style style = Style::Lines;
 };
 

@@ -14,7 +14,8 @@ namespace talus::io {
 
 namespace {
 
-static_assert(sizeof(joints::ContactHistory) == 16 * sizeof(std::int64_t), "history is stored as 16 int64 per sub-contact");
+static_assert(sizeof(joints::ContactHistory) == 16 * sizeof(std::int64_t),
+              "history is stored as 16 int64 per sub-contact");
 constexpr int kHistoryWords = 16;
 
 std::int64_t as_int(std::uint64_t v) { return std::bit_cast<std::int64_t>(v); }
@@ -29,7 +30,9 @@ void put(const h5::Group& g, const std::string& name, const HugePageVector<doubl
   put(g, name, std::vector<double>(v.begin(), v.end()));
 }
 
-void put(const h5::Group& g, const std::string& name, const std::vector<std::int64_t>& v) { g.write(name, v, {v.size()}); }
+void put(const h5::Group& g, const std::string& name, const std::vector<std::int64_t>& v) {
+  g.write(name, v, {v.size()});
+}
 
 template <class Alloc>
 void put(const h5::Group& g, const std::string& name, const std::vector<Vec3, Alloc>& v) {
@@ -62,14 +65,16 @@ void put_ints(const h5::Group& g, const std::string& name, const std::vector<T, 
 std::vector<double> get_doubles(const h5::Group& g, const std::string& name, std::size_t cols = 1) {
   const h5::Dims d = g.dims(name);
   if (cols == 1 ? d.size() != 1 : (d.size() != 2 || d[1] != cols))
-    bad(g, name, "expected " + std::string(cols == 1 ? "a 1-D dataset" : "a dataset of " + std::to_string(cols) + " columns"));
+    bad(g, name,
+        "expected " + std::string(cols == 1 ? "a 1-D dataset" : "a dataset of " + std::to_string(cols) + " columns"));
   return g.read_doubles(name);
 }
 
 std::vector<std::int64_t> get_ints(const h5::Group& g, const std::string& name, std::size_t cols = 1) {
   const h5::Dims d = g.dims(name);
   if (cols == 1 ? d.size() != 1 : (d.size() != 2 || d[1] != cols))
-    bad(g, name, "expected " + std::string(cols == 1 ? "a 1-D dataset" : "a dataset of " + std::to_string(cols) + " columns"));
+    bad(g, name,
+        "expected " + std::string(cols == 1 ? "a 1-D dataset" : "a dataset of " + std::to_string(cols) + " columns"));
   return g.read_ints(name);
 }
 
@@ -102,7 +107,8 @@ void assign(std::vector<T, Alloc>& to, const std::vector<T>& from) {
 
 constexpr int kEnergyTerms = 10;
 std::vector<double> energy_terms(const engine::EnergyLedger& e) {
-  return {e.kinetic, e.kinetic_initial, e.elastic, e.elastic_initial, e.gravity, e.applied, e.friction, e.damping, e.contact_work, e.contact_geometry};
+  return {e.kinetic, e.kinetic_initial, e.elastic, e.elastic_initial, e.gravity,
+          e.applied, e.friction,        e.damping, e.contact_work,    e.contact_geometry};
 }
 
 constexpr int kHistoryColumns = 10;  // HistoryRecord without `step`
@@ -190,7 +196,8 @@ engine::WorldState read_world(const h5::Group& g) {
   if (e.size() != kEnergyTerms) bad(g, "energy", "expected " + std::to_string(kEnergyTerms) + " values");
   w.energy = {e[0], e[1], e[2], e[3], e[4], e[5], e[6], e[7], e[8], e[9]};
   const std::int64_t kind = g.attribute_int("damping_kind");
-  if (kind < 0 || kind > static_cast<std::int64_t>(engine::DampingKind::Combined)) bad(g, "damping_kind", "unknown damping kind");
+  if (kind < 0 || kind > static_cast<std::int64_t>(engine::DampingKind::Combined))
+    bad(g, "damping_kind", "unknown damping kind");
   w.damping = static_cast<engine::DampingKind>(kind);
   w.alpha = g.attribute_double("alpha");
   w.time = g.attribute_double("time");
@@ -201,7 +208,8 @@ engine::WorldState read_world(const h5::Group& g) {
     const std::vector<std::int64_t> body = get_ints(g, "boundary_body"), face = get_ints(g, "boundary_face"),
                                     kind = get_ints(g, "boundary_kind");
     const std::vector<Vec3> traction = get_vec3(g, "boundary_traction");
-    const std::vector<double> pressure = get_doubles(g, "boundary_pressure"), stress = get_doubles(g, "boundary_stress", 9);
+    const std::vector<double> pressure = get_doubles(g, "boundary_pressure"),
+                              stress = get_doubles(g, "boundary_stress", 9);
     const std::size_t n = body.size();
     if (face.size() != n || kind.size() != n || traction.size() != n || pressure.size() != n || stress.size() != 9 * n)
       bad(g, "boundary_body", "the boundary load datasets differ in length");
@@ -279,7 +287,8 @@ engine::ContactModelState read_contacts(const h5::Group& g) {
   assign(c.overlap, get_doubles(g, "overlap"));
   const std::vector<std::int64_t> history = get_ints(g, "history", kHistoryWords);
   c.history.resize(history.size() / kHistoryWords);
-  if (!history.empty()) std::memcpy(static_cast<void*>(c.history.data()), history.data(), history.size() * sizeof(std::int64_t));
+  if (!history.empty())
+    std::memcpy(static_cast<void*>(c.history.data()), history.data(), history.size() * sizeof(std::int64_t));
   assign(c.force, get_vec3(g, "force"));
   assign(c.normal_force, get_doubles(g, "normal_force"));
   assign(c.elastic, get_doubles(g, "elastic"));
@@ -304,7 +313,8 @@ engine::ContactModelState read_contacts(const h5::Group& g) {
   s.counters.contacts = as_uint(counters[1]);
   s.counters.fallbacks = as_uint(counters[2]);
   s.counters.failures = as_uint(counters[3]);
-  for (int t = 0; t < contact::kContactTypeCount; ++t) s.counters.by_type[static_cast<std::size_t>(t)] = as_uint(counters[4 + static_cast<std::size_t>(t)]);
+  for (int t = 0; t < contact::kContactTypeCount; ++t)
+    s.counters.by_type[static_cast<std::size_t>(t)] = as_uint(counters[4 + static_cast<std::size_t>(t)]);
   s.broad_phase_rebuilds = as_uint(g.attribute_int("broad_phase_rebuilds"));
   s.need_detection = g.attribute_int("need_detection") != 0;
   s.first_evaluation = g.attribute_int("first_evaluation") != 0;
@@ -329,8 +339,9 @@ void write_run(const h5::Group& g, const engine::RunReport& r, std::int64_t next
   std::vector<double> rows;
   for (const engine::HistoryRecord& h : r.history) {
     step.push_back(h.step);
-    rows.insert(rows.end(), {h.time, h.ratio_max, h.ratio_mean, h.kinetic, h.elastic, h.gravity, h.friction, h.damping,
-                             h.balance_error, h.max_speed});
+    rows.insert(rows.end(),
+                {h.time, h.ratio_max, h.ratio_mean, h.kinetic, h.elastic, h.gravity, h.friction, h.damping,
+                 h.balance_error, h.max_speed});
   }
   put(g, "history_step", step);
   g.write("history", rows, {r.history.size(), kHistoryColumns});
@@ -385,13 +396,17 @@ std::vector<SnapshotRecord> read_snapshots(const h5::Group& g) {
     v = get_doubles(g, "velocity", 3 * n);
   }
   const std::size_t s = time.size();
-  if (c.size() != s * 3 * n || r.size() != s * 4 * n || v.size() != s * 3 * n) bad(g, "centroids", "snapshot arrays do not match");
+  if (c.size() != s * 3 * n || r.size() != s * 4 * n || v.size() != s * 3 * n)
+    bad(g, "centroids", "snapshot arrays do not match");
   std::vector<SnapshotRecord> out(s);
   for (std::size_t k = 0; k < s; ++k) {
     out[k].time = time[k];
-    out[k].centroids.assign(c.begin() + static_cast<std::ptrdiff_t>(k * 3 * n), c.begin() + static_cast<std::ptrdiff_t>((k + 1) * 3 * n));
-    out[k].rotations.assign(r.begin() + static_cast<std::ptrdiff_t>(k * 4 * n), r.begin() + static_cast<std::ptrdiff_t>((k + 1) * 4 * n));
-    out[k].velocity.assign(v.begin() + static_cast<std::ptrdiff_t>(k * 3 * n), v.begin() + static_cast<std::ptrdiff_t>((k + 1) * 3 * n));
+    out[k].centroids.assign(c.begin() + static_cast<std::ptrdiff_t>(k * 3 * n),
+                            c.begin() + static_cast<std::ptrdiff_t>((k + 1) * 3 * n));
+    out[k].rotations.assign(r.begin() + static_cast<std::ptrdiff_t>(k * 4 * n),
+                            r.begin() + static_cast<std::ptrdiff_t>((k + 1) * 4 * n));
+    out[k].velocity.assign(v.begin() + static_cast<std::ptrdiff_t>(k * 3 * n),
+                           v.begin() + static_cast<std::ptrdiff_t>((k + 1) * 3 * n));
   }
   return out;
 }
@@ -439,12 +454,14 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
       throw InputError(file, 0, "", "not a Talus checkpoint (no root attribute format = \"talus-checkpoint\")");
     const std::int64_t version = f.attribute_int("format_version");
     if (version != kCheckpointFormatVersion)
-      throw InputError(file, 0, "", "checkpoint format version " + std::to_string(version) + ", this Talus reads version " +
-                                        std::to_string(kCheckpointFormatVersion));
+      throw InputError(file, 0, "",
+                       "checkpoint format version " + std::to_string(version) + ", this Talus reads version " +
+                           std::to_string(kCheckpointFormatVersion));
     cp.talus_version = f.attribute_string("talus_version");
     if (cp.talus_version != kVersion)
-      throw InputError(file, 0, "", "checkpoint written by Talus " + cp.talus_version + ", this is Talus " + kVersion +
-                                        ": a run continues bit for bit only with the version that started it");
+      throw InputError(file, 0, "",
+                       "checkpoint written by Talus " + cp.talus_version + ", this is Talus " + kVersion +
+                           ": a run continues bit for bit only with the version that started it");
     cp.case_hash = as_uint(f.attribute_int("case_hash"));
     cp.seed = as_uint(f.attribute_int("seed"));
     cp.body_count = f.attribute_int("body_count");
@@ -469,19 +486,23 @@ void check_checkpoint_matches(const Checkpoint& cp, const std::filesystem::path&
   if (cp.case_hash != text_hash(case_json)) {
     std::string which;
     try {
-      const nlohmann::json patch = nlohmann::json::diff(nlohmann::json::parse(cp.case_json), nlohmann::json::parse(case_json));
+      const nlohmann::json patch =
+          nlohmann::json::diff(nlohmann::json::parse(cp.case_json), nlohmann::json::parse(case_json));
       if (!patch.empty()) which = " (first difference at '" + patch.front().value("path", std::string()) + "')";
-    } catch (const std::exception&) {
-    }
-    throw InputError(file, 0, "", "checkpoint was written for a different case" + which +
-                                      ": restart with the same case file and --set options");
+    } catch (const std::exception&) {}
+    throw InputError(
+        file, 0, "",
+        "checkpoint was written for a different case" + which + ": restart with the same case file and --set options");
   }
   if (cp.seed != seed)
-    throw InputError(file, 0, "", "checkpoint seed " + std::to_string(cp.seed) + " differs from the case seed " + std::to_string(seed));
+    throw InputError(
+        file, 0, "",
+        "checkpoint seed " + std::to_string(cp.seed) + " differs from the case seed " + std::to_string(seed));
   if (cp.body_count != world.body_count() || cp.geometry_hash != world.geometry_hash())
-    throw InputError(file, 0, "", "checkpoint holds " + std::to_string(cp.body_count) + " blocks of another geometry; the case builds " +
-                                      std::to_string(world.body_count()) + " blocks" +
-                                      (cp.body_count == world.body_count() ? " with a different geometry hash" : ""));
+    throw InputError(file, 0, "",
+                     "checkpoint holds " + std::to_string(cp.body_count) +
+                         " blocks of another geometry; the case builds " + std::to_string(world.body_count()) +
+                         " blocks" + (cp.body_count == world.body_count() ? " with a different geometry hash" : ""));
 }
 
 }  // namespace talus::io

@@ -24,23 +24,23 @@ inline constexpr std::int64_t kCheckpointFormatVersion = 3;
 /// One results.h5 snapshot as the mechanics stage wrote it, kept so that a restart can write the same
 /// snapshots again before continuing (results.h5 of a restarted run equals that of an uninterrupted one).
 struct SnapshotRecord {
-  double time = 0.0;                 ///< [s]
-  std::vector<double> centroids;     ///< 3 per block [m]
-  std::vector<double> rotations;     ///< w, x, y, z per block [-]
-  std::vector<double> velocity;      ///< 3 per block [m/s]
+  double time = 0.0;              ///< [s]
+  std::vector<double> centroids;  ///< 3 per block [m]
+  std::vector<double> rotations;  ///< w, x, y, z per block [-]
+  std::vector<double> velocity;   ///< 3 per block [m/s]
 };
 
 struct Checkpoint {
-  std::string talus_version;         ///< Talus version that wrote the file
-  std::string case_json;             ///< the resolved case (after --set) as JSON text
-  std::uint64_t case_hash = 0;       ///< FNV-1a of case_json
-  std::uint64_t seed = 0;            ///< case seed (the cutter is rebuilt from it)
+  std::string talus_version;    ///< Talus version that wrote the file
+  std::string case_json;        ///< the resolved case (after --set) as JSON text
+  std::uint64_t case_hash = 0;  ///< FNV-1a of case_json
+  std::uint64_t seed = 0;       ///< case seed (the cutter is rebuilt from it)
   std::int64_t body_count = 0;
-  std::uint64_t geometry_hash = 0;   ///< World::geometry_hash of the model the run started from
+  std::uint64_t geometry_hash = 0;  ///< World::geometry_hash of the model the run started from
   engine::WorldState world;
   engine::ContactModelState contacts;
-  engine::RunReport run;             ///< steps, time, dt, critical step and history so far
-  std::int64_t next_snapshot = -1;   ///< step of the next results.h5 snapshot (-1: none)
+  engine::RunReport run;            ///< steps, time, dt, critical step and history so far
+  std::int64_t next_snapshot = -1;  ///< step of the next results.h5 snapshot (-1: none)
   std::vector<SnapshotRecord> snapshots;
 };
 

@@ -10,15 +10,24 @@ namespace talus::io {
 
 namespace {
 void append_number(std::string& out, double x) {
-  if (std::isnan(x)) { out += "nan"; return; }
-  if (std::isinf(x)) { out += x > 0 ? "inf" : "-inf"; return; }
+  if (std::isnan(x)) {
+    out += "nan";
+    return;
+  }
+  if (std::isinf(x)) {
+    out += x > 0 ? "inf" : "-inf";
+    return;
+  }
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, x);  // shortest round-trip form
   out.append(buf, r.ptr);
 }
 
 void append_field(std::string& out, const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) { out += s; return; }
+  if (s.find_first_of(",\"\r\n") == std::string::npos) {
+    out += s;
+    return;
+  }
   out += '"';
   for (char ch : s) {
     if (ch == '"') out += '"';

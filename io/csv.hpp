@@ -25,7 +25,9 @@ class CsvTable {
 
   /// Appends one row. Throws std::invalid_argument if it does not have one value per column.
   void add_row(std::span<const double> values);
-  void add_row(std::initializer_list<double> values) { add_row(std::span<const double>(values.begin(), values.size())); }
+  void add_row(std::initializer_list<double> values) {
+    add_row(std::span<const double>(values.begin(), values.size()));
+  }
 
   /// Value at `row`, `column`.
   double at(std::size_t row, std::size_t column) const { return data_[row * columns_.size() + column]; }

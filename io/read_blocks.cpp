@@ -30,7 +30,9 @@ void read_domain(CaseTable& d, DomainSettings& out) {
   out.max = d.vec3("max");
   for (int k = 0; k < 3; ++k)
     if (!(out.max[k] > out.min[k]))
-      throw d.error("max", "the domain box is degenerate: max must exceed min in x, y and z (coordinate " + std::to_string(k) + ")");
+      throw d.error(
+          "max",
+          "the domain box is degenerate: max must exceed min in x, y and z (coordinate " + std::to_string(k) + ")");
   const Vec3 centre = 0.5 * (out.min + out.max);
   if (out.type == "slope") {
     out.face_dip = d.number("face_dip", 60.0, Range::open(0.0, 90.0));
@@ -48,7 +50,9 @@ void read_domain(CaseTable& d, DomainSettings& out) {
     if (!t) throw d.error("tunnel", "a tunnel domain needs a [domain.tunnel] table");
     TunnelSettings ts;
     const std::string shape = t->choice("shape", "circle", {"circle", "horseshoe", "rectangle"});
-    ts.shape = shape == "circle" ? TunnelShape::Circle : shape == "horseshoe" ? TunnelShape::Horseshoe : TunnelShape::Rectangle;
+    ts.shape = shape == "circle" ? TunnelShape::Circle
+        : shape == "horseshoe"   ? TunnelShape::Horseshoe
+                                 : TunnelShape::Rectangle;
     ts.center = t->vec3("center", centre);
     ts.trend = t->number("trend", 0.0, kAzimuth);
     ts.plunge = t->number("plunge", 0.0, Range::closed(-90.0, 90.0));
@@ -69,8 +73,8 @@ void read_joint_set(CaseTable& j, JointSetSettings& js) {
   js.spacing = j.number("spacing", Range::positive());
   const std::string dist = j.choice("spacing_distribution", "constant", {"constant", "exponential", "lognormal"});
   js.spacing_distribution = dist == "constant" ? SpacingDistribution::Constant
-                            : dist == "exponential" ? SpacingDistribution::Exponential
-                                                    : SpacingDistribution::Lognormal;
+      : dist == "exponential"                  ? SpacingDistribution::Exponential
+                                               : SpacingDistribution::Lognormal;
   js.spacing_sd = j.number("spacing_sd", 0.0, Range::non_negative());
   js.origin = j.vec3("origin", Vec3::Zero());
   js.persistence = j.number("persistence", 1.0, Range{0.0, 1.0, true, false});
@@ -88,7 +92,8 @@ void read_joint_set(CaseTable& j, JointSetSettings& js) {
 /// cx, cy, cz, radius, dip, dip_direction and optionally aperture (any order), one disc per line.
 /// Polygons: a header naming polygon, x, y, z and optionally aperture; consecutive lines with the same
 /// polygon label are the vertices of one convex polygon, in order.
-void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aperture, std::vector<FractureSettings>& out) {
+void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aperture,
+                       std::vector<FractureSettings>& out) {
   std::filesystem::path p(csv);
   if (p.is_relative()) p = std::filesystem::path(t.file()).parent_path() / p;
   std::ifstream in(p);
@@ -124,7 +129,9 @@ void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aper
       required = polygons ? polygon_cols : disc_cols;
       for (const std::string& r : required)
         if (!col.count(r))
-          throw InputError(name, line_no, r, "the CSV header must name the columns cx, cy, cz, radius, dip, dip_direction [, aperture] (discs) or polygon, x, y, z [, aperture] (polygons)");
+          throw InputError(name, line_no, r,
+                           "the CSV header must name the columns cx, cy, cz, radius, dip, dip_direction [, aperture] "
+                           "(discs) or polygon, x, y, z [, aperture] (polygons)");
       for (const auto& [k, i] : col) {
         (void)i;
         if (k != "aperture" && std::find(required.begin(), required.end(), k) == required.end())
@@ -142,7 +149,8 @@ void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aper
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || used != cells[i].size()) throw InputError(name, line_no, key, "expected a number, got '" + cells[i] + "'");
+      if (used == 0 || used != cells[i].size())
+        throw InputError(name, line_no, key, "expected a number, got '" + cells[i] + "'");
       if (!r.contains(x)) throw InputError(name, line_no, key, "expected " + r.describe() + ", got " + cells[i]);
       return x;
     };
@@ -174,7 +182,8 @@ void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aper
   }
   if (col.empty()) throw t.error("csv", "fracture file '" + name + "' has no header line");
   for (std::size_t k = first; k < out.size(); ++k)
-    if (polygons && out[k].polygon.size() < 3) throw t.error("csv", "a polygon in '" + name + "' has fewer than 3 vertices");
+    if (polygons && out[k].polygon.size() < 3)
+      throw t.error("csv", "a polygon in '" + name + "' has fewer than 3 vertices");
 }
 
 void read_fracture(CaseTable& t, std::vector<FractureSettings>& out) {
@@ -217,7 +226,8 @@ void read_dfn(CaseTable& t, DfnSettings& d) {
     d.region_min = t.vec3("region_min");
     d.region_max = t.vec3("region_max");
     for (int k = 0; k < 3; ++k)
-      if (!(d.region_max[k] > d.region_min[k])) throw t.error("region_max", "expected region_max > region_min in x, y and z");
+      if (!(d.region_max[k] > d.region_min[k]))
+        throw t.error("region_max", "expected region_max > region_min in x, y and z");
   }
 }
 
@@ -258,7 +268,8 @@ void read_model_sections(CaseTable& root, std::vector<CaseTable>& joint_sets, Ca
   if (std::optional<CaseTable> t = root.table("cut")) {
     m.cut.tolerance = t->number("tolerance", m.cut.tolerance, Range::open(0.0, 1e-3));
     m.cut.min_volume = t->number("min_volume", m.cut.min_volume, Range::half_open(0.0, 1.0));
-    m.cut.max_aspect = t->number("max_aspect", m.cut.max_aspect, Range{1.0, std::numeric_limits<double>::infinity(), true, false});
+    m.cut.max_aspect =
+        t->number("max_aspect", m.cut.max_aspect, Range{1.0, std::numeric_limits<double>::infinity(), true, false});
     const std::string a = t->choice("sliver_action", "uncut", {"uncut", "report"});
     m.cut.sliver_action = a == "uncut" ? SliverAction::Uncut : SliverAction::Report;
     m.cut.max_blocks = t->number("max_blocks", m.cut.max_blocks, Range::closed(1.0, 1e9));

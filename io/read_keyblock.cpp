@@ -12,10 +12,12 @@ namespace talus::io {
 namespace {
 
 int joint_set_index(CaseTable& t, const std::string& key, double x, std::size_t sets) {
-  if (x != std::floor(x) || x < 0) throw t.error(key, "expected a joint-set index (0, 1, ...), got " + std::to_string(x));
+  if (x != std::floor(x) || x < 0)
+    throw t.error(key, "expected a joint-set index (0, 1, ...), got " + std::to_string(x));
   if (x >= double(sets))
-    throw t.error(key, "joint set " + std::to_string(int(x)) + " does not exist: the case has " + std::to_string(sets) +
-                           " [[joint_set]] table(s), numbered from 0");
+    throw t.error(key,
+                  "joint set " + std::to_string(int(x)) + " does not exist: the case has " + std::to_string(sets) +
+                      " [[joint_set]] table(s), numbered from 0");
   return int(x);
 }
 
@@ -29,26 +31,37 @@ void read_slope(CaseTable& t, keyblock::SlopeSettings& s, std::size_t sets) {
     // The toe must lie below the upper face through the crest (a convex crest): n_u . (toe - crest) < 0.
     const Vec3 nu = normal_from_dip(s.upper_dip, s.upper_dip_direction);
     const double a = deg2rad(s.face_dip_direction);
-    const Vec3 crest = s.height * Vec3::UnitZ() - s.height / std::tan(deg2rad(s.face_dip)) * Vec3(std::sin(a), std::cos(a), 0.0);
+    const Vec3 crest =
+        s.height * Vec3::UnitZ() - s.height / std::tan(deg2rad(s.face_dip)) * Vec3(std::sin(a), std::cos(a), 0.0);
     if (nu.dot(-crest) >= -1e-9 * s.height)
-      throw t.error("upper_dip", "expected an upper face that stays above the toe (a convex crest): it is as steep as the slope face or steeper in the face's direction");
+      throw t.error("upper_dip",
+                    "expected an upper face that stays above the toe (a convex crest): it is as steep as the slope "
+                    "face or steeper in the face's direction");
   }
   s.max_trace_length = t.number("max_trace_length", 0.0, Range::non_negative());
   s.width = t.number("width", 1.0, Range::positive());
   s.joint_sets.clear();
   if (t.has("joint_sets")) {
     const std::vector<double> js = t.numbers("joint_sets", 1);
-    if (js.size() > 2) throw t.error("joint_sets", "expected one (planar slide) or two (wedge) joint-set indices, got " + std::to_string(js.size()));
+    if (js.size() > 2)
+      throw t.error("joint_sets",
+                    "expected one (planar slide) or two (wedge) joint-set indices, got " + std::to_string(js.size()));
     for (double x : js) s.joint_sets.push_back(joint_set_index(t, "joint_sets", x, sets));
-    if (s.joint_sets.size() == 2 && s.joint_sets[0] == s.joint_sets[1]) throw t.error("joint_sets", "expected two different joint sets");
+    if (s.joint_sets.size() == 2 && s.joint_sets[0] == s.joint_sets[1])
+      throw t.error("joint_sets", "expected two different joint sets");
   } else {
-    if (sets < 2) throw t.error("joint_sets", "a wedge needs two [[joint_set]] tables (or give joint_sets = [i] for a planar slide); the case has " + std::to_string(sets));
+    if (sets < 2)
+      throw t.error(
+          "joint_sets",
+          "a wedge needs two [[joint_set]] tables (or give joint_sets = [i] for a planar slide); the case has " +
+              std::to_string(sets));
     s.joint_sets = {0, 1};
   }
   s.basal_joint_set = -1;
   if (t.has("basal_joint_set")) {
     s.basal_joint_set = joint_set_index(t, "basal_joint_set", t.number("basal_joint_set"), sets);
-    if (s.joint_sets.size() != 2) throw t.error("basal_joint_set", "a basal plane needs a two-plane wedge (joint_sets = [i, j])");
+    if (s.joint_sets.size() != 2)
+      throw t.error("basal_joint_set", "a basal plane needs a two-plane wedge (joint_sets = [i, j])");
     for (int j : s.joint_sets)
       if (j == s.basal_joint_set) throw t.error("basal_joint_set", "expected a joint set other than the wedge planes");
   }
@@ -78,7 +91,9 @@ std::vector<std::array<double, 2>> read_section(CaseTable& t) {
     const double w = t.number("width", Range::positive()), h = t.number("height", Range::positive());
     return {{-w / 2, -h / 2}, {w / 2, -h / 2}, {w / 2, h / 2}, {-w / 2, h / 2}};
   }
-  if (!t.has("section")) throw t.error("section", "expected the cross-section vertices [[u, v], ...] (or shape = \"circle\" / \"rectangle\")");
+  if (!t.has("section"))
+    throw t.error("section",
+                  "expected the cross-section vertices [[u, v], ...] (or shape = \"circle\" / \"rectangle\")");
   t.accept("section");
   const TomlValue& v = t.value().as_table().at("section");
   if (!v.is_array()) throw t.error("section", "expected an array of [u, v] pairs");
@@ -102,7 +117,8 @@ void read_tunnel(CaseTable& t, keyblock::TunnelSettings& s) {
   s.section = read_section(t);
   std::vector<Eigen::Vector2d> sec;
   for (const auto& p : s.section) sec.emplace_back(p[0], p[1]);
-  if (const std::string why = keyblock::section_problem(sec); !why.empty()) throw t.error("section", "expected a convex cross-section: " + why);
+  if (const std::string why = keyblock::section_problem(sec); !why.empty())
+    throw t.error("section", "expected a convex cross-section: " + why);
   t.finish();
 }
 
@@ -118,7 +134,9 @@ void read_water(CaseTable& t, keyblock::WaterSettings& w, std::size_t sets, cons
   if (w.model == "face_pressure") {
     w.face_pressure = t.numbers("face_pressure", 1, Range::non_negative());
     if (w.face_pressure.size() != sets)
-      throw t.error("face_pressure", "expected one pressure per [[joint_set]] (" + std::to_string(sets) + "), got " + std::to_string(w.face_pressure.size()));
+      throw t.error("face_pressure",
+                    "expected one pressure per [[joint_set]] (" + std::to_string(sets) + "), got " +
+                        std::to_string(w.face_pressure.size()));
   }
   t.finish();
 }
@@ -139,24 +157,31 @@ void read_keyblock_sections(CaseTable& root, std::vector<CaseTable>& joint_sets,
   k.seismic_plunge = t->number("seismic_plunge", 0.0, Range::closed(-90.0, 90.0));
   if (k.mode == "slope") {
     std::optional<CaseTable> s = t->table("slope");
-    if (!s) throw t->error("slope", "mode = \"slope\" needs a [keyblock.slope] table (face_dip, face_dip_direction, height)");
+    if (!s)
+      throw t->error("slope", "mode = \"slope\" needs a [keyblock.slope] table (face_dip, face_dip_direction, height)");
     read_slope(*s, k.slope, sets);
   } else {
     std::optional<CaseTable> s = t->table("tunnel");
     if (!s) throw t->error("tunnel", "mode = \"tunnel\" needs a [keyblock.tunnel] table (trend, section)");
-    if (sets < 3) throw s->error("trend", "tunnel analysis needs at least three [[joint_set]] tables; the case has " + std::to_string(sets));
+    if (sets < 3)
+      throw s->error("trend",
+                     "tunnel analysis needs at least three [[joint_set]] tables; the case has " + std::to_string(sets));
     read_tunnel(*s, k.tunnel);
     if (k.seismic_coefficient > 0 && !k.seismic_trend)
-      throw t->error("seismic_trend", "expected the direction of the seismic force (trend) when seismic_coefficient > 0 in a tunnel");
+      throw t->error("seismic_trend",
+                     "expected the direction of the seismic force (trend) when seismic_coefficient > 0 in a tunnel");
   }
-  if (sets > 12) throw t->error("mode", "block theory enumerates 2^n pyramids: at most 12 joint sets, the case has " + std::to_string(sets));
+  if (sets > 12)
+    throw t->error("mode",
+                   "block theory enumerates 2^n pyramids: at most 12 joint sets, the case has " + std::to_string(sets));
   if (auto w = t->table("water")) read_water(*w, k.water, sets, k.mode == "slope" ? &k.slope : nullptr);
   for (CaseTable& b : t->tables("bolt")) {
     keyblock::BoltSettings bs;
     bs.trend = b.number("trend", 0.0, Range::half_open(0.0, 360.0));
     bs.plunge = b.number("plunge", -90.0, Range::closed(-90.0, 90.0));
     bs.capacity = b.number("capacity", Range::non_negative());
-    bs.surface = b.choice("surface", "", {"", "slope", "roof", "floor", "left_wall", "right_wall", "end_ahead", "end_behind"});
+    bs.surface =
+        b.choice("surface", "", {"", "slope", "roof", "floor", "left_wall", "right_wall", "end_ahead", "end_behind"});
     b.finish();
     k.bolts.push_back(bs);
   }

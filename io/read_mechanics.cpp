@@ -47,7 +47,8 @@ void read_joint(CaseTable& t, joints::JointSettings& j) {
   j.bridge_tensile_strength = t.number("bridge_tensile_strength", j.bridge_tensile_strength, kNonNegative);
   j.bridge_cohesion = t.number("bridge_cohesion", j.bridge_cohesion, kNonNegative);
   j.bridge_friction_angle = t.number("bridge_friction_angle", j.bridge_friction_angle, kAngle);
-  j.point_contact_area_fraction = t.number("point_contact_area_fraction", j.point_contact_area_fraction, Range{0.0, 1.0, true, false});
+  j.point_contact_area_fraction =
+      t.number("point_contact_area_fraction", j.point_contact_area_fraction, Range{0.0, 1.0, true, false});
   j.sphere_model = t.choice("sphere_model", j.sphere_model, {"linear", "hertz_mindlin"});
   j.young_modulus = t.number("young_modulus", j.young_modulus, kPositive);
   j.poisson_ratio = t.number("poisson_ratio", j.poisson_ratio, Range::open(-1.0, 0.5));
@@ -67,7 +68,8 @@ void read_joint(CaseTable& t, joints::JointSettings& j) {
 /// A symmetric 3 x 3 stress tensor [Pa] at `key`.
 Mat3 stress_tensor(CaseTable& t, const std::string& key) {
   const std::vector<Vec3> rows = t.vec3s(key, 3);
-  if (rows.size() != 3) throw t.error(key, "expected a 3 x 3 stress tensor [[sxx,sxy,sxz],[syx,syy,syz],[szx,szy,szz]] [Pa]");
+  if (rows.size() != 3)
+    throw t.error(key, "expected a 3 x 3 stress tensor [[sxx,sxy,sxz],[syx,syy,syz],[szx,szy,szz]] [Pa]");
   Mat3 S;
   for (int r = 0; r < 3; ++r) S.row(r) = rows[static_cast<std::size_t>(r)].transpose();
   if (!S.allFinite()) throw t.error(key, "stress components must be finite [Pa]");
@@ -93,8 +95,11 @@ engine::BoundarySettings read_boundary(CaseTable& t) {
   plane->finish();
   const int given = int(t.has("traction")) + int(t.has("pressure")) + int(t.has("stress"));
   if (given != 1)
-    throw t.error(t.has("traction") ? "traction" : t.has("pressure") ? "pressure" : "stress",
-                  "a [[boundary]] needs exactly one of `traction = [tx, ty, tz]`, `pressure = p` or `stress = [[...], [...], [...]]` [Pa]");
+    throw t.error(t.has("traction")       ? "traction"
+                      : t.has("pressure") ? "pressure"
+                                          : "stress",
+                  "a [[boundary]] needs exactly one of `traction = [tx, ty, tz]`, `pressure = p` or `stress = [[...], "
+                  "[...], [...]]` [Pa]");
   if (t.has("traction")) {
     b.kind = engine::BoundaryLoadKind::Traction;
     b.traction = t.vec3("traction");
@@ -118,9 +123,9 @@ void read_mechanics(CaseTable& t, engine::MechanicsSettings& m) {
   if (m.mode == engine::RunMode::Dynamic && !t.has("time"))
     throw t.error("mode", "mode = \"dynamic\" needs `time` (the duration to simulate) [s]");
   const std::string damping = t.choice("damping", "local", {"local", "combined", "none"});
-  m.damping = damping == "local"      ? engine::DampingKind::Local
-              : damping == "combined" ? engine::DampingKind::Combined
-                                      : engine::DampingKind::None;
+  m.damping = damping == "local" ? engine::DampingKind::Local
+      : damping == "combined"    ? engine::DampingKind::Combined
+                                 : engine::DampingKind::None;
   // Statics converge fastest with 0.8; a dynamic run is undamped unless asked.
   m.local_damping = t.number("local_damping", m.mode == engine::RunMode::Relax ? 0.8 : 0.0, Range::half_open(0.0, 1.0));
   m.contact_damping = t.number("contact_damping", m.contact_damping, Range::closed(0.0, 1.0));
@@ -144,15 +149,19 @@ void read_contact(CaseTable& t, contact::ContactSettings& c) {
   // choice() rejects an unknown word with the allowed list; the parsers then cannot fail.
   const std::string method = t.choice("method", contact::to_string(c.narrow.method), {"common_plane", "gjk", "exact"});
   const std::string fallback = t.choice("fallback", contact::to_string(c.narrow.fallback), {"common_plane", "none"});
-  const std::string broad = t.choice("broad_phase", contact::to_string(c.broad.kind), {"cell_grid", "aabb_tree", "brute_force"});
+  const std::string broad =
+      t.choice("broad_phase", contact::to_string(c.broad.kind), {"cell_grid", "aabb_tree", "brute_force"});
   if (!contact::parse_method(method, c.narrow.method)) throw t.error("method", "unknown method '" + method + "'");
-  if (!contact::parse_fallback(fallback, c.narrow.fallback)) throw t.error("fallback", "unknown fallback '" + fallback + "'");
-  if (!contact::parse_broad_phase(broad, c.broad.kind)) throw t.error("broad_phase", "unknown broad phase '" + broad + "'");
+  if (!contact::parse_fallback(fallback, c.narrow.fallback))
+    throw t.error("fallback", "unknown fallback '" + fallback + "'");
+  if (!contact::parse_broad_phase(broad, c.broad.kind))
+    throw t.error("broad_phase", "unknown broad phase '" + broad + "'");
   const double range = t.number("interaction_range", c.narrow.interaction_range, kNonNegative);
   if (!std::isfinite(range)) throw t.error("interaction_range", "expected a finite distance >= 0 [m]");
   c.narrow.interaction_range = range;
   c.broad.interaction_range = range;
-  c.narrow.face_angle_tolerance = t.number("face_angle_tolerance", c.narrow.face_angle_tolerance, Range::closed(0.0, 10.0));
+  c.narrow.face_angle_tolerance =
+      t.number("face_angle_tolerance", c.narrow.face_angle_tolerance, Range::closed(0.0, 10.0));
   c.broad.skin = t.number("skin", c.broad.skin, kNonNegative);
   if (!std::isfinite(c.broad.skin)) throw t.error("skin", "expected a finite distance >= 0 [m]");
 }
@@ -161,7 +170,9 @@ engine::BlockSettings read_block(CaseTable& t, int index) {
   engine::BlockSettings b;
   b.name = t.string("name", "");
   const std::string shape = t.choice("shape", "box", {"box", "prism", "polyhedron"});
-  b.shape = shape == "box" ? engine::BlockShape::Box : shape == "prism" ? engine::BlockShape::Prism : engine::BlockShape::Polyhedron;
+  b.shape = shape == "box" ? engine::BlockShape::Box
+      : shape == "prism"   ? engine::BlockShape::Prism
+                           : engine::BlockShape::Polyhedron;
   if (b.shape == engine::BlockShape::Box) {
     b.size = t.vec3("size");
     if (!(b.size.minCoeff() > 0)) throw t.error("size", "expected three edge lengths > 0 [m]");

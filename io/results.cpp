@@ -161,7 +161,8 @@ ResultsWriter::ResultsWriter(std::filesystem::path dir, const blocks::Model& mod
 
   // Fractures: parameters of all, outlines of those that cross the model bounds.
   std::vector<std::int32_t> fr_id, fr_set, fr_shape, fr_dfn, out_topology, out_fracture, out_set;
-  std::vector<double> fr_normal, fr_offset, fr_center, fr_radius, fr_aperture, fr_persistence, out_vertices, out_aperture;
+  std::vector<double> fr_normal, fr_offset, fr_center, fr_radius, fr_aperture, fr_persistence, out_vertices,
+      out_aperture;
   for (const blocks::Fracture& f : model.fractures) {
     fr_id.push_back(static_cast<std::int32_t>(f.id));
     fr_set.push_back(f.joint_set);
@@ -256,7 +257,8 @@ void ResultsWriter::add_snapshot(double time, std::span<const double> centroids,
   if (!std::isfinite(time)) throw std::invalid_argument("add_snapshot: time is not finite");
   SnapshotInfo info;
   for (const BlockField& fd : fields) {
-    if (!valid_field_name(fd.name)) throw std::invalid_argument("add_snapshot: field name '" + fd.name + "' is not [A-Za-z0-9_]+");
+    if (!valid_field_name(fd.name))
+      throw std::invalid_argument("add_snapshot: field name '" + fd.name + "' is not [A-Za-z0-9_]+");
     if (fd.components != 1 && fd.components != 3)
       throw std::invalid_argument("add_snapshot: field '" + fd.name + "' must have 1 or 3 components");
     if (fd.values.size() != static_cast<std::size_t>(fd.components) * blocks_)
@@ -275,8 +277,8 @@ void ResultsWriter::add_snapshot(double time, std::span<const double> centroids,
     Eigen::Quaterniond q(rotations[4 * b], rotations[4 * b + 1], rotations[4 * b + 2], rotations[4 * b + 3]);
     const double n = q.norm();
     if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-6)
-      throw std::invalid_argument("add_snapshot: rotation of block " + std::to_string(b) + " is not a unit quaternion (norm " +
-                                  std::to_string(n) + ")");
+      throw std::invalid_argument("add_snapshot: rotation of block " + std::to_string(b) +
+                                  " is not a unit quaternion (norm " + std::to_string(n) + ")");
     rot[b] = q.normalized().toRotationMatrix();
   }
   std::vector<double> moved(ref_vertices_.size());
@@ -316,7 +318,8 @@ void ResultsWriter::add_snapshot(double time, std::span<const double> centroids,
       f.write(g + "/block/" + fd.name, span_of(fd.values), block_dims);
       std::vector<double> per_face(c * faces_);
       for (std::size_t i = 0; i < faces_; ++i)
-        for (std::size_t j = 0; j < c; ++j) per_face[c * i + j] = fd.values[c * static_cast<std::size_t>(face_block_[i]) + j];
+        for (std::size_t j = 0; j < c; ++j)
+          per_face[c * i + j] = fd.values[c * static_cast<std::size_t>(face_block_[i]) + j];
       f.write(g + "/face/" + fd.name, span_of(per_face), face_dims);
       if (!fd.unit.empty()) {
         f.set_attribute("unit", fd.unit, g + "/block/" + fd.name);
@@ -352,7 +355,8 @@ void ResultsWriter::write_xdmf() const {
     x << indent << "</Attribute>\n";
   };
   // One uniform grid of the block faces; `geometry` is the vertex dataset, `snapshot` its index or -1.
-  auto block_grid = [&](const std::string& indent, const std::string& name, const std::string& geometry, long snapshot) {
+  auto block_grid = [&](const std::string& indent, const std::string& name, const std::string& geometry,
+                        long snapshot) {
     x << indent << "<Grid Name=\"" << name << "\" GridType=\"Uniform\">\n";
     const std::string in = indent + "  ";
     if (snapshot >= 0) x << in << "<Time Value=\"" << times_[static_cast<std::size_t>(snapshot)] << "\"/>\n";
@@ -379,7 +383,8 @@ void ResultsWriter::write_xdmf() const {
   } else {
     x << "    <Grid Name=\"blocks\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t k = 0; k < times_.size(); ++k)
-      block_grid("      ", "blocks_" + snapshot_group(k).substr(11), snapshot_group(k) + "/vertices", static_cast<long>(k));
+      block_grid("      ", "blocks_" + snapshot_group(k).substr(11), snapshot_group(k) + "/vertices",
+                 static_cast<long>(k));
     x << "    </Grid>\n";
   }
   if (fracture_outlines_ > 0) {

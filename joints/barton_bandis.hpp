@@ -23,14 +23,14 @@ class BartonBandis {
   static constexpr double kClosureFraction = 0.99;
 
   struct Params {
-    double initial_normal_stiffness = 1e10;  ///< K_ni [Pa/m], > 0
-    double max_closure = 1e-3;               ///< V_m [m], > 0
-    double shear_stiffness = 1e9;            ///< k_s [Pa/m], > 0
-    double jrc = 10.0;                       ///< joint roughness coefficient [-], [0, 20]
-    double jcs = 100e6;                      ///< joint wall compressive strength [Pa], > 0
+    double initial_normal_stiffness = 1e10;          ///< K_ni [Pa/m], > 0
+    double max_closure = 1e-3;                       ///< V_m [m], > 0
+    double shear_stiffness = 1e9;                    ///< k_s [Pa/m], > 0
+    double jrc = 10.0;                               ///< joint roughness coefficient [-], [0, 20]
+    double jcs = 100e6;                              ///< joint wall compressive strength [Pa], > 0
     double residual_friction_angle = deg2rad(30.0);  ///< phi_r [rad], [0, pi/2)
     double max_friction_angle = deg2rad(70.0);       ///< phi_max [rad], [phi_r, pi/2)
-    double residual_jrc = 10.0;              ///< JRC after the peak [-], [0, jrc]
+    double residual_jrc = 10.0;                      ///< JRC after the peak [-], [0, jrc]
   };
 
   explicit BartonBandis(const Params& p);

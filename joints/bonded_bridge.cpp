@@ -11,11 +11,13 @@ using detail::check;
 
 BondedBridge::BondedBridge(const Params& p, RockJointLaw joint) : p_(p), joint_(std::move(joint)) {
   const auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
-  check(positive(p.normal_stiffness), "bridge_normal_stiffness", "bridge normal stiffness must be finite and > 0 [Pa/m]");
+  check(positive(p.normal_stiffness), "bridge_normal_stiffness",
+        "bridge normal stiffness must be finite and > 0 [Pa/m]");
   check(positive(p.shear_stiffness), "bridge_shear_stiffness", "bridge shear stiffness must be finite and > 0 [Pa/m]");
   check(p.tensile_strength >= 0.0 && std::isfinite(p.tensile_strength), "bridge_tensile_strength",
         "bridge tensile strength must be finite and >= 0 [Pa]");
-  check(p.cohesion >= 0.0 && std::isfinite(p.cohesion), "bridge_cohesion", "bridge cohesion must be finite and >= 0 [Pa]");
+  check(p.cohesion >= 0.0 && std::isfinite(p.cohesion), "bridge_cohesion",
+        "bridge cohesion must be finite and >= 0 [Pa]");
   check(p.friction_angle >= 0.0 && p.friction_angle < 0.5 * kPi, "bridge_friction_angle",
         "bridge friction angle must be in [0, 90) deg");
   tan_phi_ = std::tan(p.friction_angle);
@@ -42,8 +44,9 @@ ContactResult BondedBridge::evaluate(const ContactKinematics& k, ContactHistory&
     return out;
   }
   // Broken this step. Elastic energy of the bridge at its strength limit:
-  const double e_bridge = tension ? 0.5 * A * (p_.tensile_strength * p_.tensile_strength / kn + tau_old.squaredNorm() / ks)
-                                  : 0.5 * A * (sigma * sigma / kn + strength * strength / ks);
+  const double e_bridge = tension
+      ? 0.5 * A * (p_.tensile_strength * p_.tensile_strength / kn + tau_old.squaredNorm() / ks)
+      : 0.5 * A * (sigma * sigma / kn + strength * strength / ks);
   h.state |= kBrokenBridge;
   ContactKinematics k0 = k;  // the hand-over state: plane already rotated, no increment yet
   k0.normal_old = k.normal;

@@ -22,10 +22,10 @@ namespace talus::joints {
 class BondedBridge {
  public:
   struct Params {
-    double normal_stiffness = 1e11;  ///< intact k_n [Pa/m], > 0
-    double shear_stiffness = 1e10;   ///< intact k_s [Pa/m], > 0
-    double tensile_strength = 5e6;   ///< T_b [Pa], >= 0
-    double cohesion = 10e6;          ///< c_b [Pa], >= 0
+    double normal_stiffness = 1e11;         ///< intact k_n [Pa/m], > 0
+    double shear_stiffness = 1e10;          ///< intact k_s [Pa/m], > 0
+    double tensile_strength = 5e6;          ///< T_b [Pa], >= 0
+    double cohesion = 10e6;                 ///< c_b [Pa], >= 0
     double friction_angle = deg2rad(45.0);  ///< phi_b of the intact envelope [rad], [0, pi/2)
   };
 

@@ -52,10 +52,10 @@ enum ContactEvent : std::uint8_t {
 
 /// Persistent state bits (ContactHistory::state).
 enum ContactState : std::uint32_t {
-  kResidual = 1u << 0,       ///< peak strength lost; residual parameters apply from now on
-  kBrokenBridge = 1u << 1,   ///< the rock bridge is broken; the joint-set law applies
-  kPeakReached = 1u << 2,    ///< Barton-Bandis: peak shear strength reached once
-  kInitialised = 1u << 3,    ///< ContinuouslyYielding: friction_state holds phi_m
+  kResidual = 1u << 0,      ///< peak strength lost; residual parameters apply from now on
+  kBrokenBridge = 1u << 1,  ///< the rock bridge is broken; the joint-set law applies
+  kPeakReached = 1u << 2,   ///< Barton-Bandis: peak shear strength reached once
+  kInitialised = 1u << 3,   ///< ContinuouslyYielding: friction_state holds phi_m
 };
 
 /// Per-contact history, one record per sub-contact, zero-initialised for a new contact

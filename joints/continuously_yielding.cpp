@@ -19,15 +19,14 @@ ContinuouslyYielding::ContinuouslyYielding(const Params& p) : p_(p) {
   check(p.shear_exponent >= 0.0 && p.shear_exponent < 1.0, "cy_shear_exponent", "e_s must be in [0, 1)");
   check(positive(p.min_normal_stiffness), "normal_stiffness", "k_n0 must be a finite number > 0 [Pa/m]");
   check(positive(p.min_shear_stiffness), "shear_stiffness", "k_s0 must be a finite number > 0 [Pa/m]");
-  check(p.friction_angle >= 0.0 && p.friction_angle < half_pi, "friction_angle", "friction angle must be in [0, 90) deg");
+  check(p.friction_angle >= 0.0 && p.friction_angle < half_pi, "friction_angle",
+        "friction angle must be in [0, 90) deg");
   check(p.initial_friction_angle >= 0.0 && p.initial_friction_angle < half_pi, "initial_friction_angle",
         "initial friction angle must be in [0, 90) deg");
   check(positive(p.roughness), "roughness", "roughness R must be a finite number > 0 [m]");
   const double a = p.normal_coefficient, e = p.normal_exponent, k0 = p.min_normal_stiffness;
-  if (e == 0.0)
-    sigma_star_ = a >= k0 ? 0.0 : std::numeric_limits<double>::infinity();
-  else
-    sigma_star_ = std::pow(k0 / a, 1.0 / e);  // a sigma*^e = k0
+  if (e == 0.0) sigma_star_ = a >= k0 ? 0.0 : std::numeric_limits<double>::infinity();
+  else sigma_star_ = std::pow(k0 / a, 1.0 / e);  // a sigma*^e = k0
   u_star_ = sigma_star_ / k0;
 }
 
@@ -58,7 +57,8 @@ double ContinuouslyYielding::normal_energy(double u) const {
 }
 
 double ContinuouslyYielding::normal_tangent(double sigma_n) const {
-  return std::max(p_.normal_coefficient * std::pow(std::max(sigma_n, 0.0), p_.normal_exponent), p_.min_normal_stiffness);
+  return std::max(p_.normal_coefficient * std::pow(std::max(sigma_n, 0.0), p_.normal_exponent),
+                  p_.min_normal_stiffness);
 }
 
 double ContinuouslyYielding::shear_tangent(double sigma_n) const {
@@ -93,7 +93,7 @@ ContactResult ContinuouslyYielding::evaluate(const ContactKinematics& k, Contact
   if (d > 0.0) {
     const Vec3 dir = du / d;
     const double q = tau_m > 0.0 ? -tau_old.dot(dir) / tau_m : 1.0;  // signed tau/tau_m along the loading
-    if (to_vec(h.last_direction).dot(dir) < 0.0)                       // shear reversal
+    if (to_vec(h.last_direction).dot(dir) < 0.0)                     // shear reversal
       h.reversal_factor = std::clamp(q, -1.0, kMaxReversalFactor);
     h.last_direction = to_array(dir);
     const double F = std::clamp((1.0 - q) / (1.0 - h.reversal_factor), 0.0, 1.0);

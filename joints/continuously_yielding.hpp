@@ -31,15 +31,15 @@ namespace talus::joints {
 class ContinuouslyYielding {
  public:
   struct Params {
-    double normal_coefficient = 1e8;  ///< a_n [Pa^(1-e_n)/m], > 0
-    double normal_exponent = 0.0;     ///< e_n [-], [0, 1)
-    double shear_coefficient = 1e7;   ///< a_s [Pa^(1-e_s)/m], > 0
-    double shear_exponent = 0.0;      ///< e_s [-], [0, 1)
-    double min_normal_stiffness = 1e9;  ///< k_n0, stiffness at zero normal stress [Pa/m], > 0
-    double min_shear_stiffness = 1e8;   ///< k_s0 [Pa/m], > 0
+    double normal_coefficient = 1e8;                ///< a_n [Pa^(1-e_n)/m], > 0
+    double normal_exponent = 0.0;                   ///< e_n [-], [0, 1)
+    double shear_coefficient = 1e7;                 ///< a_s [Pa^(1-e_s)/m], > 0
+    double shear_exponent = 0.0;                    ///< e_s [-], [0, 1)
+    double min_normal_stiffness = 1e9;              ///< k_n0, stiffness at zero normal stress [Pa/m], > 0
+    double min_shear_stiffness = 1e8;               ///< k_s0 [Pa/m], > 0
     double friction_angle = deg2rad(30.0);          ///< basic friction angle phi [rad], [0, pi/2)
     double initial_friction_angle = deg2rad(40.0);  ///< phi_m0 [rad], [0, pi/2)
-    double roughness = 1e-3;          ///< R, plastic shear length of the phi_m decay [m], > 0
+    double roughness = 1e-3;                        ///< R, plastic shear length of the phi_m decay [m], > 0
   };
   /// Upper limit of the reversal factor r [-].
   static constexpr double kMaxReversalFactor = 0.75;

@@ -65,8 +65,9 @@ RockJointLaw make_rock_joint_law(const JointSettings& s) {
     if (s.model == "coulomb") return LinearCoulomb(coulomb_params(s));
     if (s.model == "barton_bandis") return BartonBandis(barton_bandis_params(s));
     if (s.model == "continuously_yielding") return ContinuouslyYielding(continuously_yielding_params(s));
-    detail::fail("model", "unknown joint model '" + s.model +
-                              "' (expected \"coulomb\", \"barton_bandis\" or \"continuously_yielding\")");
+    detail::fail(
+        "model",
+        "unknown joint model '" + s.model + "' (expected \"coulomb\", \"barton_bandis\" or \"continuously_yielding\")");
   } catch (const InputError&) {
     detail::rethrow_in_table("joint");
   }

@@ -16,7 +16,8 @@ LinearCoulomb::LinearCoulomb(const Params& p) : p_(p) {
         "normal stiffness must be a finite number > 0 [Pa/m]");
   check(p.shear_stiffness > 0.0 && std::isfinite(p.shear_stiffness), "shear_stiffness",
         "shear stiffness must be a finite number > 0 [Pa/m]");
-  check(p.friction_angle >= 0.0 && p.friction_angle < half_pi, "friction_angle", "friction angle must be in [0, 90) deg");
+  check(p.friction_angle >= 0.0 && p.friction_angle < half_pi, "friction_angle",
+        "friction angle must be in [0, 90) deg");
   check(p.cohesion >= 0.0 && std::isfinite(p.cohesion), "cohesion", "cohesion must be finite and >= 0 [Pa]");
   check(p.tensile_strength >= 0.0 && std::isfinite(p.tensile_strength), "tensile_strength",
         "tensile strength must be finite and >= 0 [Pa]");
@@ -26,14 +27,15 @@ LinearCoulomb::LinearCoulomb(const Params& p) : p_(p) {
         "residual cohesion must be in [0, cohesion]");
   check(p.residual_tensile_strength >= 0.0 && p.residual_tensile_strength <= p.tensile_strength,
         "residual_tensile_strength", "residual tensile strength must be in [0, tensile_strength]");
-  check(p.dilation_angle >= 0.0 && p.dilation_angle < half_pi, "dilation_angle", "dilation angle must be in [0, 90) deg");
+  check(p.dilation_angle >= 0.0 && p.dilation_angle < half_pi, "dilation_angle",
+        "dilation angle must be in [0, 90) deg");
   check(p.dilation_limit >= 0.0 && std::isfinite(p.dilation_limit), "dilation_limit",
         "dilation limit must be finite and >= 0 [m] (0 = no limit)");
   tan_phi_ = std::tan(p.friction_angle);
   tan_phi_r_ = std::tan(p.residual_friction_angle);
   tan_psi_ = std::tan(p.dilation_angle);
   has_peak_ = p.cohesion != p.residual_cohesion || p.tensile_strength != p.residual_tensile_strength ||
-              p.friction_angle != p.residual_friction_angle;
+      p.friction_angle != p.residual_friction_angle;
 }
 
 ContactStiffness LinearCoulomb::stiffness(const ContactKinematics& k, const ContactHistory&) const {

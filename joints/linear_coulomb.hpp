@@ -25,16 +25,16 @@ namespace talus::joints {
 class LinearCoulomb {
  public:
   struct Params {
-    double normal_stiffness = 1e10;  ///< k_n [Pa/m], > 0
-    double shear_stiffness = 1e9;    ///< k_s [Pa/m], > 0
-    double friction_angle = deg2rad(30.0);  ///< peak phi [rad], [0, pi/2)
-    double cohesion = 0.0;           ///< peak c [Pa], >= 0
-    double tensile_strength = 0.0;   ///< peak T [Pa], >= 0
+    double normal_stiffness = 1e10;                  ///< k_n [Pa/m], > 0
+    double shear_stiffness = 1e9;                    ///< k_s [Pa/m], > 0
+    double friction_angle = deg2rad(30.0);           ///< peak phi [rad], [0, pi/2)
+    double cohesion = 0.0;                           ///< peak c [Pa], >= 0
+    double tensile_strength = 0.0;                   ///< peak T [Pa], >= 0
     double residual_friction_angle = deg2rad(30.0);  ///< phi_r [rad], [0, phi]
-    double residual_cohesion = 0.0;          ///< c_r [Pa], [0, c]
-    double residual_tensile_strength = 0.0;  ///< T_r [Pa], [0, T]
-    double dilation_angle = 0.0;     ///< psi [rad], [0, pi/2)
-    double dilation_limit = 0.0;     ///< |u_s| at which dilation stops [m]; 0 = no limit
+    double residual_cohesion = 0.0;                  ///< c_r [Pa], [0, c]
+    double residual_tensile_strength = 0.0;          ///< T_r [Pa], [0, T]
+    double dilation_angle = 0.0;                     ///< psi [rad], [0, pi/2)
+    double dilation_limit = 0.0;                     ///< |u_s| at which dilation stops [m]; 0 = no limit
   };
 
   /// Validates `p`; throws InputError naming the offending parameter.
@@ -57,7 +57,7 @@ class LinearCoulomb {
   void set_initial_stress(const ContactKinematics& k, double sigma_n, const Vec3& tau, ContactHistory& h) const;
 
   const Params& params() const { return p_; }
-  double tan_friction() const { return tan_phi_; }           ///< tan(phi) [-]
+  double tan_friction() const { return tan_phi_; }             ///< tan(phi) [-]
   double tan_residual_friction() const { return tan_phi_r_; }  ///< tan(phi_r) [-]
   double tan_dilation() const { return tan_psi_; }             ///< tan(psi) [-]
 
@@ -106,8 +106,8 @@ inline ContactResult LinearCoulomb::respond(const Vec3& du, double overlap, doub
 
   const Vec3 trial = tau_old - ks * du;
   const double a = trial.norm();
-  const double cap_peak = std::max(0.0, (residual ? p_.residual_cohesion : p_.cohesion) +
-                                            sigma * (residual ? tan_phi_r_ : tan_phi_));
+  const double cap_peak =
+      std::max(0.0, (residual ? p_.residual_cohesion : p_.cohesion) + sigma * (residual ? tan_phi_r_ : tan_phi_));
   Vec3 tau = trial;
   if (a > cap_peak) {
     out.events |= kSlipping;

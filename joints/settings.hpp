@@ -21,10 +21,10 @@ struct JointSettings {
 
   // --- coulomb: residual strength and dilation ---
   std::optional<double> residual_friction_angle;  ///< [deg]; unset = friction_angle
-  double residual_cohesion = 0.0;          ///< [Pa], <= cohesion
-  double residual_tensile_strength = 0.0;  ///< [Pa], <= tensile_strength
-  double dilation_angle = 0.0;             ///< [deg]
-  double dilation_limit = 0.0;             ///< shear displacement where dilation stops [m]; 0 = none
+  double residual_cohesion = 0.0;                 ///< [Pa], <= cohesion
+  double residual_tensile_strength = 0.0;         ///< [Pa], <= tensile_strength
+  double dilation_angle = 0.0;                    ///< [deg]
+  double dilation_limit = 0.0;                    ///< shear displacement where dilation stops [m]; 0 = none
 
   // --- barton_bandis ---
   double bb_initial_normal_stiffness = 1e10;  ///< K_ni [Pa/m]
@@ -35,19 +35,19 @@ struct JointSettings {
   double max_friction_angle = 70.0;           ///< cap of phi_r + JRC log10(JCS/sigma_n) [deg]
 
   // --- continuously_yielding ---
-  double cy_normal_coefficient = 1e8;   ///< a_n [Pa^(1-e_n)/m]
-  double cy_normal_exponent = 0.0;      ///< e_n [-]
-  double cy_shear_coefficient = 1e7;    ///< a_s [Pa^(1-e_s)/m]
-  double cy_shear_exponent = 0.0;       ///< e_s [-]
-  double initial_friction_angle = 40.0; ///< phi_m0 [deg]
-  double roughness = 1e-3;              ///< R [m]
+  double cy_normal_coefficient = 1e8;    ///< a_n [Pa^(1-e_n)/m]
+  double cy_normal_exponent = 0.0;       ///< e_n [-]
+  double cy_shear_coefficient = 1e7;     ///< a_s [Pa^(1-e_s)/m]
+  double cy_shear_exponent = 0.0;        ///< e_s [-]
+  double initial_friction_angle = 40.0;  ///< phi_m0 [deg]
+  double roughness = 1e-3;               ///< R [m]
 
   // --- rock bridges (faces where the joint set's persistence < 1) ---
   std::optional<double> bridge_normal_stiffness;  ///< [Pa/m]; unset = normal_stiffness
   std::optional<double> bridge_shear_stiffness;   ///< [Pa/m]; unset = shear_stiffness
-  double bridge_tensile_strength = 5e6;  ///< [Pa]
-  double bridge_cohesion = 10e6;         ///< [Pa]
-  double bridge_friction_angle = 45.0;   ///< [deg]
+  double bridge_tensile_strength = 5e6;           ///< [Pa]
+  double bridge_cohesion = 10e6;                  ///< [Pa]
+  double bridge_friction_angle = 45.0;            ///< [deg]
 
   // --- point-like contacts (vertex-face, edge-edge, ...) ---
   double point_contact_area_fraction = 0.1;  ///< A_eq = fraction * min(V_A, V_B)^(2/3) [-]

@@ -42,7 +42,8 @@ ContactResult separated(ContactHistory& h, double ks) {
 }  // namespace
 
 LinearSpringDashpot::LinearSpringDashpot(const Params& p) : p_(p) {
-  check(p.young_modulus > 0.0 && std::isfinite(p.young_modulus), "young_modulus", "Young's modulus must be finite and > 0 [Pa]");
+  check(p.young_modulus > 0.0 && std::isfinite(p.young_modulus), "young_modulus",
+        "Young's modulus must be finite and > 0 [Pa]");
   check(p.shear_stiffness_ratio > 0.0 && std::isfinite(p.shear_stiffness_ratio), "shear_stiffness_ratio",
         "shear to normal stiffness ratio must be finite and > 0");
   check_common(p.friction_angle, p.restitution);
@@ -78,7 +79,8 @@ ContactStiffness LinearSpringDashpot::stiffness(const ContactKinematics& k, cons
 
 HertzMindlin::Params HertzMindlin::same_material(double young_modulus, double poisson_ratio, double friction_angle,
                                                  double restitution) {
-  check(young_modulus > 0.0 && std::isfinite(young_modulus), "young_modulus", "Young's modulus must be finite and > 0 [Pa]");
+  check(young_modulus > 0.0 && std::isfinite(young_modulus), "young_modulus",
+        "Young's modulus must be finite and > 0 [Pa]");
   check(poisson_ratio > -1.0 && poisson_ratio < 0.5, "poisson_ratio", "Poisson's ratio must be in (-1, 0.5)");
   Params p;
   p.effective_modulus = young_modulus / (2.0 * (1.0 - poisson_ratio * poisson_ratio));
@@ -114,7 +116,7 @@ ContactResult HertzMindlin::evaluate(const ContactKinematics& k, ContactHistory&
   if (delta <= 0.0) return separated(h, st);
   ContactResult out;
   const double m = std::max(k.effective_mass, 0.0);
-  const double c = -2.0 * std::sqrt(5.0 / 6.0) * beta_;  // >= 0
+  const double c = -2.0 * std::sqrt(5.0 / 6.0) * beta_;              // >= 0
   const double f_el = 4.0 / 3.0 * p_.effective_modulus * a * delta;  // = 4/3 E* sqrt(R) delta^1.5
   const double f_nd = c * std::sqrt(sn * m) * k.closing_velocity;
   out.normal_force = f_el + f_nd;

@@ -26,10 +26,10 @@ namespace talus::joints {
 class LinearSpringDashpot {
  public:
   struct Params {
-    double young_modulus = 1e9;          ///< E [Pa], > 0 (k_n = 2 E R*)
-    double shear_stiffness_ratio = 0.3;  ///< k_s / k_n [-], > 0
+    double young_modulus = 1e9;             ///< E [Pa], > 0 (k_n = 2 E R*)
+    double shear_stiffness_ratio = 0.3;     ///< k_s / k_n [-], > 0
     double friction_angle = deg2rad(30.0);  ///< [rad], [0, pi/2)
-    double restitution = 1.0;            ///< coefficient of restitution e [-], (0, 1]
+    double restitution = 1.0;               ///< coefficient of restitution e [-], (0, 1]
   };
   explicit LinearSpringDashpot(const Params& p);
   ContactResult evaluate(const ContactKinematics& k, ContactHistory& h) const;
@@ -44,10 +44,10 @@ class LinearSpringDashpot {
 class HertzMindlin {
  public:
   struct Params {
-    double effective_modulus = 1e9;        ///< E* [Pa], > 0: 1/E* = (1-nu_A^2)/E_A + (1-nu_B^2)/E_B
-    double effective_shear_modulus = 4e8;  ///< G* [Pa], > 0: 1/G* = 2(2-nu_A)(1+nu_A)/E_A + (A->B)
+    double effective_modulus = 1e9;         ///< E* [Pa], > 0: 1/E* = (1-nu_A^2)/E_A + (1-nu_B^2)/E_B
+    double effective_shear_modulus = 4e8;   ///< G* [Pa], > 0: 1/G* = 2(2-nu_A)(1+nu_A)/E_A + (A->B)
     double friction_angle = deg2rad(30.0);  ///< [rad], [0, pi/2)
-    double restitution = 1.0;              ///< e [-], (0, 1]
+    double restitution = 1.0;               ///< e [-], (0, 1]
   };
   /// E*, G* for two bodies of the same material (Young's modulus E [Pa], Poisson's ratio nu):
   /// E* = E / (2 (1 - nu^2)), G* = E / (4 (2 - nu)(1 + nu)).

@@ -36,7 +36,10 @@ Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& ac
   // Mode 0: the block leaves every face; it moves along r.
   bool free = true;
   for (const ContactFace& f : faces)
-    if (f.inward.dot(rh) < -tol) { free = false; break; }
+    if (f.inward.dot(rh) < -tol) {
+      free = false;
+      break;
+    }
   if (free) {
     eq.mode = rh.z() < 0 ? Mode::Falling : Mode::Lifting;
     eq.direction = rh;
@@ -110,14 +113,16 @@ std::vector<Vec3> pyramid_normals(std::span<const JointPlane> planes, const std:
   if (code.size() != planes.size()) throw InputError("key-block code '" + code + "' does not have one digit per plane");
   std::vector<Vec3> v;
   for (std::size_t i = 0; i < planes.size(); ++i) {
-    if (code[i] != '0' && code[i] != '1') throw InputError("key-block code '" + code + "' has a digit other than 0 or 1");
+    if (code[i] != '0' && code[i] != '1')
+      throw InputError("key-block code '" + code + "' has a digit other than 0 or 1");
     v.push_back(code[i] == '0' ? Vec3(planes[i].normal) : Vec3(-planes[i].normal));
   }
   return v;
 }
 
 std::vector<std::string> all_codes(std::size_t planes) {
-  if (planes > 12) throw InputError("block theory with " + std::to_string(planes) + " planes: at most 12 are supported");
+  if (planes > 12)
+    throw InputError("block theory with " + std::to_string(planes) + " planes: at most 12 are supported");
   std::vector<std::string> out;
   for (std::size_t k = 0; k < (std::size_t(1) << planes); ++k) {
     std::string c(planes, '0');
@@ -208,7 +213,8 @@ BlockLoads evaluate_block(std::span<const BlockFace> faces, double volume, std::
   Vec3 water = Vec3::Zero();
   for (const BlockFace& f : faces) {
     if (f.role == FaceRole::Joint) {
-      if (f.plane < 0 || f.plane >= int(planes.size())) throw InputError("block face names joint plane " + std::to_string(f.plane) + " which does not exist");
+      if (f.plane < 0 || f.plane >= int(planes.size()))
+        throw InputError("block face names joint plane " + std::to_string(f.plane) + " which does not exist");
       b.joint_area[f.plane] += polygon_area(f.polygon);
       plane_inward[f.plane] = -f.outward.normalized();
     }
@@ -260,7 +266,8 @@ BlockLoads evaluate_block(std::span<const BlockFace> faces, double volume, std::
   std::vector<ContactFace> contacts;
   for (std::size_t i = 0; i < planes.size(); ++i) {
     if (b.joint_area[i] <= 0) continue;
-    contacts.push_back({plane_inward[i], std::tan(deg2rad(planes[i].friction_angle)), planes[i].cohesion * b.joint_area[i]});
+    contacts.push_back(
+        {plane_inward[i], std::tan(deg2rad(planes[i].friction_angle)), planes[i].cohesion * b.joint_area[i]});
     b.contact_plane.push_back(int(i));
   }
   // Frictionless releases: one contact per distinct plane orientation.

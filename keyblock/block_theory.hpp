@@ -17,10 +17,10 @@ namespace talus::keyblock {
 
 /// A joint plane as block theory sees it: orientation and strength.
 struct JointPlane {
-  Vec3 normal = Vec3::UnitZ();  ///< upward unit normal (z >= 0; horizontal normals: any sign)
-  double friction_angle = 30.0; ///< [deg]
-  double cohesion = 0.0;        ///< [Pa]
-  int joint_set = -1;           ///< index of the case's [[joint_set]] it came from, -1 if none
+  Vec3 normal = Vec3::UnitZ();   ///< upward unit normal (z >= 0; horizontal normals: any sign)
+  double friction_angle = 30.0;  ///< [deg]
+  double cohesion = 0.0;         ///< [Pa]
+  int joint_set = -1;            ///< index of the case's [[joint_set]] it came from, -1 if none
 };
 
 /// Modes of a block, named as in summary.json.
@@ -70,10 +70,10 @@ struct FreeSurface {
 
 /// Joint pyramid of one code over a set of planes.
 struct Pyramid {
-  std::string code;      ///< digit i: '0' upper half-space of plane i, '1' lower
-  bool empty = true;     ///< no interior
-  bool finite = false;   ///< gives a finite block on the free surface (JP ∩ EP = {0})
-  bool removable = false;///< non-empty and finite (Shi's theorem)
+  std::string code;         ///< digit i: '0' upper half-space of plane i, '1' lower
+  bool empty = true;        ///< no interior
+  bool finite = false;      ///< gives a finite block on the free surface (JP ∩ EP = {0})
+  bool removable = false;   ///< non-empty and finite (Shi's theorem)
   Equilibrium equilibrium;  ///< infinite-plane analysis (friction only, unit active force)
 };
 
@@ -112,18 +112,18 @@ enum class WaterModel {
 
 struct Water {
   WaterModel model = WaterModel::None;
-  double unit_weight = 9810.0;  ///< gamma_w [N/m^3]
-  double level = 0.0;           ///< water table elevation (WaterTable) [m]
-  double crack_depth = 0.0;     ///< depth of water in the tension crack (TensionCrack) [m]
+  double unit_weight = 9810.0;        ///< gamma_w [N/m^3]
+  double level = 0.0;                 ///< water table elevation (WaterTable) [m]
+  double crack_depth = 0.0;           ///< depth of water in the tension crack (TensionCrack) [m]
   std::vector<double> face_pressure;  ///< per joint plane (FacePressure) [Pa]
 };
 
 struct Loads {
-  double unit_weight = 2600.0 * 9.81;  ///< rock unit weight [N/m^3]
-  Vec3 down = -Vec3::UnitZ();          ///< unit direction of gravity
-  double seismic_coefficient = 0.0;    ///< pseudo-static seismic force / weight [-]
+  double unit_weight = 2600.0 * 9.81;      ///< rock unit weight [N/m^3]
+  Vec3 down = -Vec3::UnitZ();              ///< unit direction of gravity
+  double seismic_coefficient = 0.0;        ///< pseudo-static seismic force / weight [-]
   Vec3 seismic_direction = Vec3::UnitX();  ///< unit direction of the seismic force
-  std::vector<Bolt> bolts;             ///< evaluate_block applies all of them (callers filter by surface)
+  std::vector<Bolt> bolts;                 ///< evaluate_block applies all of them (callers filter by surface)
   Water water;
 };
 
@@ -147,13 +147,13 @@ struct BlockFace {
 
 /// Forces on and equilibrium of an actual block.
 struct BlockLoads {
-  double volume = 0.0;                 ///< [m^3]
-  double weight = 0.0;                 ///< [N]
-  std::vector<double> joint_area;      ///< per joint plane: area of the block's faces on it [m^2]
-  std::vector<double> water_force;     ///< per joint plane: resultant water force on it [N]
-  double crack_water_force = 0.0;      ///< [N]
-  Vec3 active = Vec3::Zero();          ///< resultant active force incl. water [N]
-  std::vector<int> contact_plane;      ///< plane index of each contact face given to limit_equilibrium
+  double volume = 0.0;              ///< [m^3]
+  double weight = 0.0;              ///< [N]
+  std::vector<double> joint_area;   ///< per joint plane: area of the block's faces on it [m^2]
+  std::vector<double> water_force;  ///< per joint plane: resultant water force on it [N]
+  double crack_water_force = 0.0;   ///< [N]
+  Vec3 active = Vec3::Zero();       ///< resultant active force incl. water [N]
+  std::vector<int> contact_plane;   ///< plane index of each contact face given to limit_equilibrium
   Equilibrium equilibrium;
 };
 

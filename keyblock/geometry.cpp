@@ -78,7 +78,10 @@ bool cone_is_nonzero(std::span<const Vec3> u_in) {
       for (const Vec3& cand : {Vec3(e.normalized()), Vec3(-e.normalized())}) {
         bool inside = true;
         for (const Vec3& v : u)
-          if (v.dot(cand) < -kConeTolerance) { inside = false; break; }
+          if (v.dot(cand) < -kConeTolerance) {
+            inside = false;
+            break;
+          }
         if (inside) return true;
       }
     }
@@ -101,11 +104,17 @@ std::vector<Vec3> extreme_rays(std::span<const Vec3> u_in) {
       for (const Vec3& cand : {Vec3(e.normalized()), Vec3(-e.normalized())}) {
         bool inside = true;
         for (const Vec3& v : u)
-          if (v.dot(cand) < -kConeTolerance) { inside = false; break; }
+          if (v.dot(cand) < -kConeTolerance) {
+            inside = false;
+            break;
+          }
         if (!inside) continue;
         bool dup = false;
         for (const Vec3& r : rays)
-          if ((r - cand).norm() < 1e-7) { dup = true; break; }
+          if ((r - cand).norm() < 1e-7) {
+            dup = true;
+            break;
+          }
         if (!dup) rays.push_back(cand);
       }
     }

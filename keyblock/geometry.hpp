@@ -57,8 +57,8 @@ std::vector<Vec3> clip_polygon_positive(const std::vector<Vec3>& poly, const Vec
 
 /// Pressure p(x) = min(cap, max(0, a + g . x)) [Pa]: a hydrostatic or linearly varying water pressure.
 struct PressureField {
-  double a = 0.0;  ///< [Pa]
-  Vec3 g = Vec3::Zero();  ///< [Pa/m]
+  double a = 0.0;                                        ///< [Pa]
+  Vec3 g = Vec3::Zero();                                 ///< [Pa/m]
   double cap = std::numeric_limits<double>::infinity();  ///< [Pa]
 };
 /// Exact integral of the pressure field over a planar convex polygon [N].

@@ -11,10 +11,10 @@ namespace talus::keyblock {
 namespace {
 
 // Half-space tags: >= 0 is a joint plane (index into the analysed planes).
-constexpr int kFreeTag = -1;     // slope face, upper face, tunnel perimeter or end face
-constexpr int kCrackTag = -2;    // tension crack
-constexpr int kReleaseTag = -3;  // frictionless lateral release (planar slide)
-constexpr int kInternalTag = -4; // cut between two pieces of one block (not a real face)
+constexpr int kFreeTag = -1;      // slope face, upper face, tunnel perimeter or end face
+constexpr int kCrackTag = -2;     // tension crack
+constexpr int kReleaseTag = -3;   // frictionless lateral release (planar slide)
+constexpr int kInternalTag = -4;  // cut between two pieces of one block (not a real face)
 
 using Vec2 = Eigen::Vector2d;
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -127,7 +127,8 @@ SlopeFrame slope_frame(const SlopeGeometry& g, double height) {
 
 Analysis analyze_slope(std::span<const JointPlane> all, const SlopeGeometry& g, const Loads& loads) {
   if (g.planes.empty() || g.planes.size() > 2)
-    throw InputError("slope analysis needs one (planar slide) or two (wedge) slide planes, got " + std::to_string(g.planes.size()));
+    throw InputError("slope analysis needs one (planar slide) or two (wedge) slide planes, got " +
+                     std::to_string(g.planes.size()));
   if (g.planes.size() == 1 && g.basal_plane >= 0) throw InputError("a basal plane needs a two-plane wedge");
   if (!(g.height > 0)) throw InputError("slope height must be > 0");
   Analysis a;
@@ -135,7 +136,8 @@ Analysis analyze_slope(std::span<const JointPlane> all, const SlopeGeometry& g, 
   if (g.basal_plane >= 0) idx.push_back(g.basal_plane);
   for (std::size_t i = 0; i < idx.size(); ++i) {
     if (idx[i] < 0 || idx[i] >= int(all.size()))
-      throw InputError("slope plane " + std::to_string(idx[i]) + " does not exist: there are " + std::to_string(all.size()) + " joint sets");
+      throw InputError("slope plane " + std::to_string(idx[i]) + " does not exist: there are " +
+                       std::to_string(all.size()) + " joint sets");
     for (std::size_t j = 0; j < i; ++j)
       if (idx[j] == idx[i]) throw InputError("slope plane " + std::to_string(idx[i]) + " is named twice");
     a.planes.push_back(all[idx[i]]);
@@ -209,7 +211,9 @@ std::string section_problem(const std::vector<Vec2>& s) {
   const double sg = area > 0 ? 1.0 : -1.0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const Vec2 a = s[(i + 1) % s.size()] - s[i], b = s[(i + 2) % s.size()] - s[(i + 1) % s.size()];
-    if (a.norm() <= 1e-12 * extent) return "tunnel section vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % s.size()) + " coincide";
+    if (a.norm() <= 1e-12 * extent)
+      return "tunnel section vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % s.size()) +
+          " coincide";
     if (sg * cross2(a, b) < -1e-12 * extent * extent)
       return "the tunnel section is not convex at vertex " + std::to_string((i + 1) % s.size());
   }
@@ -235,7 +239,8 @@ TunnelFrame tunnel_frame(const TunnelGeometry& t) {
   f.v = f.u.cross(f.axis).normalized();
   f.section = t.section;
   double area = 0.0;
-  for (std::size_t i = 0; i < f.section.size(); ++i) area += cross2(f.section[i], f.section[(i + 1) % f.section.size()]);
+  for (std::size_t i = 0; i < f.section.size(); ++i)
+    area += cross2(f.section[i], f.section[(i + 1) % f.section.size()]);
   if (area < 0) std::reverse(f.section.begin(), f.section.end());
   f.centroid = Vec2::Zero();
   for (const Vec2& p : f.section) f.centroid += p;
@@ -287,8 +292,14 @@ std::optional<KeyBlock> perimeter_wedge(std::span<const JointPlane> planes, cons
   double lo = 1e9, hi = -1e9;
   for (const Vec2& p : r2) {
     const double th = std::atan2(cross2(mean, p), mean.dot(p));
-    if (th < lo) { lo = th; b1 = p; }
-    if (th > hi) { hi = th; b2 = p; }
+    if (th < lo) {
+      lo = th;
+      b1 = p;
+    }
+    if (th > hi) {
+      hi = th;
+      b2 = p;
+    }
   }
   if (hi - lo >= kPi - 1e-9 || hi - lo <= 1e-9) return std::nullopt;
   const Vec2 w1(-b1.y(), b1.x()), w2(b2.y(), -b2.x());  // inward normals of the two cone edges
@@ -312,7 +323,7 @@ std::optional<KeyBlock> perimeter_wedge(std::span<const JointPlane> planes, cons
     const Vec2& p1 = fr.section[(f + 1) % n];
     const Vec2 e = p1 - p0;
     const Vec2 m = Vec2(e.y(), -e.x()).normalized();  // outward (into the rock)
-    if (m.dot(q2 - p0) <= tol) continue;                // face not seen from the apex
+    if (m.dot(q2 - p0) <= tol) continue;              // face not seen from the apex
     const Vec2 A0 = p0 - q2, B0 = p1 - q2;
     const double sg = cross2(A0, B0) > 0 ? 1.0 : -1.0;
     std::vector<HalfSpace> hs;
@@ -367,8 +378,11 @@ std::optional<KeyBlock> end_wedge(std::span<const JointPlane> planes, const std:
   auto feasible = [&](double h) {
     std::vector<Vec2> poly = fr.section;
     for (const Vec2& t : t0) {
-      for (std::size_t f = 0; f < n && poly.size() >= 3; ++f) poly = clip2(poly, normal[f], offset[f] - h * normal[f].dot(t));
-      poly.erase(std::unique(poly.begin(), poly.end(), [](const Vec2& x, const Vec2& y) { return (x - y).norm() < 1e-15; }), poly.end());
+      for (std::size_t f = 0; f < n && poly.size() >= 3; ++f)
+        poly = clip2(poly, normal[f], offset[f] - h * normal[f].dot(t));
+      poly.erase(
+          std::unique(poly.begin(), poly.end(), [](const Vec2& x, const Vec2& y) { return (x - y).norm() < 1e-15; }),
+          poly.end());
     }
     return poly;
   };
@@ -399,7 +413,8 @@ std::optional<KeyBlock> end_wedge(std::span<const JointPlane> planes, const std:
 
 Analysis analyze_tunnel(std::span<const JointPlane> planes, const TunnelGeometry& t, const Loads& loads) {
   if (const std::string why = section_problem(t.section); !why.empty()) throw InputError(why);
-  if (planes.size() < 3) throw InputError("tunnel analysis needs at least 3 joint sets, got " + std::to_string(planes.size()));
+  if (planes.size() < 3)
+    throw InputError("tunnel analysis needs at least 3 joint sets, got " + std::to_string(planes.size()));
   const TunnelFrame fr = tunnel_frame(t);
   Analysis a;
   a.planes.assign(planes.begin(), planes.end());
@@ -407,7 +422,8 @@ Analysis analyze_tunnel(std::span<const JointPlane> planes, const TunnelGeometry
   const FreeSurface perimeter{"perimeter", {}, true, fr.axis, Vec3::Zero()};
   const FreeSurface ahead{"end_ahead", {-fr.axis}, false, Vec3::Zero(), Vec3::Zero()};
   const FreeSurface behind{"end_behind", {fr.axis}, false, Vec3::Zero(), Vec3::Zero()};
-  for (const FreeSurface& s : {perimeter, ahead, behind}) a.surfaces.push_back({s, analyze_pyramids(planes, s, active)});
+  for (const FreeSurface& s : {perimeter, ahead, behind})
+    a.surfaces.push_back({s, analyze_pyramids(planes, s, active)});
   for (const Pyramid& p : a.surfaces[0].pyramids)
     if (p.removable)
       if (auto b = perimeter_wedge(planes, p.code, fr, loads)) a.blocks.push_back(std::move(*b));

@@ -30,7 +30,7 @@ struct SurfacePyramids {
 };
 
 struct Analysis {
-  std::vector<JointPlane> planes;           ///< the planes the codes refer to, in digit order
+  std::vector<JointPlane> planes;  ///< the planes the codes refer to, in digit order
   std::vector<SurfacePyramids> surfaces;
   std::vector<KeyBlock> blocks;
 };
@@ -38,9 +38,9 @@ struct Analysis {
 /// Slope geometry. The toe is the origin; the slope face passes through it; the crest is `height`
 /// above the toe on the slope face's dip line, and the upper face passes through the crest.
 struct SlopeGeometry {
-  double face_dip = 60.0, face_dip_direction = 0.0;    ///< [deg]
-  double upper_dip = 0.0, upper_dip_direction = 0.0;   ///< [deg]
-  double height = 10.0;                                ///< toe to crest [m]
+  double face_dip = 60.0, face_dip_direction = 0.0;   ///< [deg]
+  double upper_dip = 0.0, upper_dip_direction = 0.0;  ///< [deg]
+  double height = 10.0;                               ///< toe to crest [m]
   /// Longest allowed trace of the block on the upper face; 0 = no limit. A longer wedge is scaled down
   /// (smaller height) until its longest upper-face edge equals this [m].
   double max_trace_length = 0.0;

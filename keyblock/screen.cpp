@@ -53,7 +53,9 @@ Screen screen_blocks(const blocks::Model& model, std::span<const JointPlane> set
     for (std::size_t oj = oi + 1; oj < nb; ++oj) {
       const std::size_t j = order[oj];
       if (box[j].min.x() > box[i].max.x() + tol) break;
-      if ((box[i].min.array() > box[j].max.array() + tol).any() || (box[j].min.array() > box[i].max.array() + tol).any()) continue;
+      if ((box[i].min.array() > box[j].max.array() + tol).any() ||
+          (box[j].min.array() > box[i].max.array() + tol).any())
+        continue;
       const blocks::Polyhedron& A = model.blocks[i];
       const blocks::Polyhedron& B = model.blocks[j];
       for (std::size_t fa = 0; fa < A.faces().size(); ++fa)
@@ -92,7 +94,9 @@ Screen screen_blocks(const blocks::Model& model, std::span<const JointPlane> set
           break;
         case blocks::FaceOrigin::Fracture: {
           free = !has_neighbour[b][f];
-          const blocks::Fracture* fr = face.fracture >= 0 && face.fracture < FractureId(model.fractures.size()) ? &model.fractures[face.fracture] : nullptr;
+          const blocks::Fracture* fr = face.fracture >= 0 && face.fracture < FractureId(model.fractures.size())
+              ? &model.fractures[face.fracture]
+              : nullptr;
           set = fr ? fr->joint_set : -1;
           const JointPlane& s = set >= 0 && set < int(set_strength.size()) ? set_strength[set] : default_strength;
           tan_phi = std::tan(deg2rad(s.friction_angle));
@@ -136,7 +140,8 @@ Screen screen_blocks(const blocks::Model& model, std::span<const JointPlane> set
       jp.joint_set = g.joint_set;
       planes.push_back(jp);
       l.water.face_pressure.push_back(g.joint_set >= 0 && g.joint_set < int(loads.water.face_pressure.size())
-                                          ? loads.water.face_pressure[g.joint_set] : 0.0);
+                                          ? loads.water.face_pressure[g.joint_set]
+                                          : 0.0);
     }
     if (l.water.model == WaterModel::TensionCrack) l.water.model = WaterModel::None;
 

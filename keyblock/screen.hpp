@@ -22,15 +22,15 @@ struct ScreenSettings {
 };
 
 struct ScreenedBlock {
-  int block = -1;            ///< index into Model::blocks
-  double volume = 0.0;       ///< [m^3]
-  double weight = 0.0;       ///< [N]
-  int free_faces = 0;        ///< faces on a free surface (excavation, free domain face, fracture face with no neighbour)
-  int contact_faces = 0;     ///< faces bearing on a neighbour or on the model boundary
+  int block = -1;         ///< index into Model::blocks
+  double volume = 0.0;    ///< [m^3]
+  double weight = 0.0;    ///< [N]
+  int free_faces = 0;     ///< faces on a free surface (excavation, free domain face, fracture face with no neighbour)
+  int contact_faces = 0;  ///< faces bearing on a neighbour or on the model boundary
   /// Some translation moves it away from or along every contact face (Goodman & Shi: a finite block is
   /// removable iff its joint pyramid is not {0}); a keyed block is held in place by its neighbours.
   bool removable = false;
-  Equilibrium equilibrium;   ///< mode NotRemovable when keyed
+  Equilibrium equilibrium;  ///< mode NotRemovable when keyed
   bool needs_dynamic_check = false;
 };
 

@@ -13,19 +13,19 @@ namespace talus::keyblock {
 
 /// [keyblock.slope]: slope face, upper face, slide planes, tension crack (see SlopeGeometry).
 struct SlopeSettings {
-  double face_dip = 60.0;             ///< [deg]
-  double face_dip_direction = 0.0;    ///< [deg]
-  double upper_dip = 0.0;             ///< [deg]
-  double upper_dip_direction = 0.0;   ///< [deg]
-  double height = 10.0;               ///< toe to crest [m]
-  double max_trace_length = 0.0;      ///< longest upper-face trace; 0 = no limit [m]
+  double face_dip = 60.0;                ///< [deg]
+  double face_dip_direction = 0.0;       ///< [deg]
+  double upper_dip = 0.0;                ///< [deg]
+  double upper_dip_direction = 0.0;      ///< [deg]
+  double height = 10.0;                  ///< toe to crest [m]
+  double max_trace_length = 0.0;         ///< longest upper-face trace; 0 = no limit [m]
   std::vector<int> joint_sets = {0, 1};  ///< slide planes: one (planar) or two (wedge) joint-set indices
-  int basal_joint_set = -1;           ///< optional basal plane (joint-set index), -1 = none
-  bool tension_crack = false;         ///< a [keyblock.slope.tension_crack] table was given
-  double crack_dip = 90.0;            ///< [deg]
-  double crack_dip_direction = 0.0;   ///< [deg]
-  double crack_distance = 0.0;        ///< behind the crest, horizontally [m]
-  double width = 1.0;                 ///< planar slide width between lateral releases [m]
+  int basal_joint_set = -1;              ///< optional basal plane (joint-set index), -1 = none
+  bool tension_crack = false;            ///< a [keyblock.slope.tension_crack] table was given
+  double crack_dip = 90.0;               ///< [deg]
+  double crack_dip_direction = 0.0;      ///< [deg]
+  double crack_distance = 0.0;           ///< behind the crest, horizontally [m]
+  double width = 1.0;                    ///< planar slide width between lateral releases [m]
 };
 
 /// [keyblock.tunnel]: axis and convex cross-section.
@@ -38,10 +38,10 @@ struct TunnelSettings {
 
 /// [keyblock.water]
 struct WaterSettings {
-  std::string model = "none";  ///< "none", "water_table", "tension_crack", "face_pressure"
-  double unit_weight = 9810.0; ///< [N/m^3]
-  double level = 0.0;          ///< water table elevation [m]
-  double crack_depth = 0.0;    ///< water depth in the tension crack [m]
+  std::string model = "none";         ///< "none", "water_table", "tension_crack", "face_pressure"
+  double unit_weight = 9810.0;        ///< [N/m^3]
+  double level = 0.0;                 ///< water table elevation [m]
+  double crack_depth = 0.0;           ///< water depth in the tension crack [m]
   std::vector<double> face_pressure;  ///< per joint set [Pa]
 };
 
@@ -55,17 +55,17 @@ struct BoltSettings {
 
 /// [keyblock.screen]: finite-block screen of a cut model.
 struct ScreenOptions {
-  double fs_threshold = 1.5;          ///< [-]
-  std::vector<Vec3> free_normals;     ///< extra outward normals of free Domain faces
+  double fs_threshold = 1.5;       ///< [-]
+  std::vector<Vec3> free_normals;  ///< extra outward normals of free Domain faces
 };
 
 struct KeyblockSettings {
-  bool present = false;               ///< the case has a [keyblock] section
-  std::string mode = "slope";         ///< "slope" or "tunnel"
-  std::optional<double> unit_weight;  ///< rock unit weight [N/m^3]; unset = [rock] density * |gravity|
-  double seismic_coefficient = 0.0;   ///< [-]
-  std::optional<double> seismic_trend;///< [deg]; unset = slope face dip direction (slope), required otherwise
-  double seismic_plunge = 0.0;        ///< [deg]
+  bool present = false;                 ///< the case has a [keyblock] section
+  std::string mode = "slope";           ///< "slope" or "tunnel"
+  std::optional<double> unit_weight;    ///< rock unit weight [N/m^3]; unset = [rock] density * |gravity|
+  double seismic_coefficient = 0.0;     ///< [-]
+  std::optional<double> seismic_trend;  ///< [deg]; unset = slope face dip direction (slope), required otherwise
+  double seismic_plunge = 0.0;          ///< [deg]
   SlopeSettings slope;
   TunnelSettings tunnel;
   WaterSettings water;

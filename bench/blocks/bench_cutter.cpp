@@ -40,10 +40,8 @@ ModelSettings cube(bool oblique, double target_blocks) {
   // Orthogonal: N = (100 / s)^3. Oblique sets give fewer blocks per plane triple (each set's spacing
   // is measured along its normal); the factor 0.98 was calibrated once so N is close to the target.
   const double spacing = 100.0 / std::cbrt(target_blocks) * (oblique ? 0.98 : 1.0);
-  if (oblique)
-    s.joint_sets = {set(80, 20, spacing), set(70, 140, spacing), set(30, 260, spacing)};
-  else
-    s.joint_sets = {set(90, 90, spacing), set(90, 0, spacing), set(0, 0, spacing)};
+  if (oblique) s.joint_sets = {set(80, 20, spacing), set(70, 140, spacing), set(30, 260, spacing)};
+  else s.joint_sets = {set(90, 90, spacing), set(90, 0, spacing), set(0, 0, spacing)};
   return s;
 }
 
@@ -84,7 +82,14 @@ void BM_CutDfn(benchmark::State& state) {
   run(state, s, "dfn");
 }
 
-BENCHMARK(BM_CutOrthogonal)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Arg(300000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CutOrthogonal)
+    ->Arg(1000)
+    ->Arg(3000)
+    ->Arg(10000)
+    ->Arg(30000)
+    ->Arg(100000)
+    ->Arg(300000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CutOblique)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CutDfn)->Arg(1)->Arg(4)->Arg(16)->Arg(64)->Unit(benchmark::kMillisecond);
 
@@ -95,10 +100,8 @@ int main(int argc, char** argv) {
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a.rfind("--csv=", 0) == 0)
-      csv = a.substr(6);
-    else
-      args.push_back(argv[i]);
+    if (a.rfind("--csv=", 0) == 0) csv = a.substr(6);
+    else args.push_back(argv[i]);
   }
   int n = int(args.size());
   benchmark::Initialize(&n, args.data());

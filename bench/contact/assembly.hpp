@@ -19,8 +19,8 @@ inline Assembly dense_grid(int side) {
   Assembly a;
   Rng rng(42);
   const double h = 0.5 * 1.0005;
-  const ConvexPolyhedron cube = ConvexPolyhedron::from_block(blocks::Polyhedron::box(Vec3::Constant(-h), Vec3::Constant(h)),
-                                                             Vec3::Zero());
+  const ConvexPolyhedron cube =
+      ConvexPolyhedron::from_block(blocks::Polyhedron::box(Vec3::Constant(-h), Vec3::Constant(h)), Vec3::Zero());
   for (int i = 0; i < side; ++i)
     for (int j = 0; j < side; ++j)
       for (int k = 0; k < side; ++k) {

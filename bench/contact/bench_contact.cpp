@@ -27,8 +27,9 @@ std::pair<ConvexPolyhedron, ConvexPolyhedron> pair_of(ContactType t) {
     case ContactType::EdgeFace:
       return {a, cube_at(Vec3(0.1, 0, 0.5 + std::sqrt(0.5) - 1e-4), Quat(Eigen::AngleAxisd(kPi / 4, Vec3::UnitX())))};
     case ContactType::VertexFace:
-      return {a, cube_at(Vec3(0.1, 0.2, 0.5 + std::sqrt(3.0) / 2 - 1e-4),
-                         Quat::FromTwoVectors(Vec3(1, 1, 1).normalized(), -Vec3::UnitZ()))};
+      return {a,
+              cube_at(Vec3(0.1, 0.2, 0.5 + std::sqrt(3.0) / 2 - 1e-4),
+                      Quat::FromTwoVectors(Vec3(1, 1, 1).normalized(), -Vec3::UnitZ()))};
     case ContactType::EdgeEdge: {
       // a's top edge along y (a turned 45 deg about y) against b's bottom edge along x.
       const ConvexPolyhedron ar = cube_at(Vec3::Zero(), Quat(Eigen::AngleAxisd(kPi / 4, Vec3::UnitY())));
@@ -101,15 +102,21 @@ void BM_DetectionPass(benchmark::State& state) {
   state.counters["blocks"] = double(n);
   state.counters["pairs"] = double(pairs);
   state.counters["contacts"] = double(contacts);
-  state.counters["ns_per_block"] = benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                    benchmark::Counter::kInvert);
+  state.counters["ns_per_block"] =
+      benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(to_string(kind)) + (ns.simd ? "" : " scalar"));
 }
 // Args: blocks per side, broad phase (0 cell grid, 1 aabb tree), AVX2 Gauss-map test (1 on, 0 off).
 BENCHMARK(BM_DetectionPass)
-    ->Args({10, 0, 1})->Args({22, 0, 1})->Args({47, 0, 1})->Args({22, 1, 1})->Args({47, 1, 1})
-    ->Args({22, 0, 0})->Args({47, 0, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Args({10, 0, 1})
+    ->Args({22, 0, 1})
+    ->Args({47, 0, 1})
+    ->Args({22, 1, 1})
+    ->Args({47, 1, 1})
+    ->Args({22, 0, 0})
+    ->Args({47, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 /// Broad phase alone (rebuild) on the same assemblies.
 void BM_BroadPhaseRebuild(benchmark::State& state) {
@@ -129,8 +136,14 @@ void BM_BroadPhaseRebuild(benchmark::State& state) {
   state.counters["pairs"] = double(broad->pairs().size());
   state.SetLabel(to_string(bs.kind));
 }
-BENCHMARK(BM_BroadPhaseRebuild)->Args({22, 0})->Args({47, 0})->Args({22, 1})->Args({47, 1})->Args({10, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BroadPhaseRebuild)
+    ->Args({22, 0})
+    ->Args({47, 0})
+    ->Args({22, 1})
+    ->Args({47, 1})
+    ->Args({10, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace talus::contact

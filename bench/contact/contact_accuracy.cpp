@@ -37,8 +37,10 @@ std::vector<Sample> random_pairs(int n) {
   std::vector<Sample> out;
   for (int i = 0; i < n; ++i) {
     const auto shape = [&]() {
-      if (rng.uniform() < 0.5) return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
-      return test::random_polyhedron(rng, 10, Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
+      if (rng.uniform() < 0.5)
+        return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
+      return test::random_polyhedron(rng, 10,
+                                     Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
     };
     const ConvexPolyhedron la = shape(), lb = shape();
     Sample s;
@@ -92,7 +94,11 @@ void run(const char* family, const std::vector<Sample>& samples, Method method, 
   double elapsed = 0;
   do {
     for (std::size_t i = 0; i < samples.size(); ++i) {
-      np = NarrowPhase([&] { NarrowPhaseSettings x = st; x.interaction_range = 0.02 * samples[i].size; return x; }());
+      np = NarrowPhase([&] {
+        NarrowPhaseSettings x = st;
+        x.interaction_range = 0.02 * samples[i].size;
+        return x;
+      }());
       hit[i] = np.detect(0, samples[i].a, 1, samples[i].b, ms[i]);
     }
     ++reps;
@@ -102,23 +108,30 @@ void run(const char* family, const std::vector<Sample>& samples, Method method, 
   std::vector<double> gap_err, angle, sep_err;  // overlapping pairs; separated pairs
   int fallbacks = 0, misses = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (!hit[i]) { ++misses; continue; }
+    if (!hit[i]) {
+      ++misses;
+      continue;
+    }
     fallbacks += ms[i].fallback;
     const double e = std::abs(ms[i].gap - samples[i].ref.gap) / samples[i].size;
     (samples[i].ref.gap < 0 ? gap_err : sep_err).push_back(e);
-    if (samples[i].ref.gap < 0) angle.push_back(std::acos(std::clamp(ms[i].normal.dot(samples[i].ref.normal), -1.0, 1.0)));
+    if (samples[i].ref.gap < 0)
+      angle.push_back(std::acos(std::clamp(ms[i].normal.dot(samples[i].ref.normal), -1.0, 1.0)));
   }
   std::sort(gap_err.begin(), gap_err.end());
   std::sort(angle.begin(), angle.end());
   std::sort(sep_err.begin(), sep_err.end());
-  const auto pct = [](const std::vector<double>& v, double q) { return v.empty() ? 0.0 : v[std::size_t(q * double(v.size() - 1))]; };
+  const auto pct = [](const std::vector<double>& v, double q) {
+    return v.empty() ? 0.0 : v[std::size_t(q * double(v.size() - 1))];
+  };
   std::fprintf(csv, "%s,%s,%zu,%.1f,%.3e,%.3e,%.3e,%.3e,%.3e,%d,%d\n", family, to_string(method), samples.size(), ns,
                pct(gap_err, 0.5), pct(gap_err, 1.0), pct(angle, 0.5), pct(angle, 1.0), pct(sep_err, 1.0), fallbacks,
                misses);
-  std::printf("%-9s %-12s ns/pair %9.1f overlap gap err/L median %.2e max %.2e angle median %.2e max %.2e; "
-              "separated gap err/L max %.2e; fallbacks %d misses %d\n",
-              family, to_string(method), ns, pct(gap_err, 0.5), pct(gap_err, 1.0), pct(angle, 0.5), pct(angle, 1.0),
-              pct(sep_err, 1.0), fallbacks, misses);
+  std::printf(
+      "%-9s %-12s ns/pair %9.1f overlap gap err/L median %.2e max %.2e angle median %.2e max %.2e; "
+      "separated gap err/L max %.2e; fallbacks %d misses %d\n",
+      family, to_string(method), ns, pct(gap_err, 0.5), pct(gap_err, 1.0), pct(angle, 0.5), pct(angle, 1.0),
+      pct(sep_err, 1.0), fallbacks, misses);
 }
 
 }  // namespace
@@ -134,7 +147,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot write %s\n", argv[1]);
     return 2;
   }
-  std::fprintf(csv, "family,method,pairs,ns_per_pair,gap_err_median,gap_err_max,angle_median_rad,angle_max_rad,separated_gap_err_max,fallbacks,misses\n");
+  std::fprintf(csv,
+               "family,method,pairs,ns_per_pair,gap_err_median,gap_err_max,angle_median_rad,angle_max_rad,separated_"
+               "gap_err_max,fallbacks,misses\n");
   const std::vector<Sample> rp = random_pairs(n), fp = face_pairs(n);
   for (Method m : {Method::CommonPlane, Method::Gjk, Method::Exact}) {
     run("random", rp, m, csv);

@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
   sc.y_label = "relative displacement error [-]";
   sc.log_x = sc.log_y = true;
   for (double zeta : {0.0, 0.05, 0.2, 0.5}) {
-    io::ChartSeries series{"contact damping " + std::to_string(zeta).substr(0, 4), {}, {}, io::ChartSeries::Style::LinesPoints};
+    io::ChartSeries series{
+        "contact damping " + std::to_string(zeta).substr(0, 4), {}, {}, io::ChartSeries::Style::LinesPoints};
     for (double f : {0.05, 0.1, 0.2, 0.35, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 5.0}) {
       const SlideResult r = slide(f, zeta);
       slide_t.add_row({f, zeta, r.steps, r.wall, r.error, r.failed ? 1.0 : 0.0});
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
         series.x.push_back(r.steps);
         series.y.push_back(std::max(r.error, 1e-7));
       }
-      std::printf("slide zeta %.2f fraction %.2f: steps %.0f error %.3g%s\n", zeta, f, r.steps, r.error, r.failed ? " (instability detected)" : "");
+      std::printf("slide zeta %.2f fraction %.2f: steps %.0f error %.3g%s\n", zeta, f, r.steps, r.error,
+                  r.failed ? " (instability detected)" : "");
     }
     sc.series.push_back(series);
   }
@@ -146,7 +148,8 @@ int main(int argc, char** argv) {
   cc.y_label = "steps";
   cc.log_y = true;
   for (double f : {0.25, 0.5, 1.0, 2.0}) {
-    io::ChartSeries series{"dt fraction " + std::to_string(f).substr(0, 4), {}, {}, io::ChartSeries::Style::LinesPoints};
+    io::ChartSeries series{
+        "dt fraction " + std::to_string(f).substr(0, 4), {}, {}, io::ChartSeries::Style::LinesPoints};
     for (double alpha : {0.1, 0.3, 0.5, 0.7, 0.8, 0.9, 0.95}) {
       const ColumnResult r = column(alpha, f);
       col_t.add_row({alpha, f, r.steps, r.error, r.converged ? 1.0 : 0.0});
@@ -154,7 +157,8 @@ int main(int argc, char** argv) {
         series.x.push_back(alpha);
         series.y.push_back(r.steps);
       }
-      std::printf("column alpha %.2f fraction %.2f: steps %.0f error %.3g %s\n", alpha, f, r.steps, r.error, r.converged ? "" : "(not converged)");
+      std::printf("column alpha %.2f fraction %.2f: steps %.0f error %.3g %s\n", alpha, f, r.steps, r.error,
+                  r.converged ? "" : "(not converged)");
     }
     cc.series.push_back(series);
   }

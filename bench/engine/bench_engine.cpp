@@ -48,10 +48,13 @@ Bed make_bed(int nx, int ny, int nz, double phi_deg, double update_distance, int
 }
 
 /// Counters of the timed steps: rate, stage shares (wall time), sub-contacts, detections.
-void report(benchmark::State& state, const World& w, const ContactModel& contacts, int free_blocks, const StageTimes& before,
-            std::uint64_t detections_before, std::uint64_t rebuilds_before, std::uint64_t lanes_before) {
+void report(benchmark::State& state, const World& w, const ContactModel& contacts, int free_blocks,
+            const StageTimes& before, std::uint64_t detections_before, std::uint64_t rebuilds_before,
+            std::uint64_t lanes_before) {
   double total = 0;
-  auto delta = [&](const std::string& name, double sec) { return sec - (before.seconds().count(name) ? before.seconds().at(name) : 0.0); };
+  auto delta = [&](const std::string& name, double sec) {
+    return sec - (before.seconds().count(name) ? before.seconds().at(name) : 0.0);
+  };
   for (const auto& [name, sec] : w.stage_times().seconds())
     if (name != "contacts") total += delta(name, sec);
   for (const auto& [name, sec] : w.stage_times().seconds())
@@ -64,8 +67,8 @@ void report(benchmark::State& state, const World& w, const ContactModel& contact
   state.counters["detections_per_step"] = double(contacts.detections() - detections_before) / steps;
   state.counters["broad_rebuilds_per_step"] = double(contacts.broad_phase_rebuilds() - rebuilds_before) / steps;
   // Sub-contact steps of the vector law kernel per sub-contact of the last step and per step [-].
-  state.counters["vector_lane_share"] =
-      double(contacts.vector_lanes() - lanes_before) / (steps * std::max<double>(1.0, double(contacts.sub_contacts().size())));
+  state.counters["vector_lane_share"] = double(contacts.vector_lanes() - lanes_before) /
+      (steps * std::max<double>(1.0, double(contacts.sub_contacts().size())));
   state.counters["threads"] = omp_get_max_threads();
   double vmean = 0;
   for (BodyId i = 0; i < w.body_count(); ++i)
@@ -75,13 +78,15 @@ void report(benchmark::State& state, const World& w, const ContactModel& contact
 }
 
 void CubeBed(benchmark::State& state) {
-  const int nx = static_cast<int>(state.range(0)), ny = static_cast<int>(state.range(1)), nz = static_cast<int>(state.range(2));
+  const int nx = static_cast<int>(state.range(0)), ny = static_cast<int>(state.range(1)),
+            nz = static_cast<int>(state.range(2));
   const double phi = static_cast<double>(state.range(3));
   const double update = 1e-6 * static_cast<double>(state.range(4));
   const int settle = static_cast<int>(state.range(5));
   Bed b = make_bed(nx, ny, nz, phi, update, settle);
   World& w = b.scene.world;
-  const std::uint64_t det0 = b.contacts->detections(), reb0 = b.contacts->broad_phase_rebuilds(), lanes0 = b.contacts->vector_lanes();
+  const std::uint64_t det0 = b.contacts->detections(), reb0 = b.contacts->broad_phase_rebuilds(),
+                      lanes0 = b.contacts->vector_lanes();
   const StageTimes before = w.stage_times();
   for (auto _ : state) w.step(1.5e-3);
   report(state, w, *b.contacts, b.scene.blocks, before, det0, reb0, lanes0);
@@ -100,21 +105,27 @@ void RockMass(benchmark::State& state) {
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);
   for (int k = 0; k < state.range(2); ++k) w.step(dt);
-  const std::uint64_t det0 = contacts->detections(), reb0 = contacts->broad_phase_rebuilds(), lanes0 = contacts->vector_lanes();
+  const std::uint64_t det0 = contacts->detections(), reb0 = contacts->broad_phase_rebuilds(),
+                      lanes0 = contacts->vector_lanes();
   const std::uint64_t tests0 = contacts->counters().pairs_tested;
   const StageTimes before = w.stage_times();
   for (auto _ : state) w.step(dt);
   report(state, w, *contacts, scene.free_blocks, before, det0, reb0, lanes0);
   state.counters["dt"] = dt;
-  state.counters["pair_tests_per_step"] = double(contacts->counters().pairs_tested - tests0) / double(state.iterations());
+  state.counters["pair_tests_per_step"] =
+      double(contacts->counters().pairs_tested - tests0) / double(state.iterations());
 }
 
 }  // namespace
 
 // Like-for-like with the YADE peer: N = 1000 (10 x 10 x 10), frictionless and tan(phi) = 0.5, narrow
 // phase every step; then the same with incremental contact updates (geometry update distance 1 mm).
-BENCHMARK(CubeBed)->Args({10, 10, 10, 0, 0, 1500})->Args({10, 10, 10, 27, 0, 1500})->Args({10, 10, 10, 27, 1000, 1500})
-    ->Unit(benchmark::kMillisecond)->Iterations(100);
+BENCHMARK(CubeBed)
+    ->Args({10, 10, 10, 0, 0, 1500})
+    ->Args({10, 10, 10, 27, 0, 1500})
+    ->Args({10, 10, 10, 27, 1000, 1500})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(100);
 // The 10,000-block assembly (20 x 20 x 25), timed after 300 settling steps (0.45 s: the lower layers
 // have landed and pack, the upper ones still fall).
 BENCHMARK(CubeBed)->Args({20, 20, 25, 27, 0, 300})->Unit(benchmark::kMillisecond)->Iterations(20);
@@ -122,8 +133,7 @@ BENCHMARK(CubeBed)->Args({20, 20, 25, 27, 0, 300})->Unit(benchmark::kMillisecond
 // update distance 1 mm (no block moves 1 mm: the joints close by < 0.1 mm; the edge and corner ties of the
 // settling mass are re-detected by the normal-margin rule, ~8.2k pairs per step); 10 warm-up steps, then
 // 100 timed steps.
-BENCHMARK(RockMass)->Args({22, 0, 10})->Args({22, 1000, 10})
-    ->Unit(benchmark::kMillisecond)->Iterations(100);
+BENCHMARK(RockMass)->Args({22, 0, 10})->Args({22, 1000, 10})->Unit(benchmark::kMillisecond)->Iterations(100);
 
 // The host in the output's context: the VM's host has changed between sessions (a Zen 3 ran 2.6-2.9x slower
 // than a Zen 5, docs/performance.md), so a figure names its CPU and the kernel widths it ran.
@@ -131,7 +141,8 @@ void add_host_context() {
   std::ifstream cpuinfo("/proc/cpuinfo");
   std::string line, name, family, model;
   const auto value = [&](const std::string& key, std::string& out) {
-    if (out.empty() && line.rfind(key, 0) == 0 && line.find(':') != std::string::npos) out = line.substr(line.find(':') + 2);
+    if (out.empty() && line.rfind(key, 0) == 0 && line.find(':') != std::string::npos)
+      out = line.substr(line.find(':') + 2);
   };
   while (std::getline(cpuinfo, line) && (name.empty() || family.empty() || model.empty())) {
     value("model name", name);

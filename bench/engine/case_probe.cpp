@@ -40,15 +40,17 @@ int main(int argc, char** argv) {
     // Every sub-contact after S steps (to diff two runs): key, type, normal, area, overlap, elastic energy.
     const SubContactArrays& s = contacts->sub_contacts();
     for (std::size_t i = 0; i < s.size(); ++i)
-      std::printf("%3d-%3d %016llx type %d n (%+.9f %+.9f %+.9f) area %.6e overlap %+.6e margin %.3e elastic %.6e\n", s.a[i],
-                  s.b[i], static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]), s.normal[i].x(),
-                  s.normal[i].y(), s.normal[i].z(), s.area[i], s.overlap[i], s.normal_margin[i], s.elastic[i]);
+      std::printf("%3d-%3d %016llx type %d n (%+.9f %+.9f %+.9f) area %.6e overlap %+.6e margin %.3e elastic %.6e\n",
+                  s.a[i], s.b[i], static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]),
+                  s.normal[i].x(), s.normal[i].y(), s.normal[i].z(), s.area[i], s.overlap[i], s.normal_margin[i],
+                  s.elastic[i]);
     return 0;
   }
   const World::UnbalancedRatios r = w.unbalanced_ratios();
-  std::printf("%ld steps, ratio max %.3e mean %.3e, worst block %d (|F| %.3e N, |T| %.3e N m, v %.3e m/s, w %.3e rad/s)\n",
-              static_cast<long>(rep.steps), r.max, r.mean, r.worst, w.unbalanced_force(r.worst).norm(),
-              w.unbalanced_torque(r.worst).norm(), w.velocity(r.worst).norm(), w.angular_velocity(r.worst).norm());
+  std::printf(
+      "%ld steps, ratio max %.3e mean %.3e, worst block %d (|F| %.3e N, |T| %.3e N m, v %.3e m/s, w %.3e rad/s)\n",
+      static_cast<long>(rep.steps), r.max, r.mean, r.worst, w.unbalanced_force(r.worst).norm(),
+      w.unbalanced_torque(r.worst).norm(), w.velocity(r.worst).norm(), w.angular_velocity(r.worst).norm());
   const BodyId worst = r.worst;
   if (std::getenv("PROBE_STATS")) {
     // Per step: sub-contacts whose key (a, b, feature) was not there the step before, and how many of them
@@ -81,24 +83,30 @@ int main(int argc, char** argv) {
       broken += (s.history[i].state & joints::kBrokenBridge) != 0;
       closed += s.overlap[i] > 0;
     }
-    std::printf("end: %zu sub-contacts, %zu closed, %zu residual, %zu broken bridge\n", s.size(), closed, residual, broken);
+    std::printf("end: %zu sub-contacts, %zu closed, %zu residual, %zu broken bridge\n", s.size(), closed, residual,
+                broken);
     return 0;
   }
   for (long k = 0; k < more; ++k) {
     w.step(rep.dt);
     const SubContactArrays& s = contacts->sub_contacts();
-    std::printf("step +%ld: block %d F (%.3e %.3e %.3e) T (%.3e %.3e %.3e) v (%.3e %.3e %.3e) w (%.3e %.3e %.3e) m %.3e I (%.3e %.3e %.3e)\n", k + 1, worst, w.unbalanced_force(worst).x(),
-                w.unbalanced_force(worst).y(), w.unbalanced_force(worst).z(), w.unbalanced_torque(worst).x(),
-                w.unbalanced_torque(worst).y(), w.unbalanced_torque(worst).z(), w.velocity(worst).x(), w.velocity(worst).y(),
-                w.velocity(worst).z(), w.angular_velocity(worst).x(), w.angular_velocity(worst).y(), w.angular_velocity(worst).z(),
-                w.mass(worst), w.principal_inertia(worst).x(), w.principal_inertia(worst).y(), w.principal_inertia(worst).z());
+    std::printf(
+        "step +%ld: block %d F (%.3e %.3e %.3e) T (%.3e %.3e %.3e) v (%.3e %.3e %.3e) w (%.3e %.3e %.3e) m %.3e I "
+        "(%.3e %.3e %.3e)\n",
+        k + 1, worst, w.unbalanced_force(worst).x(), w.unbalanced_force(worst).y(), w.unbalanced_force(worst).z(),
+        w.unbalanced_torque(worst).x(), w.unbalanced_torque(worst).y(), w.unbalanced_torque(worst).z(),
+        w.velocity(worst).x(), w.velocity(worst).y(), w.velocity(worst).z(), w.angular_velocity(worst).x(),
+        w.angular_velocity(worst).y(), w.angular_velocity(worst).z(), w.mass(worst), w.principal_inertia(worst).x(),
+        w.principal_inertia(worst).y(), w.principal_inertia(worst).z());
     if (std::getenv("PROBE_QUIET")) continue;
     for (std::size_t i = 0; i < s.size(); ++i) {
       if (s.a[i] != worst && s.b[i] != worst) continue;
-      std::printf("  %3d-%3d %016llx type %d n (%+.6f %+.6f %+.6f) area %.3e overlap %+.3e f (%+.3e %+.3e %+.3e) ev %d margin %.2e\n",
-                  s.a[i], s.b[i], static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]), s.normal[i].x(),
-                  s.normal[i].y(), s.normal[i].z(), s.area[i], s.overlap[i], s.force[i].x(), s.force[i].y(), s.force[i].z(),
-                  s.events[i], s.normal_margin[i]);
+      std::printf(
+          "  %3d-%3d %016llx type %d n (%+.6f %+.6f %+.6f) area %.3e overlap %+.3e f (%+.3e %+.3e %+.3e) ev %d margin "
+          "%.2e\n",
+          s.a[i], s.b[i], static_cast<unsigned long long>(s.feature[i]), static_cast<int>(s.type[i]), s.normal[i].x(),
+          s.normal[i].y(), s.normal[i].z(), s.area[i], s.overlap[i], s.force[i].x(), s.force[i].y(), s.force[i].z(),
+          s.events[i], s.normal_margin[i]);
     }
   }
 }

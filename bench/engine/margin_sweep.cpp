@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path out = argc > 1 ? argv[1] : "accuracy_out";
   const int largest = argc > 2 ? std::atoi(argv[2]) : 10;
   std::filesystem::create_directories(out);
-  io::CsvTable t({"n", "tolerance", "steps", "wall_s", "ms_per_step", "pair_tests_per_step", "energy_error", "joint_error",
-                  "converged"});
+  io::CsvTable t({"n", "tolerance", "steps", "wall_s", "ms_per_step", "pair_tests_per_step", "energy_error",
+                  "joint_error", "converged"});
   // One series per tolerance through the mass sizes: the lowest and leftmost series is the best trade.
   std::vector<double> tolerances = {1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3};
   std::vector<int> sizes = {3, 6};
@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
   if (argc > 3) tolerances = {std::atof(argv[3])}, sizes = {largest};
   const double update_distance = argc > 4 ? std::atof(argv[4]) : 1e-3;
   io::Chart chart;
-  chart.title = "Cut masses (3^3, 6^3, " + std::to_string(sizes.back()) + "^3) relaxing, d = 1 mm: normal-margin tolerance";
+  chart.title =
+      "Cut masses (3^3, 6^3, " + std::to_string(sizes.back()) + "^3) relaxing, d = 1 mm: normal-margin tolerance";
   chart.x_label = "wall time to converge [s] (cost)";
   chart.y_label = "worst lowest-joint force error [-]";
   chart.log_x = chart.log_y = true;
@@ -87,13 +88,15 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < tolerances.size(); ++i) {
       const double tol = tolerances[i];
       const MarginResult r = relax(n, tol, update_distance);
-      t.add_row({double(n), tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step, r.energy_error,
-                 r.joint_error, r.converged ? 1.0 : 0.0});
+      t.add_row({double(n), tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step,
+                 r.energy_error, r.joint_error, r.converged ? 1.0 : 0.0});
       chart.series[i].x.push_back(r.wall);
       chart.series[i].y.push_back(std::max(r.joint_error, 1e-9));
-      std::printf("n %2d d %.0e tol %.0e: %6.0f steps %7.2f s (%.3f ms/step) %9.1f pair tests/step, energy error %.2e, joint error %.2e%s\n",
-                  n, update_distance, tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step, r.energy_error,
-                  r.joint_error, r.converged ? "" : " (not converged)");
+      std::printf(
+          "n %2d d %.0e tol %.0e: %6.0f steps %7.2f s (%.3f ms/step) %9.1f pair tests/step, energy error %.2e, joint "
+          "error %.2e%s\n",
+          n, update_distance, tol, r.steps, r.wall, 1e3 * r.wall / std::max(1.0, r.steps), r.pair_tests_per_step,
+          r.energy_error, r.joint_error, r.converged ? "" : " (not converged)");
       std::fflush(stdout);
     }
   }

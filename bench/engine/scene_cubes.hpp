@@ -32,11 +32,11 @@ inline CubeScene cube_scene(int nx, int ny, int nz, std::uint64_t seed = 12345) 
     w.density = 2600.0;
     out.world.add_body(w);
   };
-  wall(Vec3(-1, -1, -1), Vec3(Lx + 1, Ly + 1, 0));       // floor
-  wall(Vec3(-1, -1, 0), Vec3(0, Ly + 1, height));        // x = 0
-  wall(Vec3(Lx, -1, 0), Vec3(Lx + 1, Ly + 1, height));   // x = Lx
-  wall(Vec3(0, -1, 0), Vec3(Lx, 0, height));             // y = 0
-  wall(Vec3(0, Ly, 0), Vec3(Lx, Ly + 1, height));        // y = Ly
+  wall(Vec3(-1, -1, -1), Vec3(Lx + 1, Ly + 1, 0));      // floor
+  wall(Vec3(-1, -1, 0), Vec3(0, Ly + 1, height));       // x = 0
+  wall(Vec3(Lx, -1, 0), Vec3(Lx + 1, Ly + 1, height));  // x = Lx
+  wall(Vec3(0, -1, 0), Vec3(Lx, 0, height));            // y = 0
+  wall(Vec3(0, Ly, 0), Vec3(Lx, Ly + 1, height));       // y = Ly
   Rng rng(seed);
   contact::NarrowPhase np;
   std::vector<contact::ConvexPolyhedron> placed(static_cast<std::size_t>(nx * ny * nz));

@@ -93,7 +93,8 @@ inline double rock_mass_closed_form_energy(int n, double density, double normal_
 inline std::map<std::pair<BodyId, BodyId>, double> lowest_joint_forces(const SubContactArrays& sc) {
   std::map<std::pair<BodyId, BodyId>, double> force;
   for (std::size_t s = 0; s < sc.size(); ++s)
-    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 && std::abs(sc.point[s].z() - 1.0) < 1e-3)
+    if (sc.type[s] == contact::ContactType::FaceFace && std::abs(sc.normal[s].z()) > 0.99 &&
+        std::abs(sc.point[s].z() - 1.0) < 1e-3)
       force[{sc.a[s], sc.b[s]}] += std::abs(sc.force[s].z());
   return force;
 }

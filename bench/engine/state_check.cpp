@@ -44,7 +44,9 @@ struct Hash {
     if (n) bytes(v.data(), n * sizeof(T));
   }
   template <class T>
-  void value(const T& v) { bytes(&v, sizeof v); }
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
 };
 
 std::uint64_t contact_hash(const ContactModelState& s) {
@@ -65,19 +67,22 @@ std::uint64_t contact_hash(const ContactModelState& s) {
   h.vec(c.normal_margin), h.vec(c.drift);
   h.vec(s.normal_old), h.vec(s.fresh), h.vec(s.keep), h.vec(s.detected_position);
   for (const Quat& q : s.detected_orientation) h.bytes(q.coeffs().data(), 4 * sizeof(double));
-  for (const blocks::Aabb& b : s.broad_phase_bounds) h.bytes(b.min.data(), 3 * sizeof(double)), h.bytes(b.max.data(), 3 * sizeof(double));
-  h.value(s.broad_phase_rebuilds), h.value(s.counters.pairs_tested), h.value(s.need_detection), h.value(s.first_evaluation);
+  for (const blocks::Aabb& b : s.broad_phase_bounds)
+    h.bytes(b.min.data(), 3 * sizeof(double)), h.bytes(b.max.data(), 3 * sizeof(double));
+  h.value(s.broad_phase_rebuilds), h.value(s.counters.pairs_tested), h.value(s.need_detection),
+      h.value(s.first_evaluation);
   h.value(s.detections), h.value(s.last_dt), h.value(s.elastic), h.value(s.friction), h.value(s.viscous);
   return h.h;
 }
 
 void print(const char* name, int steps, const World& w, const ContactModel& c, bool stats) {
   const EnergyLedger& e = w.energy();
-  std::printf("%-16s steps %4d world %016llx contacts %016llx sub %zu det %llu kin %a ela %a gra %a fri %a dam %a work %a\n",
-              name, steps, static_cast<unsigned long long>(w.state_hash()),
-              static_cast<unsigned long long>(contact_hash(c.export_state())), c.sub_contacts().size(),
-              static_cast<unsigned long long>(c.detections()), e.kinetic, e.elastic, e.gravity, e.friction, e.damping,
-              e.contact_work);
+  std::printf(
+      "%-16s steps %4d world %016llx contacts %016llx sub %zu det %llu kin %a ela %a gra %a fri %a dam %a work %a\n",
+      name, steps, static_cast<unsigned long long>(w.state_hash()),
+      static_cast<unsigned long long>(contact_hash(c.export_state())), c.sub_contacts().size(),
+      static_cast<unsigned long long>(c.detections()), e.kinetic, e.elastic, e.gravity, e.friction, e.damping,
+      e.contact_work);
   if (!stats) return;
   const SubContactArrays& s = c.sub_contacts();
   std::size_t open = 0, open_clean = 0, separated = 0;
@@ -90,8 +95,8 @@ void print(const char* name, int steps, const World& w, const ContactModel& c, b
     }
     if (s.events[k] & joints::kSeparated) ++separated;
   }
-  std::printf("  sub-contacts %zu: open %zu (no elastic shear %zu), separated last step %zu\n", s.size(), open, open_clean,
-              separated);
+  std::printf("  sub-contacts %zu: open %zu (no elastic shear %zu), separated last step %zu\n", s.size(), open,
+              open_clean, separated);
 }
 
 void rock_mass(const char* name, int n, double update_distance, int steps, bool bonded, bool stats) {

@@ -27,7 +27,8 @@ std::vector<JointPlane> planes(int n) {
 
 void BM_PyramidEnumeration(benchmark::State& state) {
   const std::vector<JointPlane> p = planes(int(state.range(0)));
-  const FreeSurface face{"face", {normal_from_dip(70, 180), normal_from_dip(10, 180)}, false, Vec3::Zero(), Vec3::Zero()};
+  const FreeSurface face{
+      "face", {normal_from_dip(70, 180), normal_from_dip(10, 180)}, false, Vec3::Zero(), Vec3::Zero()};
   for (auto _ : state) benchmark::DoNotOptimize(analyze_pyramids(p, face, Vec3(0, 0, -1)));
   state.SetItemsProcessed(state.iterations() * (int64_t(1) << state.range(0)));
 }

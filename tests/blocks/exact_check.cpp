@@ -32,7 +32,8 @@ std::string exact_check(const Polyhedron& p, double tol) {
   for (const Face& f : F)
     for (std::size_t k = 0; k < f.loop.size(); ++k) ++edges[{f.loop[k], f.loop[(k + 1) % f.loop.size()]}];
   for (const auto& [e, c] : edges)
-    if (c != 1 || edges.count({e.second, e.first}) != 1) return "not closed at edge " + std::to_string(e.first) + "-" + std::to_string(e.second);
+    if (c != 1 || edges.count({e.second, e.first}) != 1)
+      return "not closed at edge " + std::to_string(e.first) + "-" + std::to_string(e.second);
   // Exact volume (divergence theorem over fan triangles about vertex 0) must be positive.
   Q vol6 = 0;
   const QP o = q(V[0]);

@@ -51,7 +51,8 @@ void expect_all_valid(const Model& m) {
 TEST(Cut, OrthogonalSetsExactCount) {
   // Planes at 0.5 + k (x, y) and 0.5 + 2k (z) inside a 10 m cube: 10, 10 and 5 planes -> 11 x 11 x 6 blocks.
   ModelSettings s = box_model(Vec3(10, 10, 10));
-  s.joint_sets = {joint_set(90, 90, 1, Vec3::Constant(0.5)), joint_set(90, 0, 1, Vec3::Constant(0.5)), joint_set(0, 0, 2, Vec3::Constant(0.5))};
+  s.joint_sets = {joint_set(90, 90, 1, Vec3::Constant(0.5)), joint_set(90, 0, 1, Vec3::Constant(0.5)),
+                  joint_set(0, 0, 2, Vec3::Constant(0.5))};
   const Model m = cut(s, 1);
   EXPECT_EQ(m.blocks.size(), 11u * 11u * 6u);
   EXPECT_NEAR(total_volume(m), 1000.0, 1e-10 * 1000.0);
@@ -62,7 +63,8 @@ TEST(Cut, OrthogonalSetsExactCount) {
 TEST(Cut, PlanesThroughDomainFacesAndVerticesDoNotCut) {
   // Origin 0: planes at 0, 1, ..., 10; those at 0 and 10 coincide with the domain faces -> 10 x 10 x 5.
   ModelSettings s = box_model(Vec3(10, 10, 10));
-  s.joint_sets = {joint_set(90, 90, 1, Vec3::Zero()), joint_set(90, 0, 1, Vec3::Zero()), joint_set(0, 0, 2, Vec3::Zero())};
+  s.joint_sets = {joint_set(90, 90, 1, Vec3::Zero()), joint_set(90, 0, 1, Vec3::Zero()),
+                  joint_set(0, 0, 2, Vec3::Zero())};
   const Model m = cut(s, 1);
   EXPECT_EQ(m.blocks.size(), 500u);
   expect_all_valid(m);

@@ -12,7 +12,10 @@
 namespace talus::blocks {
 namespace {
 
-Mat3 rotation() { return (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(-1.1, Vec3::UnitX())).toRotationMatrix(); }
+Mat3 rotation() {
+  return (Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()) * Eigen::AngleAxisd(-1.1, Vec3::UnitX()))
+      .toRotationMatrix();
+}
 
 // Box a x b x c: V = abc, centroid at the centre, I_xx = V (b^2 + c^2) / 12 (unit density).
 TEST(MassProperties, BoxRotatedAndTranslated) {
@@ -36,11 +39,13 @@ TEST(MassProperties, BoxRotatedAndTranslated) {
 // inertia I = tr(C) Id - C.
 TEST(MassProperties, TetrahedronRotatedAndTranslated) {
   const double a = 1.5, b = 2.0, c = 3.5;
-  const Polyhedron tet = Polyhedron::from_points({Vec3::Zero(), a * Vec3::UnitX(), b * Vec3::UnitY(), c * Vec3::UnitZ()}, 1e-12);
+  const Polyhedron tet =
+      Polyhedron::from_points({Vec3::Zero(), a * Vec3::UnitX(), b * Vec3::UnitY(), c * Vec3::UnitZ()}, 1e-12);
   ASSERT_EQ(tet.faces().size(), 4u);
   const double V = a * b * c / 6.0;
   Mat3 C;
-  C << 3 * a * a / 80, -a * b / 80, -a * c / 80, -a * b / 80, 3 * b * b / 80, -b * c / 80, -a * c / 80, -b * c / 80, 3 * c * c / 80;
+  C << 3 * a * a / 80, -a * b / 80, -a * c / 80, -a * b / 80, 3 * b * b / 80, -b * c / 80, -a * c / 80, -b * c / 80,
+      3 * c * c / 80;
   C *= V;
   const Mat3 I0 = C.trace() * Mat3::Identity() - C;
   const Mat3 R = rotation();
@@ -62,11 +67,12 @@ TEST(Builders, FromPointsMergesCoplanarTrianglesAndDropsInteriorPoints) {
   EXPECT_EQ(p.validate(1e-12), "");
   EXPECT_EQ(test::exact_check(p, 1e-12), "");
   EXPECT_NEAR(p.volume(), 1.0, 1e-14);
-  EXPECT_THROW(Polyhedron::from_points({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}, 1e-12), InputError);
+  EXPECT_THROW(Polyhedron::from_points({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0)}, 1e-12),
+               InputError);
 }
 
 TEST(Builders, FromHalfspacesKeepsInputPlanesAndRejectsUnbounded) {
-  std::vector<Plane> planes = {{Vec3::UnitX(), 1}, {-Vec3::UnitX(), 0}, {Vec3::UnitY(), 2}, {-Vec3::UnitY(), 0},
+  std::vector<Plane> planes = {{Vec3::UnitX(), 1}, {-Vec3::UnitX(), 0}, {Vec3::UnitY(), 2},  {-Vec3::UnitY(), 0},
                                {Vec3::UnitZ(), 3}, {-Vec3::UnitZ(), 0}, {Vec3(1, 1, 1), 100}};  // last one redundant
   const Polyhedron p = Polyhedron::from_halfspaces(planes, 1e-12);
   EXPECT_EQ(p.faces().size(), 6u);
@@ -76,8 +82,13 @@ TEST(Builders, FromHalfspacesKeepsInputPlanesAndRejectsUnbounded) {
   planes.pop_back();
   planes.erase(planes.begin());  // no x <= 1 and no x + y + z <= 100: unbounded
   EXPECT_THROW(Polyhedron::from_halfspaces(planes, 1e-12), InputError);
-  EXPECT_THROW(Polyhedron::from_halfspaces({{Vec3::UnitX(), -1}, {-Vec3::UnitX(), -1}, {Vec3::UnitY(), 1}, {-Vec3::UnitY(), 1},
-                                            {Vec3::UnitZ(), 1}, {-Vec3::UnitZ(), 1}}, 1e-12),
+  EXPECT_THROW(Polyhedron::from_halfspaces({{Vec3::UnitX(), -1},
+                                            {-Vec3::UnitX(), -1},
+                                            {Vec3::UnitY(), 1},
+                                            {-Vec3::UnitY(), 1},
+                                            {Vec3::UnitZ(), 1},
+                                            {-Vec3::UnitZ(), 1}},
+                                           1e-12),
                InputError);  // empty: x <= -1 and x >= 1
 }
 
@@ -128,10 +139,10 @@ TEST(Split, PlaneTouchingVertexEdgeOrFaceDoesNotCut) {
   const Polyhedron cube = Polyhedron::box(Vec3::Zero(), Vec3::Ones());
   const double tol = 1e-9;
   const Vec3 n = Vec3(1, 1, 1).normalized();
-  EXPECT_FALSE(split(cube, Plane{n, 0.0}, tol).was_cut());                        // through vertex 0
+  EXPECT_FALSE(split(cube, Plane{n, 0.0}, tol).was_cut());                           // through vertex 0
   EXPECT_FALSE(split(cube, Plane{Vec3(1, 1, 0).normalized(), 0.0}, tol).was_cut());  // through an edge
-  EXPECT_FALSE(split(cube, Plane{Vec3::UnitZ(), 1.0}, tol).was_cut());              // through a face
-  EXPECT_FALSE(split(cube, Plane{Vec3::UnitZ(), 1.0 - 0.5 * tol}, tol).was_cut());  // within tolerance of a face
+  EXPECT_FALSE(split(cube, Plane{Vec3::UnitZ(), 1.0}, tol).was_cut());               // through a face
+  EXPECT_FALSE(split(cube, Plane{Vec3::UnitZ(), 1.0 - 0.5 * tol}, tol).was_cut());   // within tolerance of a face
   const SplitResult r = split(cube, Plane{Vec3::UnitZ(), 1.0}, tol);
   EXPECT_TRUE(r.above.empty());
   EXPECT_NEAR(r.below.volume(), 1.0, 1e-15);
@@ -170,7 +181,7 @@ TEST(Classify, ExactFallbackAgreesWithExactSign) {
 TEST(Polygon, DiscOverlapClosedForms) {
   const std::vector<Vec3> sq = {Vec3(-5, -5, 0), Vec3(5, -5, 0), Vec3(5, 5, 0), Vec3(-5, 5, 0)};
   EXPECT_NEAR(polygon_disc_overlap(sq, Vec3::Zero(), 2.0), kPi * 4.0, 1e-12);  // disc inside
-  EXPECT_NEAR(polygon_disc_overlap(sq, Vec3::Zero(), 100.0), 100.0, 1e-11);     // square inside
+  EXPECT_NEAR(polygon_disc_overlap(sq, Vec3::Zero(), 100.0), 100.0, 1e-11);    // square inside
   // Disc of radius 2 centred 1 m from the edge x = 5: area inside = pi r^2 - segment, segment area
   // r^2 acos(d/r) - d sqrt(r^2 - d^2) with d = 1.
   const double seg = 4.0 * std::acos(0.5) - std::sqrt(3.0);
@@ -204,9 +215,9 @@ TEST(Split, RandomPlanesThroughVerticesEdgesAndFaces) {
     const int a = int(rng.uniform() * V.size()), b = int(rng.uniform() * V.size()), c = int(rng.uniform() * V.size());
     Vec3 n;
     const int kind = trial % 3;
-    if (kind == 0 || a == b) n = rng.unit_vector();                              // through vertex a
+    if (kind == 0 || a == b) n = rng.unit_vector();                                      // through vertex a
     else if (kind == 1 || c == a || c == b) n = (V[b] - V[a]).cross(rng.unit_vector());  // through a and b
-    else n = (V[b] - V[a]).cross(V[c] - V[a]);                                 // through a, b, c
+    else n = (V[b] - V[a]).cross(V[c] - V[a]);                                           // through a, b, c
     if (n.norm() < 1e-6) continue;
     n.normalize();
     const SplitResult r = split(p, Plane{n, n.dot(V[a])}, tol);

@@ -114,9 +114,12 @@ TEST(ReadBlocks, RangeErrorsNameFileLineAndKey) {
   expect_error(box + "[[joint_set]]\ndip = 10\ndip_direction = 0\nspacing = 0\n", "joint_set[0].spacing", 7);
   expect_error(box + "[[joint_set]]\ndip = 95\ndip_direction = 0\nspacing = 1\n", "joint_set[0].dip", 5);
   expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 360\nspacing = 1\n", "joint_set[0].dip_direction", 6);
-  expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 0\nspacing = 1\npersistence = 0\n", "joint_set[0].persistence", 8);
-  expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 0\nspacing = 1\nfriction_angle = 90\n", "joint_set[0].friction_angle", 8);
-  expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 0\nspacing = 1\nshear_stiffness = 0\n", "joint_set[0].shear_stiffness", 8);
+  expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 0\nspacing = 1\npersistence = 0\n",
+               "joint_set[0].persistence", 8);
+  expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 0\nspacing = 1\nfriction_angle = 90\n",
+               "joint_set[0].friction_angle", 8);
+  expect_error(box + "[[joint_set]]\ndip = 9\ndip_direction = 0\nspacing = 1\nshear_stiffness = 0\n",
+               "joint_set[0].shear_stiffness", 8);
   expect_error("[domain]\nmin = [0, 0, 0]\nmax = [1, 0, 1]\n", "domain.max", 3);
   expect_error(box + "colour = 3\n", "domain.colour", 4);
   expect_error(box + "[cut]\ntolerance = 0\n", "cut.tolerance", 5);
@@ -124,8 +127,12 @@ TEST(ReadBlocks, RangeErrorsNameFileLineAndKey) {
 }
 
 TEST(ReadBlocks, CsvPolygons) {
-  write_file("polys.csv", "polygon,x,y,z,aperture\na,0,0,5,0.001\na,4,0,5,0.001\na,0,4,5,0.001\nb,0,0,1\nb,1,0,1\nb,1,1,1\nb,0,1,1\n");
-  const Case c = read("[domain]\nmin = [0, 0, 0]\nmax = [10, 10, 10]\n[[fracture]]\ncenter = [1, 1, 1]\nradius = 1\ndip = 0\ndip_direction = 0\n[[fracture]]\ncsv = \"polys.csv\"\n");
+  write_file(
+      "polys.csv",
+      "polygon,x,y,z,aperture\na,0,0,5,0.001\na,4,0,5,0.001\na,0,4,5,0.001\nb,0,0,1\nb,1,0,1\nb,1,1,1\nb,0,1,1\n");
+  const Case c = read(
+      "[domain]\nmin = [0, 0, 0]\nmax = [10, 10, 10]\n[[fracture]]\ncenter = [1, 1, 1]\nradius = 1\ndip = "
+      "0\ndip_direction = 0\n[[fracture]]\ncsv = \"polys.csv\"\n");
   ASSERT_EQ(c.model.fractures.size(), 3u);
   EXPECT_TRUE(c.model.fractures[0].polygon.empty());
   ASSERT_EQ(c.model.fractures[1].polygon.size(), 3u);

@@ -27,7 +27,8 @@ class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("talus_test_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ =
+        fs::temp_directory_path() / ("talus_test_cli_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -106,14 +107,15 @@ TEST_F(Cli, CaseWithoutStagesIsBadInput) {
 }
 
 TEST_F(Cli, BadCommandLineIsBadInput) {
-  EXPECT_EQ(talus("").code, 2);                    // no subcommand
-  EXPECT_EQ(talus("frobnicate x.toml").code, 2);   // unknown subcommand
+  EXPECT_EQ(talus("").code, 2);                        // no subcommand
+  EXPECT_EQ(talus("frobnicate x.toml").code, 2);       // unknown subcommand
   EXPECT_EQ(talus("run x.toml --threads 0").code, 2);  // out of range option
 }
 
 TEST_F(Cli, SetOverridesNestedKeyAndIsEchoedInSummary) {
   write("c.toml", "seed = 4\n[case]\nname = \"before\"\nstages = [\"cut\"]\n");
-  const Result r = talus("check c.toml --set case.name=after --set 'case.description=\"two words\"' --set seed=9 --json s.json");
+  const Result r =
+      talus("check c.toml --set case.name=after --set 'case.description=\"two words\"' --set seed=9 --json s.json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("'after'"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(slurp(dir_ / "s.json"));
@@ -232,7 +234,8 @@ TEST_F(Cli, DefaultCaseRunsAndWritesResults) {
 // relaxation kicked itself into a limit cycle (unbalanced ratio 1.4e-3 after 200,000 steps). It now
 // converges in 4,050 steps; the step limit 20,000 keeps a failure short.
 TEST_F(Cli, DefaultMassWithPersistentJointsRelaxes) {
-  const Result r = talus("run " TALUS_SOURCE_DIR "/cases/default.toml --quiet --out p --set joint_set[2].persistence=1 "
+  const Result r = talus("run " TALUS_SOURCE_DIR
+                         "/cases/default.toml --quiet --out p --set joint_set[2].persistence=1 "
                          "--set mechanics.max_steps=20000");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(dir_ / "p" / "summary.json"));
@@ -248,7 +251,8 @@ TEST_F(Cli, DefaultMassWithPersistentJointsRelaxes) {
 // The incremental contact update (geometry_update_distance > 0) is not verified on masses with bonded rock
 // bridges (docs/engine.md, "Limitation: masses with rock bridges"): a run that asks for it is warned.
 TEST_F(Cli, GeometryUpdateDistanceOnRockBridgesIsWarned) {
-  const Result r = talus("run " TALUS_SOURCE_DIR "/cases/default.toml --quiet --out w --set mechanics.max_steps=5 "
+  const Result r = talus("run " TALUS_SOURCE_DIR
+                         "/cases/default.toml --quiet --out w --set mechanics.max_steps=5 "
                          "--set mechanics.geometry_update_distance=0.001");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(dir_ / "w" / "summary.json"));
@@ -257,7 +261,8 @@ TEST_F(Cli, GeometryUpdateDistanceOnRockBridgesIsWarned) {
   EXPECT_NE(w.find("geometry_update_distance = 0.001 m"), std::string::npos) << w;
   EXPECT_NE(w.find("rock bridges"), std::string::npos) << w;
   // The default (d = 0) and persistent joints are not warned about.
-  const Result q = talus("run " TALUS_SOURCE_DIR "/cases/default.toml --quiet --out q --set mechanics.max_steps=5 "
+  const Result q = talus("run " TALUS_SOURCE_DIR
+                         "/cases/default.toml --quiet --out q --set mechanics.max_steps=5 "
                          "--set mechanics.geometry_update_distance=0.001 --set joint_set[2].persistence=1");
   ASSERT_EQ(q.code, 0) << q.err;
   const auto k = nlohmann::json::parse(slurp(dir_ / "q" / "summary.json"));

@@ -43,13 +43,15 @@ inline blocks::Polyhedron hull_of(const std::vector<Vec3>& pts) {
         if (seen) continue;
         normals.push_back(nrm);
         std::vector<int> on;
-        for (int q = 0; q < n; ++q) if (std::abs(nrm.dot(pts[q] - pts[i])) <= tol) on.push_back(q);
+        for (int q = 0; q < n; ++q)
+          if (std::abs(nrm.dot(pts[q] - pts[i])) <= tol) on.push_back(q);
         Vec3 c = Vec3::Zero();
         for (int q : on) c += pts[q];
         c /= double(on.size());
         const Vec3 t1 = (pts[on[0]] - c).normalized(), t2 = nrm.cross(t1);
         std::sort(on.begin(), on.end(), [&](int x, int y) {
-          return std::atan2(t2.dot(pts[x] - c), t1.dot(pts[x] - c)) < std::atan2(t2.dot(pts[y] - c), t1.dot(pts[y] - c));
+          return std::atan2(t2.dot(pts[x] - c), t1.dot(pts[x] - c)) <
+              std::atan2(t2.dot(pts[y] - c), t1.dot(pts[y] - c));
         });
         blocks::Face f;
         f.loop = on;

@@ -31,8 +31,10 @@ std::vector<BodyPair> definition(const std::vector<Aabb>& b, double range) {
   for (int i = 0; i < int(b.size()); ++i)
     for (int j = i + 1; j < int(b.size()); ++j) {
       Aabb x = b[i], y = b[j];
-      x.min.array() -= range / 2; x.max.array() += range / 2;
-      y.min.array() -= range / 2; y.max.array() += range / 2;
+      x.min.array() -= range / 2;
+      x.max.array() += range / 2;
+      y.min.array() -= range / 2;
+      y.max.array() += range / 2;
       if (x.overlaps(y)) out.push_back({i, j});
     }
   return out;

@@ -62,7 +62,8 @@ struct Pair {
 
 Pair random_pair(Rng& rng) {
   const auto shape = [&]() {
-    if (rng.uniform() < 0.5) return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
+    if (rng.uniform() < 0.5)
+      return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
     return test::random_polyhedron(rng, 10, Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
   };
   const ConvexPolyhedron la = shape(), lb = shape();
@@ -134,9 +135,10 @@ TEST(NarrowAccuracy, RandomPairsAgainstExactReference) {
     gjk_fallbacks += g.fallback;
   }
   std::printf("pairs %d: overlapping %d separated %d\n", kRandomPairs, overlapping, separated);
-  std::printf("common_plane: max |gap-ref|/L %.3g, max |sep(n)-gap|/L %.3g, normal ties %d, point excess/L %.3g,"
-              " max (ref-gap)/L separated %.3g\n",
-              cp_gap_err, cp_sep_err, normal_ties, cp_point_excess, cp_sep_under);
+  std::printf(
+      "common_plane: max |gap-ref|/L %.3g, max |sep(n)-gap|/L %.3g, normal ties %d, point excess/L %.3g,"
+      " max (ref-gap)/L separated %.3g\n",
+      cp_gap_err, cp_sep_err, normal_ties, cp_point_excess, cp_sep_under);
   std::printf("gjk: checked %d fallbacks %d max |gap-ref|/L %.3g max angle %.3g rad\n", gjk_checked, gjk_fallbacks,
               gjk_gap_err, gjk_angle);
   EXPECT_LT(cp_gap_err, 1e-9);
@@ -205,9 +207,10 @@ TEST(NarrowAccuracy, FaceFacePairsArea) {
     ASSERT_TRUE(gj.detect(0, a, 1, b, mg));
     gjk_fallbacks += int(gj.counters().fallbacks);
   }
-  std::printf("face-face %d: max area err/L^2 %.3g, centroid err/L %.3g, sub-contact gap err/L %.3g, gjk fallbacks %d\n",
-              kFacePairs, area_err, point_err, gap_err, gjk_fallbacks);
-  EXPECT_LT(area_err, 1e-9);   // both are the exact polygon intersection; rounding only
+  std::printf(
+      "face-face %d: max area err/L^2 %.3g, centroid err/L %.3g, sub-contact gap err/L %.3g, gjk fallbacks %d\n",
+      kFacePairs, area_err, point_err, gap_err, gjk_fallbacks);
+  EXPECT_LT(area_err, 1e-9);  // both are the exact polygon intersection; rounding only
   EXPECT_LT(point_err, 1e-9);
   EXPECT_LT(gap_err, 1e-9);
   EXPECT_EQ(gjk_fallbacks, kFacePairs);  // coplanar faces are always handed to the common plane

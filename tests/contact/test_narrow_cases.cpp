@@ -42,7 +42,10 @@ void expect_finite(const Manifold& m) {
 void expect_uniform_pressure_resultant(const Manifold& m, const Vec3& centroid, double area, double tol) {
   double w = 0;
   Vec3 first = Vec3::Zero();
-  for (const SubContact& p : m.points) { w += p.area; first += p.area * p.point; }
+  for (const SubContact& p : m.points) {
+    w += p.area;
+    first += p.area * p.point;
+  }
   EXPECT_NEAR(w, area, tol);
   EXPECT_NEAR(m.area, area, tol);
   EXPECT_LT((first - area * centroid).norm(), tol);
@@ -166,8 +169,11 @@ TEST(NarrowCases, GjkGivesUpOnALoopingEpaAndFallsBackToTheCommonPlane) {
   // moved along (1, 1, 1), which keeps that plane). libccd's EPA cycled between two corners of the flat
   // facet of the Minkowski difference forever; now the support budget ends it and the pair falls back.
   const std::vector<Vec3> pa = {{0, 0, 0}, {0, 0, 1}, {0, 1, 0.375}, {0.25, 0.25, -12.5}, {5.625, 5.625, 5.625}};
-  const std::vector<Vec3> pb = {{5.625, -11.625, -12.5}, {5.625, 5.625, 5.625}, {5.625, 5.625, -12.5},
-                                {-12.25, -12.5, -12.5}, {-12.5, -12.5, -12.5}};
+  const std::vector<Vec3> pb = {{5.625, -11.625, -12.5},
+                                {5.625, 5.625, 5.625},
+                                {5.625, 5.625, -12.5},
+                                {-12.25, -12.5, -12.5},
+                                {-12.5, -12.5, -12.5}};
   const blocks::Polyhedron ba = blocks::Polyhedron::from_points(pa, 1e-9);
   const blocks::Polyhedron bb = blocks::Polyhedron::from_points(pb, 1e-9);
   const Vec3 ca = ba.mass_properties().centroid, cb = bb.mass_properties().centroid;
@@ -431,7 +437,8 @@ TEST(NarrowCases, SubContactIdsAreUniqueInEveryManifoldOfACutMass) {
         ++contacts;
         edge_stretches += m.type == ContactType::EdgeFace;
         std::set<std::uint64_t> ids;
-        for (const SubContact& p : m.points) EXPECT_TRUE(ids.insert(p.feature).second) << "amp " << amp << " pair " << i << " " << j;
+        for (const SubContact& p : m.points)
+          EXPECT_TRUE(ids.insert(p.feature).second) << "amp " << amp << " pair " << i << " " << j;
       }
     // 54 face, 72 edge and 32 corner neighbours touch exactly; a perturbation opens gaps at most edge and
     // corner ties (these draws keep 60 or more contacts).

@@ -48,14 +48,20 @@ bool reference_common_plane(const ConvexPolyhedron& a, const ConvexPolyhedron& b
     for (const Vec3& v : b.vertices) lo = std::min(lo, a.face_normals[f].dot(v));
     const double sep = lo - a.face_offsets[f];
     if (sep > range) return false;
-    if (sep > best) { best = sep; best_n = a.face_normals[f]; }
+    if (sep > best) {
+      best = sep;
+      best_n = a.face_normals[f];
+    }
   }
   for (std::size_t f = 0; f < b.face_normals.size(); ++f) {
     double lo = 1e300;
     for (const Vec3& v : a.vertices) lo = std::min(lo, b.face_normals[f].dot(v));
     const double sep = lo - b.face_offsets[f];
     if (sep > range) return false;
-    if (sep > best) { best = sep; best_n = -b.face_normals[f]; }
+    if (sep > best) {
+      best = sep;
+      best_n = -b.face_normals[f];
+    }
   }
   const double margin = 1e-9 * (a.radius + b.radius);
   for (const Edge& ei : a.topology->edges) {
@@ -74,7 +80,10 @@ bool reference_common_plane(const ConvexPolyhedron& a, const ConvexPolyhedron& b
       const double len = n.norm();
       const double sep = n.dot(pb - pa) / len;
       if (sep > range) return false;
-      if (sep > best + margin) { best = sep; best_n = n / len; }
+      if (sep > best + margin) {
+        best = sep;
+        best_n = n / len;
+      }
     }
   }
   if (!(best <= range)) return false;
@@ -130,7 +139,7 @@ struct Comparison {
       EXPECT_NEAR(m.points[k].gap, r.points[k].gap, tol) << what << " " << index;
       EXPECT_NEAR(m.points[k].area, r.points[k].area, tol * L) << what << " " << index;
       same = same && m.points[k].point == r.points[k].point && m.points[k].gap == r.points[k].gap &&
-             m.points[k].area == r.points[k].area;
+          m.points[k].area == r.points[k].area;
     }
     for (std::size_t k = 0; k < m.polygon.size(); ++k)
       EXPECT_LT((m.polygon[k] - r.polygon[k]).norm(), tol) << what << " " << index;
@@ -145,8 +154,10 @@ TEST(NarrowSearch, RandomPairsMatchPlainSearch) {
   Comparison c;
   for (int i = 0; i < 10000; ++i) {
     const auto shape = [&]() {
-      if (rng.uniform() < 0.5) return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
-      return test::random_polyhedron(rng, 10, Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
+      if (rng.uniform() < 0.5)
+        return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
+      return test::random_polyhedron(rng, 10,
+                                     Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
     };
     const ConvexPolyhedron la = shape(), lb = shape();
     const ConvexPolyhedron a = at(la, Vec3::Zero(), test::random_rotation(rng));
@@ -189,7 +200,8 @@ TEST(NarrowSearch, DenseAssemblyPairsMatchPlainSearch) {
 /// bit, including the normal margin. On a CPU without AVX2 both runs take the scalar path.
 bool same_bits(const Manifold& x, const Manifold& y) {
   if (!(x.type == y.type && x.normal == y.normal && x.gap == y.gap && x.area == y.area &&
-        x.normal_margin == y.normal_margin && x.points.size() == y.points.size() && x.polygon.size() == y.polygon.size()))
+        x.normal_margin == y.normal_margin && x.points.size() == y.points.size() &&
+        x.polygon.size() == y.polygon.size()))
     return false;
   for (std::size_t k = 0; k < x.points.size(); ++k)
     if (!(x.points[k].feature == y.points[k].feature && x.points[k].point == y.points[k].point &&
@@ -221,7 +233,8 @@ TEST(NarrowSearch, SimdAndScalarGaussMapTestsAreBitwiseEqual) {
   for (int i = 0; i < 3000; ++i) {
     // Boxes (6 faces: the AVX2 path) and 6-point hulls (at most 8 faces), near one another.
     const auto shape = [&]() {
-      if (rng.uniform() < 0.6) return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
+      if (rng.uniform() < 0.6)
+        return test::box_shape(Vec3(rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7), rng.uniform(0.3, 0.7)));
       return test::random_polyhedron(rng, 6, Vec3(rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7), rng.uniform(0.4, 0.7)));
     };
     const ConvexPolyhedron la = shape(), lb = shape();

@@ -90,7 +90,8 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave) {
   for (int trial = 0; trial < 2000; ++trial) {
     const Vec3 base(10.5, 9.5, 5.5), offset(rng.uniform(-1e-11, 1e-11), rng.uniform(-1e-11, 1e-11), 0.0);
     // Interaction range 2 mm, as the engine's with d = 1 mm.
-    const Manifold m = detect(at(kCube, base, tiny_turn()), at(kCube, base + Vec3(1, 1, 1 - 1e-5) + offset, tiny_turn()), 2e-3);
+    const Manifold m =
+        detect(at(kCube, base, tiny_turn()), at(kCube, base + Vec3(1, 1, 1 - 1e-5) + offset, tiny_turn()), 2e-3);
     worst = std::max(worst, m.normal_margin);
     EXPECT_GT(m.gap, -1.1e-5) << trial;  // never deeper than the z overlap
   }
@@ -108,24 +109,22 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
   // an axis also against the interaction range, the narrow phase reported the overlapping pair separated
   // (97 times in that run): the cube lost its contact for a step, and the kick set it rocking, 65 percent
   // short of the closed-form slide.
-  const std::vector<Vec3> plate_vertices = {
-      Vec3(-0x1.fb67ae8584cabp+1, -0x1.7ffffffffffffp+0, 0x1.224c28bd3d9a8p+0),
-      Vec3(0x1.7b67ae8584cadp+1, -0x1.7ffffffffffffp+0, -0x1.6ed9eba161329p+1),
-      Vec3(-0x1.fb67ae8584cabp+1, 0x1.7ffffffffffffp+0, 0x1.224c28bd3d9a8p+0),
-      Vec3(0x1.7b67ae8584cadp+1, 0x1.7ffffffffffffp+0, -0x1.6ed9eba161329p+1),
-      Vec3(-0x1.bb67ae8584cabp+1, -0x1.7ffffffffffffp+0, 0x1.ffffffffffffep+0),
-      Vec3(0x1.bb67ae8584cacp+1, -0x1.7ffffffffffffp+0, -0x1.ffffffffffffdp+0),
-      Vec3(-0x1.bb67ae8584cabp+1, 0x1.7ffffffffffffp+0, 0x1.ffffffffffffep+0),
-      Vec3(0x1.bb67ae8584cacp+1, 0x1.7ffffffffffffp+0, -0x1.ffffffffffffdp+0)};
-  const std::vector<Vec3> cube_vertices = {
-      Vec3(-0x1.026a9f6b3370ep+1, -0x1.fffffffffcd44p-2, 0x1.2a63b7202a918p+0),
-      Vec3(-0x1.2721ee77283ebp+0, -0x1.0000000000a3cp-1, 0x1.54c59afde0b65p-1),
-      Vec3(-0x1.026a9f6b32f58p+1, 0x1.000000000195dp-1, 0x1.2a63b7202a031p+0),
-      Vec3(-0x1.2721ee7727481p+0, 0x1.fffffffffeb86p-2, 0x1.54c59afddf997p-1),
-      Vec3(-0x1.84d455352cab5p+0, -0x1.fffffffffcd42p-2, 0x1.040b83bfb49a4p+1),
-      Vec3(-0x1.4e4209abdc108p-1, -0x1.0000000000a3bp-1, 0x1.88161dde2efe3p+0),
-      Vec3(-0x1.84d455352bb4bp+0, 0x1.000000000195ep-1, 0x1.040b83bfb453p+1),
-      Vec3(-0x1.4e4209abda234p-1, 0x1.fffffffffeb88p-2, 0x1.88161dde2e6fcp+0)};
+  const std::vector<Vec3> plate_vertices = {Vec3(-0x1.fb67ae8584cabp+1, -0x1.7ffffffffffffp+0, 0x1.224c28bd3d9a8p+0),
+                                            Vec3(0x1.7b67ae8584cadp+1, -0x1.7ffffffffffffp+0, -0x1.6ed9eba161329p+1),
+                                            Vec3(-0x1.fb67ae8584cabp+1, 0x1.7ffffffffffffp+0, 0x1.224c28bd3d9a8p+0),
+                                            Vec3(0x1.7b67ae8584cadp+1, 0x1.7ffffffffffffp+0, -0x1.6ed9eba161329p+1),
+                                            Vec3(-0x1.bb67ae8584cabp+1, -0x1.7ffffffffffffp+0, 0x1.ffffffffffffep+0),
+                                            Vec3(0x1.bb67ae8584cacp+1, -0x1.7ffffffffffffp+0, -0x1.ffffffffffffdp+0),
+                                            Vec3(-0x1.bb67ae8584cabp+1, 0x1.7ffffffffffffp+0, 0x1.ffffffffffffep+0),
+                                            Vec3(0x1.bb67ae8584cacp+1, 0x1.7ffffffffffffp+0, -0x1.ffffffffffffdp+0)};
+  const std::vector<Vec3> cube_vertices = {Vec3(-0x1.026a9f6b3370ep+1, -0x1.fffffffffcd44p-2, 0x1.2a63b7202a918p+0),
+                                           Vec3(-0x1.2721ee77283ebp+0, -0x1.0000000000a3cp-1, 0x1.54c59afde0b65p-1),
+                                           Vec3(-0x1.026a9f6b32f58p+1, 0x1.000000000195dp-1, 0x1.2a63b7202a031p+0),
+                                           Vec3(-0x1.2721ee7727481p+0, 0x1.fffffffffeb86p-2, 0x1.54c59afddf997p-1),
+                                           Vec3(-0x1.84d455352cab5p+0, -0x1.fffffffffcd42p-2, 0x1.040b83bfb49a4p+1),
+                                           Vec3(-0x1.4e4209abdc108p-1, -0x1.0000000000a3bp-1, 0x1.88161dde2efe3p+0),
+                                           Vec3(-0x1.84d455352bb4bp+0, 0x1.000000000195ep-1, 0x1.040b83bfb453p+1),
+                                           Vec3(-0x1.4e4209abda234p-1, 0x1.fffffffffeb88p-2, 0x1.88161dde2e6fcp+0)};
   const Vec3 plate_centre(-0x1.0000000000003p-2, 0x1.5555555555554p-57, -0x1.bb67ae8584ca9p-2);
   const Vec3 cube_centre(-0x1.55fb21d629f9bp+0, 0x1.e4306b3157274p-43, 0x1.593cea7f2c80ap+0);
   const auto shape = [](const std::vector<Vec3>& vertices, const Vec3& centre) {
@@ -134,7 +133,8 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
     std::vector<blocks::Face> faces = box.faces();
     for (blocks::Face& f : faces) {
       const Vec3& p0 = vertices[std::size_t(f.loop[0])];
-      f.plane.normal = (vertices[std::size_t(f.loop[1])] - p0).cross(vertices[std::size_t(f.loop[3])] - p0).normalized();
+      f.plane.normal =
+          (vertices[std::size_t(f.loop[1])] - p0).cross(vertices[std::size_t(f.loop[3])] - p0).normalized();
       f.plane.offset = f.plane.normal.dot(p0);
     }
     // World vertices as posed (reference point 0), with the posed centre.
@@ -160,7 +160,8 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
 }
 
 TEST(NormalMargin, SpheresAndWallsHaveNoCompetingNormal) {
-  const Manifold ss = detect(Sphere{.radius = 0.5, .center = Vec3::Zero()}, Sphere{.radius = 0.5, .center = Vec3(0.9, 0, 0)});
+  const Manifold ss =
+      detect(Sphere{.radius = 0.5, .center = Vec3::Zero()}, Sphere{.radius = 0.5, .center = Vec3(0.9, 0, 0)});
   EXPECT_TRUE(std::isinf(ss.normal_margin));
   const Manifold wall = detect(HalfSpace{Vec3::UnitZ(), 0.0}, at(kCube, Vec3(0.2, 0, 0.5 - 1e-4)));
   EXPECT_TRUE(std::isinf(wall.normal_margin));

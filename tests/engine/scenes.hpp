@@ -34,8 +34,8 @@ struct SlopeScene {
   World world;
   ContactModel* contacts = nullptr;
   BodyId block = 1;
-  Vec3 down_slope;   ///< unit vector down the slope
-  Vec3 slope_normal; ///< unit upward normal of the slope
+  Vec3 down_slope;    ///< unit vector down the slope
+  Vec3 slope_normal;  ///< unit upward normal of the slope
   double mass = 0.0;
 };
 

@@ -199,7 +199,8 @@ TEST(BoundaryLoad, BadEntriesNameTheirKey) {
   EXPECT_NE(error_of("boundary[0].plane.tolerance=0").find("boundary[0].plane.tolerance"), std::string::npos);
   EXPECT_NE(error_of("boundary[0].colour=1").find("boundary[0].colour"), std::string::npos);
   EXPECT_NE(error_of("boundary[0]={pressure=1.0}").find("plane"), std::string::npos);
-  const std::string asym = error_of("boundary[0]={plane={point=[0,0,1],normal=[0,0,1]},stress=[[1,2,0],[0,1,0],[0,0,1]]}");
+  const std::string asym =
+      error_of("boundary[0]={plane={point=[0,0,1],normal=[0,0,1]},stress=[[1,2,0],[0,1,0],[0,0,1]]}");
   EXPECT_NE(asym.find("boundary[0].stress"), std::string::npos) << asym;
   EXPECT_NE(error_of("mechanics.damping=viscous").find("combined"), std::string::npos);  // lists the kinds
   EXPECT_EQ(io::load_case(kCase, {"mechanics.damping=combined"}).mechanics.damping, DampingKind::Combined);

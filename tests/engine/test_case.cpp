@@ -61,15 +61,18 @@ TEST(MechanicsCase, BadValuesNameTheirKey) {
   EXPECT_NE(error_of("mechanics.local_damping=1").find("mechanics.local_damping"), std::string::npos);
   EXPECT_NE(error_of("mechanics.dt=-1").find("mechanics.dt"), std::string::npos);
   EXPECT_NE(error_of("mechanics.max_steps=0").find("mechanics.max_steps"), std::string::npos);
-  EXPECT_NE(error_of("mechanics.normal_margin_tolerance=-1e-7").find("mechanics.normal_margin_tolerance"), std::string::npos);
-  EXPECT_NE(error_of("mechanics.normal_margin_tolerance=0.5").find("mechanics.normal_margin_tolerance"), std::string::npos);
+  EXPECT_NE(error_of("mechanics.normal_margin_tolerance=-1e-7").find("mechanics.normal_margin_tolerance"),
+            std::string::npos);
+  EXPECT_NE(error_of("mechanics.normal_margin_tolerance=0.5").find("mechanics.normal_margin_tolerance"),
+            std::string::npos);
   EXPECT_NE(error_of("mechanics.density_scaling=true").find("density_scaling"), std::string::npos);  // dynamic
   EXPECT_NE(error_of("block[1].size=[1.0, 0.0, 1.0]").find("size"), std::string::npos);
   EXPECT_NE(error_of("block[1].shape=cylinder").find("shape"), std::string::npos);
   EXPECT_NE(error_of("block[1].colour=red").find("colour"), std::string::npos);  // unknown key
   // A polyhedron whose vertices are coplanar has no volume.
   EXPECT_NE(error_of("block[1].shape=polyhedron").find("vertices"), std::string::npos);  // missing
-  const std::string flat = error_of("block[1]={shape=\"polyhedron\", position=[0,0,5], vertices=[[0,0,0],[1,0,0],[0,1,0],[1,1,0]]}");
+  const std::string flat =
+      error_of("block[1]={shape=\"polyhedron\", position=[0,0,5], vertices=[[0,0,0],[1,0,0],[0,1,0],[1,1,0]]}");
   EXPECT_NE(flat.find("vertices"), std::string::npos) << flat;
   // Sanity: the case itself loads.
   EXPECT_EQ(error_of("mechanics.time=2.0"), "");
@@ -103,9 +106,10 @@ TEST(MechanicsCase, ContactSectionReadsAndRejectsBadWords) {
   const io::Case d = io::load_case(kCase);
   EXPECT_EQ(d.contact.narrow.method, contact::Method::CommonPlane);
   EXPECT_EQ(d.contact.broad.kind, contact::BroadPhaseKind::CellGrid);
-  const io::Case c = io::load_case(kCase, {"contact.method=gjk", "contact.fallback=none", "contact.broad_phase=brute_force",
-                                           "contact.interaction_range=0.01", "contact.skin=0.05",
-                                           "contact.face_angle_tolerance=2.0"});
+  const io::Case c =
+      io::load_case(kCase,
+                    {"contact.method=gjk", "contact.fallback=none", "contact.broad_phase=brute_force",
+                     "contact.interaction_range=0.01", "contact.skin=0.05", "contact.face_angle_tolerance=2.0"});
   EXPECT_EQ(c.contact.narrow.method, contact::Method::Gjk);
   EXPECT_EQ(c.contact.narrow.fallback, contact::FallbackPolicy::None);
   EXPECT_EQ(c.contact.broad.kind, contact::BroadPhaseKind::BruteForce);

@@ -49,7 +49,11 @@ Saved run_until(SlopeScene& s, std::int64_t stop_at) {
     saved = Saved{s.world.export_state(), s.contacts->export_state(), so_far};
   };
   const RunReport rep = run(
-      s.world, settings(), [&](std::int64_t done, std::int64_t) { if (done == stop_at) stop = true; }, control);
+      s.world, settings(),
+      [&](std::int64_t done, std::int64_t) {
+        if (done == stop_at) stop = true;
+      },
+      control);
   EXPECT_EQ(rep.stop_reason, "interrupted");
   EXPECT_EQ(s.world.steps(), stop_at);
   EXPECT_TRUE(saved.has_value());
@@ -101,7 +105,8 @@ TEST_P(CheckpointRestart, RestartedRunIsBitIdenticalToStraightRun) {
   ASSERT_EQ(rest.history.size(), full.history.size());
   for (std::size_t k = 0; k < full.history.size(); ++k) {
     EXPECT_EQ(rest.history[k].step, full.history[k].step);
-    EXPECT_EQ(std::memcmp(&rest.history[k].time, &full.history[k].time, sizeof(HistoryRecord) - sizeof(std::int64_t)), 0)
+    EXPECT_EQ(std::memcmp(&rest.history[k].time, &full.history[k].time, sizeof(HistoryRecord) - sizeof(std::int64_t)),
+              0)
         << "history record " << k;
   }
 }

@@ -149,7 +149,8 @@ TEST(CoulombKernel, LaneWidthOtherThanZeroFourOrEightIsRejected) {
     ContactModel model(scene.world, cs);
     FAIL() << "simd_lanes = 2 accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("simd lanes must be 0 (the widest), 4 or 8, got 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("simd lanes must be 0 (the widest), 4 or 8, got 2"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -74,10 +74,10 @@ TEST(CombinedDamping, FreeFallIsUndampedLocalDampingSlowsIt) {
     m.dt = 1e-3;
     const RunReport rep = run(w, m);
     ASSERT_TRUE(rep.converged);
-    const double expected = kind == DampingKind::Combined ? -0.5 * g * t * t
-                                                          : -0.5 * (1 - alpha) * g * t * t - 0.5 * alpha * g * m.dt * t;
-    std::printf("free fall, %s damping: %.9f m, closed form %.9f m\n", kind == DampingKind::Combined ? "combined" : "local",
-                w.displacement(0).z(), expected);
+    const double expected =
+        kind == DampingKind::Combined ? -0.5 * g * t * t : -0.5 * (1 - alpha) * g * t * t - 0.5 * alpha * g * m.dt * t;
+    std::printf("free fall, %s damping: %.9f m, closed form %.9f m\n",
+                kind == DampingKind::Combined ? "combined" : "local", w.displacement(0).z(), expected);
     EXPECT_NEAR(w.displacement(0).z(), expected, 1e-9 * std::abs(expected));
   }
 }
@@ -100,12 +100,10 @@ TEST(CombinedDamping, SlideKeepsTheClosedFormAcceleration) {
     const double t = s.world.time();
     const double expected = 0.5 * a * t * t;
     const double got = s.world.displacement(s.block).dot(s.down_slope);
-    std::printf("slide, %s damping: %.6f m, closed form %.6f m\n", kind == DampingKind::Combined ? "combined" : "local", got,
-                expected);
-    if (kind == DampingKind::Combined)
-      EXPECT_NEAR(got, expected, 0.005 * expected);
-    else
-      EXPECT_LT(got, 0.3 * expected);
+    std::printf("slide, %s damping: %.6f m, closed form %.6f m\n", kind == DampingKind::Combined ? "combined" : "local",
+                got, expected);
+    if (kind == DampingKind::Combined) EXPECT_NEAR(got, expected, 0.005 * expected);
+    else EXPECT_LT(got, 0.3 * expected);
   }
 }
 

@@ -89,8 +89,8 @@ TEST(Dynamics, FixedBlockMovesWithPrescribedVelocity) {
 namespace {
 
 struct SpinRun {
-  double energy_error = 0.0;    ///< max |T - T0| / T0 over the run
-  double momentum_error = 0.0;  ///< max |L - L0| / |L0|
+  double energy_error = 0.0;        ///< max |T - T0| / T0 over the run
+  double momentum_error = 0.0;      ///< max |L - L0| / |L0|
   double min_axis_component = 0.0;  ///< min over time of omega_body[axis] / omega_body0[axis]
 };
 

@@ -134,8 +134,9 @@ TEST(FreeBodyKernel, LaneWidthOtherThanZeroOneFourOrEightIsRejected) {
     w.set_integrate_simd_lanes(2);
     FAIL() << "integrate simd lanes = 2 accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("integrate simd lanes must be 0 (the widest), 1 (the scalar path), 4 or 8, got 2"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("integrate simd lanes must be 0 (the widest), 1 (the scalar path), 4 or 8, got 2"),
+        std::string::npos)
         << e.what();
   }
 }

@@ -25,16 +25,16 @@ namespace talus::engine {
 namespace {
 
 struct Relaxed {
-  double elastic = 0.0;                 ///< [J]
-  std::size_t lowest_joints = 0;        ///< horizontal face-face joints found above the fixed layer
-  double worst_joint_error = 0.0;       ///< largest |F - weight above| / weight above over them [-]
+  double elastic = 0.0;            ///< [J]
+  std::size_t lowest_joints = 0;   ///< horizontal face-face joints found above the fixed layer
+  double worst_joint_error = 0.0;  ///< largest |F - weight above| / weight above over them [-]
   std::uint64_t pairs_tested = 0;
   std::int64_t steps = 0;
   bool converged = false;
 };
 
-constexpr int kEdge = 3;             // blocks per edge: 3^3 unit cubes, bottom layer fixed
-constexpr double kDensity = 2600.0;  // [kg/m^3]
+constexpr int kEdge = 3;                   // blocks per edge: 3^3 unit cubes, bottom layer fixed
+constexpr double kDensity = 2600.0;        // [kg/m^3]
 constexpr double kNormalStiffness = 1e10;  // [Pa/m]
 
 Relaxed relax(double update_distance) {
@@ -58,7 +58,8 @@ Relaxed relax(double update_distance) {
   const auto joint_force = bench::lowest_joint_forces(contacts->sub_contacts());
   out.lowest_joints = joint_force.size();
   const double expected = (kEdge - 1) * kDensity * 9.81;
-  for (const auto& [pair, f] : joint_force) out.worst_joint_error = std::max(out.worst_joint_error, std::abs(f - expected) / expected);
+  for (const auto& [pair, f] : joint_force)
+    out.worst_joint_error = std::max(out.worst_joint_error, std::abs(f - expected) / expected);
   return out;
 }
 
@@ -71,11 +72,13 @@ TEST(RockMass, UpdateDistanceGivesTheClosedFormJointStressesWithFewerPairTests) 
   const Relaxed exact = relax(0.0);
   const Relaxed incremental = relax(1e-3);
   std::printf("d = 0: E = %.4f J, lowest joints %zu worst error %.2e, %llu pair tests, %lld steps\n", exact.elastic,
-              exact.lowest_joints, exact.worst_joint_error,
-              static_cast<unsigned long long>(exact.pairs_tested), static_cast<long long>(exact.steps));
-  std::printf("d = 1 mm: E = %.4f J, lowest joints %zu worst error %.2e, %llu pair tests, %lld steps; closed form %.4f J\n",
-              incremental.elastic, incremental.lowest_joints, incremental.worst_joint_error, static_cast<unsigned long long>(incremental.pairs_tested),
-              static_cast<long long>(incremental.steps), closed_form);
+              exact.lowest_joints, exact.worst_joint_error, static_cast<unsigned long long>(exact.pairs_tested),
+              static_cast<long long>(exact.steps));
+  std::printf(
+      "d = 1 mm: E = %.4f J, lowest joints %zu worst error %.2e, %llu pair tests, %lld steps; closed form %.4f J\n",
+      incremental.elastic, incremental.lowest_joints, incremental.worst_joint_error,
+      static_cast<unsigned long long>(incremental.pairs_tested), static_cast<long long>(incremental.steps),
+      closed_form);
   ASSERT_TRUE(exact.converged);
   ASSERT_TRUE(incremental.converged);
   // Relaxed to ratio_max 2e-5: the residual out-of-balance force moves the energy by far less than 0.5 %
@@ -219,7 +222,8 @@ TEST(InertTie, CarriesNothingWhileKeptAndIsRevisitedWhenItCouldHaveAnArea) {
       if (sc.area[s] == 0.0) {
         EXPECT_EQ(sc.normal_force[s], 0.0);
         EXPECT_EQ(sc.elastic[s], 0.0);
-        EXPECT_EQ(sc.history[s].shear, (std::array<double, 3>{0.0, 0.0, 0.0}));  // a new contact has none, and it is kept
+        EXPECT_EQ(sc.history[s].shear,
+                  (std::array<double, 3>{0.0, 0.0, 0.0}));  // a new contact has none, and it is kept
       }
     }
     const double moved = std::sqrt(2.0) * v * dt * (k + 1);  // relative displacement [m]
@@ -319,7 +323,8 @@ TEST(RockMass, StorageWithHolesStepsAsACompactList) {
   for (std::size_t s = 0; s < x.size(); ++s) {
     ASSERT_TRUE(x.a[s] == y.a[s] && x.b[s] == y.b[s] && x.feature[s] == y.feature[s]) << s;
     if (s > 0) {  // keys in order (not strictly: the narrow phase can report an edge-edge feature id twice)
-      EXPECT_FALSE(std::make_tuple(x.a[s], x.b[s], x.feature[s]) < std::make_tuple(x.a[s - 1], x.b[s - 1], x.feature[s - 1]));
+      EXPECT_FALSE(std::make_tuple(x.a[s], x.b[s], x.feature[s]) <
+                   std::make_tuple(x.a[s - 1], x.b[s - 1], x.feature[s - 1]));
     }
     EXPECT_EQ(std::memcmp(&x.history[s], &y.history[s], sizeof(joints::ContactHistory)), 0) << s;
     EXPECT_EQ(x.force[s], y.force[s]) << s;

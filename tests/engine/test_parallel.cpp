@@ -83,8 +83,8 @@ Outcome settle(int threads, double update_distance = 0.0) {
   MechanicsSettings m;
   m.max_steps = 100;
   run(w, m);
-  Outcome o{w.state_hash(), w.energy().kinetic, w.energy().elastic, w.energy().friction, c->sub_contacts().size(),
-            c->detections()};
+  Outcome o{w.state_hash(),      w.energy().kinetic,       w.energy().elastic,
+            w.energy().friction, c->sub_contacts().size(), c->detections()};
   check_resultants(w, *c, o);
   return o;
 }

@@ -94,8 +94,8 @@ TEST(TensionRange, BondedContactBreaksAboveItsStrength) {
     const RunReport rep = run(s.world, dynamic_run(0.1));
     ASSERT_TRUE(rep.converged);
     const double a = pull / s.world.mass(1), t = s.world.time();
-    std::printf("%s under 1.5 T: rose %.4g m, free flight %.4g m\n", bridge ? "bridge" : "joint", s.world.displacement(1).z(),
-                0.5 * a * t * t);
+    std::printf("%s under 1.5 T: rose %.4g m, free flight %.4g m\n", bridge ? "bridge" : "joint",
+                s.world.displacement(1).z(), 0.5 * a * t * t);
     EXPECT_GT(s.world.displacement(1).z(), 0.97 * 0.5 * a * t * t);
     EXPECT_LT(s.world.displacement(1).z(), 0.5 * a * t * t * (1 + 1e-9));
     double force = 0.0;

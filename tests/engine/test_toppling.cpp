@@ -78,7 +78,8 @@ TEST(SlidingToppling, TwentyCasesFollowTheCriteria) {
   int count[4] = {0, 0, 0, 0};
   for (const Case& c : cases) {
     const bool slides = c.psi > c.phi, topples = c.ratio < std::tan(deg2rad(c.psi));
-    const Mode expected = slides ? (topples ? Mode::SlidingToppling : Mode::Sliding) : (topples ? Mode::Toppling : Mode::Stable);
+    const Mode expected =
+        slides ? (topples ? Mode::SlidingToppling : Mode::Sliding) : (topples ? Mode::Toppling : Mode::Stable);
     const Mode got = simulate(c.ratio, c.psi, c.phi, 1.5);
     ++count[static_cast<int>(expected)];
     EXPECT_EQ(name(got), std::string(name(expected))) << "b/h " << c.ratio << " psi " << c.psi << " phi " << c.phi;
@@ -91,4 +92,3 @@ TEST(SlidingToppling, SlidingBlockBetweenTanPhiAndTanPsiSlidesWithoutToppling) {
   // but it slides, and while sliding the moment balance keeps it upright (see above).
   EXPECT_EQ(std::string(name(simulate(0.6, 35.0, 25.0, 1.5))), "sliding");
 }
-

@@ -121,7 +121,8 @@ TEST(CornerDrop, StopsOnTheFaceAndSettles) {
   // diagonal exactly on z); a few degrees off every symmetry so that it cannot balance on a corner or
   // an edge.
   const Mat3 R = rotation_xyz_deg(Vec3(40.0, 30.0, 10.0));
-  blocks::Polyhedron shape = blocks::Polyhedron::box(Vec3::Constant(-0.5), Vec3::Constant(0.5)).transformed(R, Vec3::Zero());
+  blocks::Polyhedron shape =
+      blocks::Polyhedron::box(Vec3::Constant(-0.5), Vec3::Constant(0.5)).transformed(R, Vec3::Zero());
   const double lowest = shape.bounds().min.z();
   cube.shape = shape.transformed(Mat3::Identity(), Vec3(0, 0, 0.1 - lowest));
   cube.density = 2600.0;
@@ -188,10 +189,12 @@ TEST(PointContact, AreaVanishesWithACoplanarStripAndPointContactsKeepTheEquivale
     EXPECT_NEAR(force, kn * delta * w, 1e-7 * kn * delta * w) << "pressed strip " << w;
   }
   const blocks::Polyhedron cube = blocks::Polyhedron::box(Vec3::Constant(-0.5), Vec3::Constant(0.5));
-  const auto [ridge_area, ridge_force] = contact(cube.transformed(rotation_xyz_deg(Vec3(0, 45, 0)), Vec3(0.5, 0.5, 0)), delta);
+  const auto [ridge_area, ridge_force] =
+      contact(cube.transformed(rotation_xyz_deg(Vec3(0, 45, 0)), Vec3(0.5, 0.5, 0)), delta);
   EXPECT_NEAR(ridge_area, 2 * a_eq, 1e-12);
   EXPECT_NEAR(ridge_force, kn * delta * 2 * a_eq, 1e-7 * kn * delta * 2 * a_eq);
-  const auto [corner_area, corner_force] = contact(cube.transformed(rotation_xyz_deg(Vec3(40, 30, 10)), Vec3(0.5, 0.5, 0)), delta);
+  const auto [corner_area, corner_force] =
+      contact(cube.transformed(rotation_xyz_deg(Vec3(40, 30, 10)), Vec3(0.5, 0.5, 0)), delta);
   EXPECT_NEAR(corner_area, a_eq, 1e-12);
   EXPECT_NEAR(corner_force, kn * delta * a_eq, 1e-7 * kn * delta * a_eq);
 }
@@ -293,7 +296,8 @@ double slide_on_set(double set_phi, bool mark) {
   w.add_body(base);
   const double overlap = 2600.0 * 9.81 * std::cos(psi) / kn;
   BodyDefinition blk;
-  blk.shape = blocks::Polyhedron::box(Vec3(-2.5, -0.5, -overlap), Vec3(-1.5, 0.5, 1.0 - overlap)).transformed(R, Vec3::Zero());
+  blk.shape =
+      blocks::Polyhedron::box(Vec3(-2.5, -0.5, -overlap), Vec3(-1.5, 0.5, 1.0 - overlap)).transformed(R, Vec3::Zero());
   blk.density = 2600.0;
   const BodyId b = w.add_body(blk);
   ContactModelSettings cs = contact_settings(kn, kn, 20.0);
@@ -322,7 +326,8 @@ TEST(JointSetLaw, FrictionOfTheFaceSetDecidesSliding) {
   const double slid = slide_on_set(40.0, false);
   const double closed = 0.5 * 9.81 * (0.5 - std::cos(deg2rad(30.0)) * std::tan(deg2rad(20.0)));
   EXPECT_NEAR(slid, closed, 0.005 * closed);
-  std::printf("set 40 deg: %.3g m (bound %.3g); [joint] 20 deg: %.5f m (closed form %.5f)\n", held, bound, slid, closed);
+  std::printf("set 40 deg: %.3g m (bound %.3g); [joint] 20 deg: %.5f m (closed form %.5f)\n", held, bound, slid,
+              closed);
 }
 
 TEST(JointSetLaw, RockBridgeHoldsInTensionUntilItsStrength) {
@@ -370,7 +375,8 @@ namespace {
 /// (turned by phi about z) [m^2]: Sutherland-Hodgman clipping of the second by the first.
 double square_intersection_area(double h1, double h2, double phi) {
   std::vector<Eigen::Vector2d> poly;
-  for (const Eigen::Vector2d& c : {Eigen::Vector2d(h2, h2), Eigen::Vector2d(-h2, h2), Eigen::Vector2d(-h2, -h2), Eigen::Vector2d(h2, -h2)})
+  for (const Eigen::Vector2d& c :
+       {Eigen::Vector2d(h2, h2), Eigen::Vector2d(-h2, h2), Eigen::Vector2d(-h2, -h2), Eigen::Vector2d(h2, -h2)})
     poly.push_back(Eigen::Rotation2Dd(phi) * c);
   for (int axis = 0; axis < 2; ++axis)
     for (double sign : {1.0, -1.0}) {
@@ -433,9 +439,11 @@ TEST(EnergyLedger, AreaChangeOfASpinningBlockIsBookedAsContactGeometry) {
     const double G = -weight * weight / (2.0 * kn) * (1.0 / a_end - 1.0 / a0);
     const EnergyLedger& e = w.energy();
     const double imbalance = e.accounted() - e.input();
-    std::printf("spinning block, d = %g m: area %.5f -> %.5f m^2, contact_geometry %.6e J, closed form %.6e J; imbalance %.3e J "
-                "(without the term %.3e J)\n",
-                d, a0, a_end, e.contact_geometry, G, imbalance, imbalance + e.contact_geometry);
+    std::printf(
+        "spinning block, d = %g m: area %.5f -> %.5f m^2, contact_geometry %.6e J, closed form %.6e J; imbalance %.3e "
+        "J "
+        "(without the term %.3e J)\n",
+        d, a0, a_end, e.contact_geometry, G, imbalance, imbalance + e.contact_geometry);
     EXPECT_NEAR(e.contact_geometry, G, 1e-3 * std::abs(G));
     EXPECT_LT(std::abs(imbalance), 1e-3 * std::abs(G));
     EXPECT_NEAR(c->geometry_energy(), e.contact_geometry, 1e-12 * std::abs(G));

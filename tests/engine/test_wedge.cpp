@@ -41,7 +41,8 @@ WedgeResult wedge(double fs_target, double time) {
   auto base = [&](const Vec3& n) {
     const Vec3 u = n.cross(d).normalized();
     BodyDefinition b;
-    b.shape = blocks::Polyhedron::from_halfspaces({{n, 0.0}, {-n, 2.0}, {d, 4.0}, {-d, 4.0}, {u, 4.0}, {-u, 4.0}}, 1e-9);
+    b.shape =
+        blocks::Polyhedron::from_halfspaces({{n, 0.0}, {-n, 2.0}, {d, 4.0}, {-d, 4.0}, {u, 4.0}, {-u, 4.0}}, 1e-9);
     b.fixed = true;
     return b;
   };

@@ -65,7 +65,8 @@ TEST(CaseReader, OverrideNestedAndArrayElement) {
 namespace {
 /// Writes `bytes` to a temporary case file and parses it with parse_toml_file.
 TomlValue parse_file(const std::string& bytes) {
-  const std::string path = (std::filesystem::temp_directory_path() / ("talus_utf8_" + std::to_string(::getpid()) + ".toml")).string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("talus_utf8_" + std::to_string(::getpid()) + ".toml")).string();
   std::ofstream(path, std::ios::binary) << bytes;
   struct Remove {
     std::string p;
@@ -91,7 +92,8 @@ InputError utf8_error(const std::string& bytes) {
 TEST(CaseReader, InvalidUtf8InLiteralStringIsRefusedWithLineAndColumn) {
   const InputError e = utf8_error("# comment\n[case]\n'name" + std::string(40, '\xff') + "' = 1\n");
   EXPECT_EQ(e.line(), 3);
-  EXPECT_NE(std::string(e.what()).find("not valid TOML: byte 0xFF at column 6 is not valid UTF-8"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("not valid TOML: byte 0xFF at column 6 is not valid UTF-8"), std::string::npos)
+      << e.what();
 }
 
 // RFC 3629: overlong forms, surrogates, code points above U+10FFFF, bytes that never occur, stray
@@ -102,16 +104,17 @@ TEST(CaseReader, EveryKindOfInvalidUtf8IsRefusedAtItsByte) {
     std::string bytes;
     const char* byte;
   } rows[] = {
-      {"overlong 2-byte NUL", "\xC0\x80", "0xC0"},      {"overlong 2-byte", "\xC1\xBF", "0xC1"},
-      {"overlong 3-byte", "\xE0\x9F\xBF", "0xE0"},     {"overlong 4-byte", "\xF0\x8F\xBF\xBF", "0xF0"},
-      {"surrogate U+D800", "\xED\xA0\x80", "0xED"},    {"above U+10FFFF", "\xF4\x90\x80\x80", "0xF4"},
-      {"never occurs", "\xF5\x80\x80\x80", "0xF5"},   {"stray continuation", "\x80", "0x80"},
-      {"bad continuation", "\xC3\x28", "0xC3"},        {"cut short at end of file", "\xE2\x82", "0xE2"},
+      {"overlong 2-byte NUL", "\xC0\x80", "0xC0"},  {"overlong 2-byte", "\xC1\xBF", "0xC1"},
+      {"overlong 3-byte", "\xE0\x9F\xBF", "0xE0"},  {"overlong 4-byte", "\xF0\x8F\xBF\xBF", "0xF0"},
+      {"surrogate U+D800", "\xED\xA0\x80", "0xED"}, {"above U+10FFFF", "\xF4\x90\x80\x80", "0xF4"},
+      {"never occurs", "\xF5\x80\x80\x80", "0xF5"}, {"stray continuation", "\x80", "0x80"},
+      {"bad continuation", "\xC3\x28", "0xC3"},     {"cut short at end of file", "\xE2\x82", "0xE2"},
   };
   for (const auto& r : rows) {
     const InputError e = utf8_error("a = 1\nname = \"x" + r.bytes);
     EXPECT_EQ(e.line(), 2) << r.what;
-    EXPECT_NE(std::string(e.what()).find(std::string("byte ") + r.byte + " at column 10 "), std::string::npos) << r.what << ": " << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::string("byte ") + r.byte + " at column 10 "), std::string::npos)
+        << r.what << ": " << e.what();
   }
 }
 

@@ -21,7 +21,9 @@ namespace {
 
 template <class T, class Alloc>
 bool same(const std::vector<T, Alloc>& x, const std::vector<T, Alloc>& y) {
-  return x.size() == y.size() && (x.empty() || std::memcmp(static_cast<const void*>(x.data()), static_cast<const void*>(y.data()), x.size() * sizeof(T)) == 0);
+  return x.size() == y.size() &&
+      (x.empty() ||
+       std::memcmp(static_cast<const void*>(x.data()), static_cast<const void*>(y.data()), x.size() * sizeof(T)) == 0);
 }
 
 /// A checkpoint of a block that has slid for 150 steps on a slope (contacts with shear history), with
@@ -75,12 +77,13 @@ TEST(CheckpointFile, RoundTripIsBitExact) {
   EXPECT_EQ(b.body_count, a.body_count);
   EXPECT_EQ(b.geometry_hash, a.geometry_hash);
   const engine::WorldState &x = a.world, &y = b.world;
-  for (auto member : {&engine::WorldState::position, &engine::WorldState::velocity, &engine::WorldState::angular_momentum,
-                      &engine::WorldState::omega, &engine::WorldState::force, &engine::WorldState::torque,
-                      &engine::WorldState::contact_force, &engine::WorldState::contact_torque, &engine::WorldState::inertia,
-                      &engine::WorldState::applied_force, &engine::WorldState::applied_torque,
-                      &engine::WorldState::prescribed_velocity, &engine::WorldState::prescribed_omega,
-                      &engine::WorldState::initial_position})
+  for (auto member :
+       {&engine::WorldState::position, &engine::WorldState::velocity, &engine::WorldState::angular_momentum,
+        &engine::WorldState::omega, &engine::WorldState::force, &engine::WorldState::torque,
+        &engine::WorldState::contact_force, &engine::WorldState::contact_torque, &engine::WorldState::inertia,
+        &engine::WorldState::applied_force, &engine::WorldState::applied_torque,
+        &engine::WorldState::prescribed_velocity, &engine::WorldState::prescribed_omega,
+        &engine::WorldState::initial_position})
     EXPECT_TRUE(same(x.*member, y.*member));
   EXPECT_TRUE(same(x.orientation, y.orientation));
   EXPECT_TRUE(same(x.initial_orientation, y.initial_orientation));
@@ -191,7 +194,8 @@ TEST(CheckpointFile, MismatchedCaseSeedOrModelIsRefused) {
   engine::testing::SlopeScene same_model = engine::testing::slope_scene(35.0, 30.0, 1.0, 0.5);
   engine::testing::SlopeScene other_model = engine::testing::slope_scene(35.0, 30.0, 1.0, 0.6);
   EXPECT_NO_THROW(check_checkpoint_matches(cp, "c.h5", cp.case_json, cp.seed, same_model.world));
-  EXPECT_THROW(check_checkpoint_matches(cp, "c.h5", R"({"case":{"name":"y"},"seed":3})", cp.seed, same_model.world), InputError);
+  EXPECT_THROW(check_checkpoint_matches(cp, "c.h5", R"({"case":{"name":"y"},"seed":3})", cp.seed, same_model.world),
+               InputError);
   EXPECT_THROW(check_checkpoint_matches(cp, "c.h5", cp.case_json, 4, same_model.world), InputError);
   EXPECT_THROW(check_checkpoint_matches(cp, "c.h5", cp.case_json, cp.seed, other_model.world), InputError);
   try {

@@ -136,7 +136,8 @@ TEST(Chart, FailingGnuplotIsAWarningNamingTheCause) {
 }
 
 TEST(Summary, TomlToJsonKeepsTypesAndStructure) {
-  std::istringstream s("a = 1\nb = 2.5\nc = \"x\"\nd = [1, 2]\ne = inf\nf = true\n[t]\ng = [[1.0, 2.0]]\n[[arr]]\nh = 3\n");
+  std::istringstream s(
+      "a = 1\nb = 2.5\nc = \"x\"\nd = [1, 2]\ne = inf\nf = true\n[t]\ng = [[1.0, 2.0]]\n[[arr]]\nh = 3\n");
   const TomlValue v = toml::parse<toml::discard_comments, std::map, std::vector>(s, "x.toml");
   const nlohmann::json j = toml_to_json(v);
   EXPECT_EQ(j["a"], 1);

@@ -26,7 +26,6 @@ constexpr double kTol = 1e-12;
 fs::path fresh_dir(const std::string& name) { return talus::testing::fresh_dir("test_results_" + name); }
 using talus::testing::slurp;
 
-
 // Two unit boxes side by side, [0,1]^3 and [1,2]x[0,1]^2, split by the persistent fracture x = 1
 // (joint set 0); the shared faces carry fracture 0 with a fracture fraction of 0.25.
 blocks::Model two_boxes() {
@@ -76,7 +75,8 @@ std::size_t check_xdmf_against_h5(const fs::path& dir) {
   const auto items = xdmf_items(xml);
   // Every DataItem in the file must be an HDF reference that the regex understood.
   const std::regex any_item("<DataItem");
-  EXPECT_EQ(static_cast<std::size_t>(std::distance(std::sregex_iterator(xml.begin(), xml.end(), any_item), std::sregex_iterator())),
+  EXPECT_EQ(static_cast<std::size_t>(
+                std::distance(std::sregex_iterator(xml.begin(), xml.end(), any_item), std::sregex_iterator())),
             items.size());
   h5::File f = h5::File::open(dir / "results.h5");
   for (const auto& x : items) {
@@ -162,7 +162,8 @@ TEST(Results, ModelDatasetsReadBackAsWritten) {
       ASSERT_LT(pos + 1, t.size());
       EXPECT_EQ(t[pos], 3);
       EXPECT_EQ(t[pos + 1], static_cast<std::int64_t>(fc.loop.size()));
-      for (std::size_t i = 0; i < fc.loop.size(); ++i) EXPECT_EQ(t[pos + 2 + i], static_cast<std::int64_t>(8 * b) + fc.loop[i]);
+      for (std::size_t i = 0; i < fc.loop.size(); ++i)
+        EXPECT_EQ(t[pos + 2 + i], static_cast<std::int64_t>(8 * b) + fc.loop[i]);
       EXPECT_EQ(fb[face], static_cast<std::int64_t>(b));
       pos += 2 + fc.loop.size();
       ++face;
@@ -170,7 +171,8 @@ TEST(Results, ModelDatasetsReadBackAsWritten) {
   EXPECT_EQ(pos, t.size());
 
   // Per-face data: exactly one face per block lies on x = 1 and carries fracture 0 of joint set 0.
-  const auto js = f.read_ints("mesh/face_joint_set"), fr = f.read_ints("mesh/face_fracture"), og = f.read_ints("mesh/face_origin");
+  const auto js = f.read_ints("mesh/face_joint_set"), fr = f.read_ints("mesh/face_fracture"),
+             og = f.read_ints("mesh/face_origin");
   const auto ff = f.read_doubles("mesh/face_fracture_fraction"), area = f.read_doubles("mesh/face_area");
   const auto fbv = f.read_doubles("mesh/face_block_volume"), fn = f.read_doubles("mesh/face_normal");
   int on_fracture = 0;
@@ -292,8 +294,9 @@ TEST(Results, BadSnapshotIsRejectedAndLeavesFilesUntouched) {
   ResultsWriter w(dir, two_boxes(), "two_boxes");
   w.add_snapshot(1.0, {}, {}, {});
   const std::string before = slurp(w.xdmf_path());
-  EXPECT_THROW(w.add_snapshot(2.0, std::vector<double>{1, 2}, {}, {}), std::invalid_argument);          // 2 values for 2 blocks
-  EXPECT_THROW(w.add_snapshot(2.0, {}, std::vector<double>{2, 0, 0, 0, 1, 0, 0, 0}, {}), std::invalid_argument);  // |q| = 2
+  EXPECT_THROW(w.add_snapshot(2.0, std::vector<double>{1, 2}, {}, {}), std::invalid_argument);  // 2 values for 2 blocks
+  EXPECT_THROW(w.add_snapshot(2.0, {}, std::vector<double>{2, 0, 0, 0, 1, 0, 0, 0}, {}),
+               std::invalid_argument);  // |q| = 2
   EXPECT_THROW(w.add_snapshot(2.0, {}, {}, {{"bad name", "", 1, {1, 2}}}), std::invalid_argument);
   EXPECT_THROW(w.add_snapshot(2.0, {}, {}, {{"x", "", 1, {1, 2, 3}}}), std::invalid_argument);
   EXPECT_THROW(w.add_snapshot(2.0, {}, {}, {{"x", "", 2, {1, 2, 3, 4}}}), std::invalid_argument);
@@ -322,8 +325,8 @@ TEST(Results, DiscFractureOutlineIsARegularPolygonOfItsRadius) {
   ASSERT_GE(ov.size() / 3, 24u);
   for (std::size_t i = 0; i < ov.size() / 3; ++i) {
     const Vec3 p(ov[3 * i], ov[3 * i + 1], ov[3 * i + 2]);
-    EXPECT_NEAR((p - d.center).norm(), 1.5, kTol);            // on the circle
-    EXPECT_NEAR(d.plane.signed_distance(p), 0.0, kTol);       // in the plane
+    EXPECT_NEAR((p - d.center).norm(), 1.5, kTol);       // on the circle
+    EXPECT_NEAR(d.plane.signed_distance(p), 0.0, kTol);  // in the plane
   }
   fs::remove_all(dir);
 }

@@ -109,7 +109,7 @@ TEST(BartonBandis, ShearPathLoadsToPeakThenResidual) {
   p.residual_jrc = 5.0;
   const BartonBandis law(p);
   ContactHistory h;
-  const double dv = law.closure(1e6);  // sigma_n = 1 MPa
+  const double dv = law.closure(1e6);                 // sigma_n = 1 MPa
   const double peak = 1e6 * std::tan(deg2rad(50.0));  // 1.19175e6 Pa
   const double res = 1e6 * std::tan(deg2rad(40.0));   // 8.39100e5 Pa
   // Steps of 1e-4 m at k_s = 1e9 Pa/m add 1e5 Pa: 11 elastic steps (1.1e6 < peak).
@@ -160,10 +160,10 @@ TEST(BartonBandis, EnergyBalanceOverClosureSlipAndOpening) {
   // Closure to dv = 5e-4 m (sigma = 1e7 Pa, peak angle 40 deg: tau_p = 8.39e6 Pa, reached after
   // 8.4e-3 m of shear at k_s = 1e9 Pa/m), then 2e-2 m of shear each way.
   for (int i = 0; i < 5000; ++i) step(1e-7, Vec3::Zero());
-  for (int i = 0; i < 2000; ++i) step(0.0, Vec3(1e-5, 0, 0));    // peak, failure, residual slip
+  for (int i = 0; i < 2000; ++i) step(0.0, Vec3(1e-5, 0, 0));  // peak, failure, residual slip
   EXPECT_TRUE(h.state & kPeakReached);
-  for (int i = 0; i < 2000; ++i) step(0.0, Vec3(-1e-5, 0, 0));   // reverse: slip the other way
-  for (int i = 0; i < 4000; ++i) step(-1e-7, Vec3::Zero());      // unload to dv = 1e-4 m
+  for (int i = 0; i < 2000; ++i) step(0.0, Vec3(-1e-5, 0, 0));  // reverse: slip the other way
+  for (int i = 0; i < 4000; ++i) step(-1e-7, Vec3::Zero());     // unload to dv = 1e-4 m
   EXPECT_GT(dissipated, 1e5);
   EXPECT_LT(bound, 1e-3 * (elastic + dissipated));
   // Measured: 3.18685e5 J of work, balance error 9 J (3e-5), almost all from the failure step where

@@ -172,7 +172,8 @@ TEST(PlaneRotation, SmallTwistsMatchTheTrigonometricRotation) {
   const Vec3 v(3.0, 4.0, 0.0), n = Vec3::UnitZ();
   for (double t : {1e-12, -3e-7, 2.5e-5, -4e-4, 9.99e-4, 1.001e-3, -2e-3}) {
     const Vec3 exact = std::cos(t) * v + std::sin(t) * n.cross(v);
-    EXPECT_LE((rotate_with_plane(v, n, n, t) - exact).norm(), 4 * std::numeric_limits<double>::epsilon() * v.norm()) << t;
+    EXPECT_LE((rotate_with_plane(v, n, n, t) - exact).norm(), 4 * std::numeric_limits<double>::epsilon() * v.norm())
+        << t;
   }
 }
 

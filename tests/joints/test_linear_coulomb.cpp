@@ -47,7 +47,7 @@ TEST(LinearCoulomb, NormalLoadingAndUnloadingIsLinearAndElastic) {
 
 TEST(LinearCoulomb, ShearForceIsCappedAtMuFnPlusCA) {
   LinearCoulomb::Params p = base();
-  p.cohesion = 1e4;  // [Pa]
+  p.cohesion = 1e4;           // [Pa]
   p.residual_cohesion = 1e4;  // no peak/residual distinction in this test
   const LinearCoulomb law(p);
   ContactHistory h;
@@ -252,7 +252,7 @@ TEST(LinearCoulomb, SlipCycleDissipationEqualsLoopArea) {
   const double Fc = 1e5 * std::tan(deg2rad(30.0)) * A, U = 2e-3;
   const double ds = 1e-5;
   const int n = static_cast<int>(std::lround(U / ds));
-  shear_path(law, h, un, A, ds, n);                                 // 0 -> U (virgin loading)
+  shear_path(law, h, un, A, ds, n);                             // 0 -> U (virgin loading)
   const PathWork back = shear_path(law, h, un, A, -ds, 2 * n);  // U -> -U
   const PathWork fwd = shear_path(law, h, un, A, ds, 2 * n);    // -U -> U: loop closed
   const double loop_area = back.work + fwd.work;
@@ -305,21 +305,22 @@ TEST(LinearCoulomb, EnergyBalanceOverAPathWithFailureDilationAndUnloading) {
     // evaluates the force somewhere between its values at the ends of the step, and the trapezoid
     // differs from any such rule by at most |dF| |du| / 2: the tolerance.
     if (r.events & kSlipping)
-      bound += 0.5 * (std::abs(r.normal_force - fn_prev) * std::abs(dun) + (r.shear_force - fs_prev).norm() * du.norm());
+      bound +=
+          0.5 * (std::abs(r.normal_force - fn_prev) * std::abs(dun) + (r.shear_force - fs_prev).norm() * du.norm());
     dissipated += r.slip_dissipation;
     EXPECT_GE(r.slip_dissipation, -1e-12);
     elastic = r.elastic_energy;
     fn_prev = r.normal_force;
     fs_prev = r.shear_force;
   };
-  for (int i = 0; i < 100; ++i) step(1e-6, Vec3::Zero());               // close to 1e-4 m
-  for (int i = 0; i < 2000; ++i) step(0.0, Vec3(1e-6, 0, 0));          // peak, failure, dilation
+  for (int i = 0; i < 100; ++i) step(1e-6, Vec3::Zero());      // close to 1e-4 m
+  for (int i = 0; i < 2000; ++i) step(0.0, Vec3(1e-6, 0, 0));  // peak, failure, dilation
   EXPECT_TRUE(h.state & kResidual);
   // Slip starts in step 81 (80 steps of k_s A du = 1.5e3 N reach 1.2e5 N < cap 1.5 * 80020.75 N), and
   // every slipping step below the limit dilates: shift = tan(5) * (1e-3 - 8e-5).
   EXPECT_NEAR(h.normal_shift, std::tan(deg2rad(5.0)) * (1e-3 - 8e-5), 1e-12);
-  for (int i = 0; i < 1500; ++i) step(0.0, Vec3(-1e-6, 0, 0));         // reverse, contract
-  for (int i = 0; i < 500; ++i) step(-5e-8, Vec3(0, 1e-6, 0));         // unload while shearing in y
+  for (int i = 0; i < 1500; ++i) step(0.0, Vec3(-1e-6, 0, 0));  // reverse, contract
+  for (int i = 0; i < 500; ++i) step(-5e-8, Vec3(0, 1e-6, 0));  // unload while shearing in y
   EXPECT_GT(dissipated, 10.0);  // plenty of slip: the balance below is not trivially 0 = 0
   // Measured: 518.116 J of work, balance error 2.8e-3 J against a bound of 0.16 J. (Without the
   // dilation term in the dissipation the error would be ~A sigma_n u_shift = 12 J.)

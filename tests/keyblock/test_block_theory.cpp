@@ -50,7 +50,8 @@ TEST(KeyblockGeometry, InteriorDirectionOfOctantIsItsAxis) {
 
 TEST(KeyblockGeometry, HalfSpaceTetrahedronVolumeAndTags) {
   // x, y, z >= 0 and x + y + z <= 1: volume 1/6, four faces with the four tags.
-  const HalfSpace hs[4] = {{-Vec3::UnitX(), 0, 0}, {-Vec3::UnitY(), 0, 1}, {-Vec3::UnitZ(), 0, 2}, {Vec3(1, 1, 1), 1, 3}};
+  const HalfSpace hs[4] = {
+      {-Vec3::UnitX(), 0, 0}, {-Vec3::UnitY(), 0, 1}, {-Vec3::UnitZ(), 0, 2}, {Vec3(1, 1, 1), 1, 3}};
   auto cell = intersect_halfspaces(hs, 1e-12);
   ASSERT_TRUE(cell);
   EXPECT_NEAR(cell->shape.volume(), 1.0 / 6.0, 1e-14);
@@ -177,7 +178,7 @@ TEST(KeyblockPlanarSlide, WaterFilledTensionCrackHoekBray) {
     EXPECT_NEAR(k.water_force[0], U, kRel * (U + 1));
     EXPECT_NEAR(k.crack_water_force, V, kRel * (V + 1));
     const double fs = (c * A + (W * std::cos(d2r(psi_p)) - U - V * std::sin(d2r(psi_p))) * std::tan(d2r(phi))) /
-                      (W * std::sin(d2r(psi_p)) + V * std::cos(d2r(psi_p)));
+        (W * std::sin(d2r(psi_p)) + V * std::cos(d2r(psi_p)));
     EXPECT_EQ(k.equilibrium.mode, Mode::SlidingOnePlane);
     EXPECT_NEAR(k.equilibrium.fs, fs, kRel * fs) << "z_w = " << zw;
   }
@@ -198,8 +199,8 @@ TEST(KeyblockWedge, SymmetricWedgeFactor) {
   const Analysis a = analyze_slope(p, g, Loads{});
   ASSERT_EQ(a.blocks.size(), 1u);
   const Equilibrium& e = a.blocks[0].loads.equilibrium;
-  const double cos_normals = std::cos(d2r(delta)) * std::cos(d2r(delta)) +
-                             std::sin(d2r(delta)) * std::sin(d2r(delta)) * std::cos(d2r(2 * D));
+  const double cos_normals =
+      std::cos(d2r(delta)) * std::cos(d2r(delta)) + std::sin(d2r(delta)) * std::sin(d2r(delta)) * std::cos(d2r(2 * D));
   const double xi = kPi - std::acos(cos_normals);
   const double psi_i = std::atan(std::tan(d2r(delta)) * std::cos(d2r(D)));
   const double K = 1.0 / std::sin(0.5 * xi);
@@ -235,7 +236,8 @@ TEST(KeyblockWedge, AsymmetricWedgeHoekBrayFrictionChart) {
   const double pa = 45.0, aa = 105.0, pb = 70.0, ab = 235.0, phia = 30.0, phib = 38.0;
   const JointPlane p[2] = {plane(pa, aa, phia), plane(pb, ab, phib)};
   const double ta = std::tan(d2r(pa)), tb = std::tan(d2r(pb));
-  double ai = std::atan((ta * std::cos(d2r(aa)) - tb * std::cos(d2r(ab))) / (tb * std::sin(d2r(ab)) - ta * std::sin(d2r(aa))));
+  double ai =
+      std::atan((ta * std::cos(d2r(aa)) - tb * std::cos(d2r(ab))) / (tb * std::sin(d2r(ab)) - ta * std::sin(d2r(aa))));
   double psi5 = std::atan(ta * std::cos(d2r(aa) - ai));
   if (psi5 < 0) {  // the other end of the line
     ai += kPi;
@@ -249,7 +251,8 @@ TEST(KeyblockWedge, AsymmetricWedgeHoekBrayFrictionChart) {
   g.upper_dip_direction = rad2deg(ai) + 10.0;
   const Analysis a = analyze_slope(p, g, Loads{});
   ASSERT_EQ(a.blocks.size(), 1u);
-  const double ct = std::cos(d2r(pa)) * std::cos(d2r(pb)) + std::sin(d2r(pa)) * std::sin(d2r(pb)) * std::cos(d2r(aa - ab));
+  const double ct =
+      std::cos(d2r(pa)) * std::cos(d2r(pb)) + std::sin(d2r(pa)) * std::sin(d2r(pb)) * std::cos(d2r(aa - ab));
   const double s2 = 1 - ct * ct;
   const double A = (std::cos(d2r(pa)) - std::cos(d2r(pb)) * ct) / (std::sin(psi5) * s2);
   const double B = (std::cos(d2r(pb)) - std::cos(d2r(pa)) * ct) / (std::sin(psi5) * s2);
@@ -295,8 +298,8 @@ TEST(KeyblockWedge, SymmetricWedgeWithCohesionAndWater) {
   const Vec3 n1 = normal_from_dip(delta, 180.0 - D), n2 = normal_from_dip(delta, 180.0 + D);
   const Vec3 nf = normal_from_dip(psi_f, 180.0), nu = Vec3::UnitZ();
   const Vec3 O = Vec3::Zero();
-  const Vec3 E = meet(n1, 0, n2, 0, nu, H);    // line of intersection meets the upper face
-  const Vec3 L = meet(n1, 0, nf, 0, nu, H);    // plane 1, slope face, upper face
+  const Vec3 E = meet(n1, 0, n2, 0, nu, H);  // line of intersection meets the upper face
+  const Vec3 L = meet(n1, 0, nf, 0, nu, H);  // plane 1, slope face, upper face
   const Vec3 R = meet(n2, 0, nf, 0, nu, H);
   const double V = std::abs((L - O).dot((R - O).cross(E - O))) / 6.0;
   const double A1 = triangle_area(O, L, E), A2 = triangle_area(O, R, E);
@@ -311,7 +314,8 @@ TEST(KeyblockWedge, SymmetricWedgeWithCohesionAndWater) {
   const double xi = kPi - std::acos(cos_normals);
   const double psi_i = std::atan(std::tan(d2r(delta)) * std::cos(d2r(D)));
   const double N = W * std::cos(psi_i) / (2 * std::sin(0.5 * xi));
-  const double fs = ((N - U1) * std::tan(d2r(phi)) + (N - U2) * std::tan(d2r(phi)) + c * (A1 + A2)) / (W * std::sin(psi_i));
+  const double fs =
+      ((N - U1) * std::tan(d2r(phi)) + (N - U2) * std::tan(d2r(phi)) + c * (A1 + A2)) / (W * std::sin(psi_i));
   EXPECT_EQ(k.equilibrium.mode, Mode::SlidingTwoPlanes);
   EXPECT_NEAR(k.equilibrium.normal_reaction[0], N - U1, kRel * N);
   EXPECT_NEAR(k.equilibrium.fs, fs, kRel * fs);
@@ -409,7 +413,8 @@ TEST(KeyblockWedge, TraceLengthLimitScalesTheWedge) {
   double l = 0.0;
   for (const BlockFace& f : full.blocks[0].faces)
     if (f.role == FaceRole::Free && f.outward.z() > 1 - 1e-12)
-      for (std::size_t i = 0; i < f.polygon.size(); ++i) l = std::max(l, (f.polygon[i] - f.polygon[(i + 1) % f.polygon.size()]).norm());
+      for (std::size_t i = 0; i < f.polygon.size(); ++i)
+        l = std::max(l, (f.polygon[i] - f.polygon[(i + 1) % f.polygon.size()]).norm());
   ASSERT_GT(l, 0.0);
   g.max_trace_length = 0.5 * l;
   const Analysis cut = analyze_slope(p, g, Loads{});

@@ -18,8 +18,8 @@ double d2r(double d) { return d * kPi / 180.0; }
 nlohmann::json run_case(const std::string& name) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / ("talus_keyblock_case_" + name);
   std::filesystem::remove_all(out);
-  const std::string cmd = std::string(TALUS_BINARY_DIR) + "/bin/talus run " + TALUS_SOURCE_DIR + "/cases/keyblock/" + name +
-                          ".toml --quiet --out " + out.string();
+  const std::string cmd = std::string(TALUS_BINARY_DIR) + "/bin/talus run " + TALUS_SOURCE_DIR + "/cases/keyblock/" +
+      name + ".toml --quiet --out " + out.string();
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");
   EXPECT_TRUE(in.good()) << "no summary.json for " << name;
@@ -39,12 +39,14 @@ TEST(KeyblockCases, PlanarTensionCrack) {
   ASSERT_TRUE(j.contains("keyblock"));
   const auto& blocks = j["keyblock"]["blocks"];
   ASSERT_EQ(blocks.size(), 1u);
-  const double H = 30, pf = d2r(60), pp = d2r(30), b = 5, zw = 6, gamma = 2600 * 9.81, gw = 9810, phi = d2r(30), c = 50e3;
+  const double H = 30, pf = d2r(60), pp = d2r(30), b = 5, zw = 6, gamma = 2600 * 9.81, gw = 9810, phi = d2r(30),
+               c = 50e3;
   const double z = H - (H / std::tan(pf) + b) * std::tan(pp);
   const double A = (H - z) / std::sin(pp);
   const double W = 0.5 * gamma * H * H * ((1 - (z / H) * (z / H)) / std::tan(pp) - 1 / std::tan(pf));
   const double U = 0.5 * gw * zw * A, V = 0.5 * gw * zw * zw;
-  const double fs = (c * A + (W * std::cos(pp) - U - V * std::sin(pp)) * std::tan(phi)) / (W * std::sin(pp) + V * std::cos(pp));
+  const double fs =
+      (c * A + (W * std::cos(pp) - U - V * std::sin(pp)) * std::tan(phi)) / (W * std::sin(pp) + V * std::cos(pp));
   EXPECT_EQ(blocks[0]["mode"], "sliding_one_plane");
   EXPECT_NEAR(blocks[0]["weight"].get<double>(), W, 1e-9 * W);
   EXPECT_NEAR(blocks[0]["fs"].get<double>(), fs, 1e-9 * fs);
@@ -82,7 +84,8 @@ TEST(KeyblockCases, SlopeWedge) {
   ASSERT_EQ(blocks.size(), 1u);
   // Weight = unit weight x volume; cohesion makes the block safer than the friction-only pyramid,
   // water (table 10 m above the toe) less so: both effects are in the block FS, which must differ.
-  EXPECT_NEAR(blocks[0]["weight"].get<double>(), 2548.4 * 9.81 * blocks[0]["volume"].get<double>(), 1e-6 * blocks[0]["weight"].get<double>());
+  EXPECT_NEAR(blocks[0]["weight"].get<double>(), 2548.4 * 9.81 * blocks[0]["volume"].get<double>(),
+              1e-6 * blocks[0]["weight"].get<double>());
   EXPECT_GT(blocks[0]["fs"].get<double>(), 0.0);
 }
 
@@ -125,7 +128,8 @@ TEST(KeyblockCases, SlopeScreenOfACutModel) {
     EXPECT_GT(e["free_faces"].get<int>(), 0);
     const std::string mode = e["mode"];
     EXPECT_EQ(mode == "not_removable", !e["removable"].get<bool>());
-    const bool moving = mode == "falling" || mode == "lifting" || mode == "sliding_one_plane" || mode == "sliding_two_planes";
+    const bool moving =
+        mode == "falling" || mode == "lifting" || mode == "sliding_one_plane" || mode == "sliding_two_planes";
     const bool check = e["removable"].get<bool>() && moving && e["fs"].get<double>() < 1.5;
     EXPECT_EQ(e["needs_dynamic_check"].get<bool>(), check);
     if (check) expected.push_back(e["block"].get<int>());

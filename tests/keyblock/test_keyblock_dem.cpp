@@ -47,7 +47,8 @@ double dem_slide(double phi, double time) {
   for (const keyblock::JointPlane& jp : a.planes) {
     const Vec3 n = jp.normal, e1 = n.unitOrthogonal(), e2 = n.cross(e1);
     engine::BodyDefinition b;
-    b.shape = blocks::Polyhedron::from_halfspaces({{n, 0.0}, {-n, 2.0}, {e1, 8.0}, {-e1, 8.0}, {e2, 8.0}, {-e2, 8.0}}, 1e-9);
+    b.shape =
+        blocks::Polyhedron::from_halfspaces({{n, 0.0}, {-n, 2.0}, {e1, 8.0}, {-e1, 8.0}, {e2, 8.0}, {-e2, 8.0}}, 1e-9);
     b.fixed = true;
     w.add_body(b);
   }

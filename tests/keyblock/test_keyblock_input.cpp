@@ -36,7 +36,8 @@ spacing = 5.0
 
 std::string write_case(const std::string& name, const std::string& text) {
   // One folder per test process (CTest runs this file's tests in parallel).
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("talus_keyblock_input_" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("talus_keyblock_input_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path p = dir / (name + ".toml");
   std::ofstream(p) << "[case]\nstages = [\"keyblock\"]\n" << text;
@@ -117,30 +118,53 @@ section = [[0, 0], [4, 0], [4, 3], [0, 3]]
 }
 
 TEST(KeyblockInput, BadInputNamesTheKey) {
-  const std::string slope = std::string(kSets) + "[keyblock]\n[keyblock.slope]\nface_dip = 65\nface_dip_direction = 185\nheight = 40\n";
+  const std::string slope =
+      std::string(kSets) + "[keyblock]\n[keyblock.slope]\nface_dip = 65\nface_dip_direction = 185\nheight = 40\n";
   EXPECT_NE(error_of("typo", slope + "heigth = 3\n").find("keyblock.slope.heigth"), std::string::npos);
   EXPECT_NE(error_of("index", slope + "joint_sets = [0, 4]\n").find("does not exist"), std::string::npos);
   EXPECT_NE(error_of("same", slope + "joint_sets = [1, 1]\n").find("keyblock.slope.joint_sets"), std::string::npos);
   EXPECT_NE(error_of("frac", slope + "joint_sets = [0.5]\n").find("joint-set index"), std::string::npos);
   EXPECT_NE(error_of("upper", slope + "upper_dip = 70\n").find("keyblock.slope.upper_dip"), std::string::npos);
-  EXPECT_NE(error_of("dip", std::string(kSets) + "[keyblock]\n[keyblock.slope]\nface_dip = 95\nface_dip_direction = 0\nheight = 4\n")
-                .find("keyblock.slope.face_dip"), std::string::npos);
-  EXPECT_NE(error_of("noheight", std::string(kSets) + "[keyblock]\n[keyblock.slope]\nface_dip = 65\nface_dip_direction = 0\n")
-                .find("keyblock.slope.height"), std::string::npos);
-  EXPECT_NE(error_of("noslope", std::string(kSets) + "[keyblock]\nmode = \"slope\"\n").find("keyblock.slope"), std::string::npos);
-  EXPECT_NE(error_of("mode", std::string(kSets) + "[keyblock]\nmode = \"dam\"\n").find("keyblock.mode"), std::string::npos);
-  EXPECT_NE(error_of("crackwater", slope + "[keyblock.water]\nmodel = \"tension_crack\"\ncrack_depth = 1\n").find("keyblock.water.model"), std::string::npos);
-  EXPECT_NE(error_of("fp", slope + "[keyblock.water]\nmodel = \"face_pressure\"\nface_pressure = [1e4]\n").find("one pressure per"), std::string::npos);
+  EXPECT_NE(
+      error_of("dip",
+               std::string(kSets) + "[keyblock]\n[keyblock.slope]\nface_dip = 95\nface_dip_direction = 0\nheight = 4\n")
+          .find("keyblock.slope.face_dip"),
+      std::string::npos);
+  EXPECT_NE(
+      error_of("noheight", std::string(kSets) + "[keyblock]\n[keyblock.slope]\nface_dip = 65\nface_dip_direction = 0\n")
+          .find("keyblock.slope.height"),
+      std::string::npos);
+  EXPECT_NE(error_of("noslope", std::string(kSets) + "[keyblock]\nmode = \"slope\"\n").find("keyblock.slope"),
+            std::string::npos);
+  EXPECT_NE(error_of("mode", std::string(kSets) + "[keyblock]\nmode = \"dam\"\n").find("keyblock.mode"),
+            std::string::npos);
+  EXPECT_NE(error_of("crackwater", slope + "[keyblock.water]\nmodel = \"tension_crack\"\ncrack_depth = 1\n")
+                .find("keyblock.water.model"),
+            std::string::npos);
+  EXPECT_NE(error_of("fp", slope + "[keyblock.water]\nmodel = \"face_pressure\"\nface_pressure = [1e4]\n")
+                .find("one pressure per"),
+            std::string::npos);
   EXPECT_NE(error_of("bolt", slope + "[[keyblock.bolt]]\ncapacity = -1\n").find("keyblock.bolt"), std::string::npos);
-  EXPECT_NE(error_of("bolt_surface", slope + "[[keyblock.bolt]]\ncapacity = 1\nsurface = \"ceiling\"\n").find("surface"), std::string::npos);
-  const std::string tunnel = std::string(kSets) + kThirdSet + "[keyblock]\nmode = \"tunnel\"\n[keyblock.tunnel]\ntrend = 10\n";
-  EXPECT_NE(error_of("concave", tunnel + "section = [[0,0],[2,0],[1,0.2],[2,2],[0,2]]\n").find("not convex"), std::string::npos);
-  EXPECT_NE(error_of("flat", tunnel + "section = [[0,0],[1,1],[2,2]]\n").find("keyblock.tunnel.section"), std::string::npos);
+  EXPECT_NE(
+      error_of("bolt_surface", slope + "[[keyblock.bolt]]\ncapacity = 1\nsurface = \"ceiling\"\n").find("surface"),
+      std::string::npos);
+  const std::string tunnel =
+      std::string(kSets) + kThirdSet + "[keyblock]\nmode = \"tunnel\"\n[keyblock.tunnel]\ntrend = 10\n";
+  EXPECT_NE(error_of("concave", tunnel + "section = [[0,0],[2,0],[1,0.2],[2,2],[0,2]]\n").find("not convex"),
+            std::string::npos);
+  EXPECT_NE(error_of("flat", tunnel + "section = [[0,0],[1,1],[2,2]]\n").find("keyblock.tunnel.section"),
+            std::string::npos);
   EXPECT_NE(error_of("nosection", tunnel).find("keyblock.tunnel.section"), std::string::npos);
-  EXPECT_NE(error_of("seismic", std::string(kSets) + kThirdSet +
-                                    "[keyblock]\nmode = \"tunnel\"\nseismic_coefficient = 0.1\n[keyblock.tunnel]\ntrend = 10\n"
-                                    "shape = \"circle\"\nradius = 2\n")
-                .find("keyblock.seismic_trend"), std::string::npos);
-  EXPECT_NE(error_of("twosets", std::string(kSets) + "[keyblock]\nmode = \"tunnel\"\n[keyblock.tunnel]\ntrend = 10\nshape = \"circle\"\nradius = 2\n")
-                .find("three"), std::string::npos);
+  EXPECT_NE(error_of("seismic",
+                     std::string(kSets) + kThirdSet +
+                         "[keyblock]\nmode = \"tunnel\"\nseismic_coefficient = 0.1\n[keyblock.tunnel]\ntrend = 10\n"
+                         "shape = \"circle\"\nradius = 2\n")
+                .find("keyblock.seismic_trend"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("twosets",
+               std::string(kSets) +
+                   "[keyblock]\nmode = \"tunnel\"\n[keyblock.tunnel]\ntrend = 10\nshape = \"circle\"\nradius = 2\n")
+          .find("three"),
+      std::string::npos);
 }

@@ -96,7 +96,8 @@ TEST(KeyblockScreen, UpperBlockSlidesLowerBlockIsKeyed) {
 TEST(KeyblockScreen, BlockWithoutNeighbourBelowFalls) {
   JointPlane set;
   set.friction_angle = kPhi;
-  const Screen s = screen_blocks(model(false), std::span<const JointPlane>(&set, 1), JointPlane{}, Loads{}, free_east_and_top());
+  const Screen s =
+      screen_blocks(model(false), std::span<const JointPlane>(&set, 1), JointPlane{}, Loads{}, free_east_and_top());
   ASSERT_EQ(s.exposed.size(), 1u);
   EXPECT_EQ(s.exposed[0].equilibrium.mode, Mode::Falling);
   EXPECT_EQ(s.exposed[0].equilibrium.fs, 0.0);
@@ -106,7 +107,8 @@ TEST(KeyblockScreen, BlockWithoutNeighbourBelowFalls) {
 // No free surface declared and no excavation: nothing is exposed.
 TEST(KeyblockScreen, NothingExposedWithoutFreeSurface) {
   JointPlane set;
-  const Screen s = screen_blocks(model(true), std::span<const JointPlane>(&set, 1), JointPlane{}, Loads{}, ScreenSettings{});
+  const Screen s =
+      screen_blocks(model(true), std::span<const JointPlane>(&set, 1), JointPlane{}, Loads{}, ScreenSettings{});
   EXPECT_TRUE(s.exposed.empty());
   EXPECT_TRUE(s.dynamic_check.empty());
 }

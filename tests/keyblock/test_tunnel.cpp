@@ -66,7 +66,8 @@ TEST(KeyblockTunnel, RemovablePyramidsOfThreeSetsByHand) {
   for (const Pyramid& py : ahead.pyramids) {
     std::vector<Vec3> v = pyramid_normals(p, py.code);
     const std::vector<Vec3> rays = extreme_rays(v);
-    const bool all_back = !rays.empty() && std::all_of(rays.begin(), rays.end(), [](const Vec3& r) { return r.y() < -1e-9; });
+    const bool all_back =
+        !rays.empty() && std::all_of(rays.begin(), rays.end(), [](const Vec3& r) { return r.y() < -1e-9; });
     EXPECT_EQ(py.removable, all_back) << py.code;
   }
   bool has100 = false;

@@ -45,7 +45,8 @@ class BadInput : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("talus_reliability_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() /
+        ("talus_reliability_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -55,7 +56,9 @@ class BadInput : public ::testing::Test {
   }
 
   /// Runs `talus <args>` in dir_ under `timeout -s KILL <seconds>` and captures exit code and output.
-  Result talus(const std::string& args, int seconds = 60) { return talus::testing::run_talus(dir_, TALUS_EXE, args, seconds); }
+  Result talus(const std::string& args, int seconds = 60) {
+    return talus::testing::run_talus(dir_, TALUS_EXE, args, seconds);
+  }
   fs::path write(const std::string& name, const std::string& text) {
     std::ofstream(dir_ / name, std::ios::binary) << text;
     return dir_ / name;
@@ -91,7 +94,8 @@ TEST_P(BadCase, ExitCodeAndMessageAndNoResults) {
   write(std::string(row.name) + ".toml", row.toml);
   const Result r = talus(std::string("cut ") + row.name + ".toml --out out --quiet", 30);
   EXPECT_EQ(r.code, row.code) << r.err;
-  for (const auto& piece : row.message) EXPECT_NE(r.err.find(piece), std::string::npos) << "missing '" << piece << "' in: " << r.err;
+  for (const auto& piece : row.message)
+    EXPECT_NE(r.err.find(piece), std::string::npos) << "missing '" << piece << "' in: " << r.err;
   // A refused case writes no result file and no temporary; its summary.json says why.
   EXPECT_FALSE(fs::exists(dir_ / "out/results.h5"));
   EXPECT_TRUE(temporaries(dir_).empty());
@@ -113,36 +117,67 @@ INSTANTIATE_TEST_SUITE_P(
         Row{"duplicate_key", "seed = 1\nseed = 2\n", 2, {"duplicate_key.toml", "not valid TOML"}},
         Row{"binary_garbage", std::string("\x00\xff\xfe[\x01", 5), 2, {"binary_garbage.toml", "not valid TOML"}},
         // Invalid UTF-8 inside a literal string (finding 17: toml11 read past its buffer).
-        Row{"invalid_utf8", "[case]\n'name\xff\xff' = 1\n", 2, {"invalid_utf8.toml:2: not valid TOML: byte 0xFF at column 6 is not valid UTF-8"}},
+        Row{"invalid_utf8",
+            "[case]\n'name\xff\xff' = 1\n",
+            2,
+            {"invalid_utf8.toml:2: not valid TOML: byte 0xFF at column 6 is not valid UTF-8"}},
         // Wrong ranges and types.
-        Row{"dip_95", cube_case(kSet + "dip = 95.0\nspacing = 1.0\n"), 2, {"dip_95.toml:7:", "'joint_set[0].dip'", "[0, 90]"}},
-        Row{"dip_direction_360", cube_case("[[joint_set]]\ndip = 10.0\ndip_direction = 360.0\nspacing = 1.0\n"), 2,
+        Row{"dip_95",
+            cube_case(kSet + "dip = 95.0\nspacing = 1.0\n"),
+            2,
+            {"dip_95.toml:7:", "'joint_set[0].dip'", "[0, 90]"}},
+        Row{"dip_direction_360",
+            cube_case("[[joint_set]]\ndip = 10.0\ndip_direction = 360.0\nspacing = 1.0\n"),
+            2,
             {"dip_direction_360.toml:7:", "'joint_set[0].dip_direction'", "[0, 360)"}},
         Row{"negative_spacing", cube_case(kSet + "dip = 10.0\nspacing = -1.0\n"), 2, {"'joint_set[0].spacing'", "> 0"}},
         Row{"spacing_string", cube_case(kSet + "dip = 10.0\nspacing = \"wide\"\n"), 2, {"'joint_set[0].spacing'"}},
-        Row{"min_two_numbers", "[domain]\ntype = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0, 1.0]\n", 2,
+        Row{"min_two_numbers",
+            "[domain]\ntype = \"box\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0, 1.0]\n",
+            2,
             {"min_two_numbers.toml:3:", "'domain.min'"}},
         Row{"domain_type_sphere", "[domain]\ntype = \"sphere\"\n", 2, {"domain_type_sphere.toml:2:", "'domain.type'"}},
         // Degenerate geometry.
-        Row{"zero_size_domain", "[domain]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.0, 1.0, 1.0]\n", 2,
+        Row{"zero_size_domain",
+            "[domain]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.0, 1.0, 1.0]\n",
+            2,
             {"zero_size_domain.toml:4:", "'domain.max'", "degenerate"}},
-        Row{"inverted_domain", "[domain]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, -1.0, 1.0]\n", 2,
+        Row{"inverted_domain",
+            "[domain]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [1.0, -1.0, 1.0]\n",
+            2,
             {"'domain.max'", "degenerate"}},
         Row{"collinear_prism_section",
-            "[domain]\ntype = \"prism\"\nsection = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]\nextrusion = [0.0, 1.0, 0.0]\n", 2,
+            "[domain]\ntype = \"prism\"\nsection = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]\nextrusion = "
+            "[0.0, 1.0, 0.0]\n",
+            2,
             {"collinear_prism_section.toml", "'domain.section'", "no area"}},
-        Row{"spacing_1e-12", cube_case(kSet + "dip = 30.0\nspacing = 1e-12\n"), 2, {"'joint_set[0].spacing'", "planes"}},
+        Row{"spacing_1e-12",
+            cube_case(kSet + "dip = 30.0\nspacing = 1e-12\n"),
+            2,
+            {"'joint_set[0].spacing'", "planes"}},
         // Huge counts that are refused up front.
         Row{"dfn_p32_1e9", cube_case("[dfn]\np32 = 1e9\n"), 2, {"'dfn.p32'", "discs"}},
         // NaN and infinity written in TOML.
-        Row{"nan_domain", "[domain]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [nan, 1.0, 1.0]\n", 2,
+        Row{"nan_domain",
+            "[domain]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [nan, 1.0, 1.0]\n",
+            2,
             {"nan_domain.toml:4:", "'domain.max'", "finite", "nan"}},
-        Row{"inf_domain", "[domain]\ntype = \"box\"\nmin = [-inf, 0.0, 0.0]\nmax = [1.0, 1.0, 1.0]\n", 2,
+        Row{"inf_domain",
+            "[domain]\ntype = \"box\"\nmin = [-inf, 0.0, 0.0]\nmax = [1.0, 1.0, 1.0]\n",
+            2,
             {"inf_domain.toml:3:", "'domain.min'", "finite"}},
-        Row{"nan_spacing", cube_case(kSet + "dip = 10.0\nspacing = nan\n"), 2, {"nan_spacing.toml:8:", "'joint_set[0].spacing'", "nan"}},
+        Row{"nan_spacing",
+            cube_case(kSet + "dip = 10.0\nspacing = nan\n"),
+            2,
+            {"nan_spacing.toml:8:", "'joint_set[0].spacing'", "nan"}},
         Row{"inf_spacing", cube_case(kSet + "dip = 10.0\nspacing = inf\n"), 2, {"'joint_set[0].spacing'", "finite"}},
-        Row{"nan_dip", cube_case(kSet + "dip = nan\nspacing = 1.0\n"), 2, {"nan_dip.toml:7:", "'joint_set[0].dip'", "nan"}},
-        Row{"inf_origin", cube_case(kSet + "dip = 10.0\nspacing = 1.0\norigin = [inf, 0.0, 0.0]\n"), 2,
+        Row{"nan_dip",
+            cube_case(kSet + "dip = nan\nspacing = 1.0\n"),
+            2,
+            {"nan_dip.toml:7:", "'joint_set[0].dip'", "nan"}},
+        Row{"inf_origin",
+            cube_case(kSet + "dip = 10.0\nspacing = 1.0\norigin = [inf, 0.0, 0.0]\n"),
+            2,
             {"inf_origin.toml:9:", "'joint_set[0].origin'", "finite"}},
         Row{"inf_seed", "seed = inf\n", 2, {"inf_seed.toml:1:", "'seed'", "integer"}}),
     [](const ::testing::TestParamInfo<Row>& info) {
@@ -164,7 +199,8 @@ TEST_F(BadInput, DeeplyNestedArrayIsAnUnknownKey) {
   write("c.toml", nested_array(1000));
   r = talus("check c.toml");
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("c.toml:1: arrays or inline tables nested more than 64 levels deep"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("c.toml:1: arrays or inline tables nested more than 64 levels deep"), std::string::npos)
+      << r.err;
 }
 
 // The case reader bounds the nesting depth (64) before toml11's recursive parser runs; 100000 levels

@@ -51,9 +51,10 @@ std::string small_case(int steps) {
          "[[joint_set]]\ndip = 88.0\ndip_direction = 90.0\nspacing = 2.0\norigin = [3.0, 3.0, 3.0]\n"
          "[[joint_set]]\ndip = 88.0\ndip_direction = 0.0\nspacing = 2.0\norigin = [3.0, 3.0, 3.0]\n"
          "[joint]\nnormal_stiffness = 1e9\nshear_stiffness = 1e9\nfriction_angle = 10.0\n"
-         "[mechanics]\nmode = \"relax\"\nmax_steps = " + std::to_string(steps) +
-         "\nratio_max = 1e-11\nratio_mean = 1e-11\nhistory_interval = 10\nsnapshot_interval = 50\n"
-         "contact_damping = 0.1\n";
+         "[mechanics]\nmode = \"relax\"\nmax_steps = " +
+      std::to_string(steps) +
+      "\nratio_max = 1e-11\nratio_mean = 1e-11\nhistory_interval = 10\nsnapshot_interval = 50\n"
+      "contact_damping = 0.1\n";
 }
 
 /// summary.json without what legitimately differs between runs: wall times, the thread count and the
@@ -68,7 +69,8 @@ json comparable(json j) {
 }
 
 /// Every dataset of results.h5 (path -> values), to compare two files' contents bitwise.
-void collect(const talus::io::h5::Group& g, const std::string& prefix, std::map<std::string, std::vector<double>>& out) {
+void collect(const talus::io::h5::Group& g, const std::string& prefix,
+             std::map<std::string, std::vector<double>>& out) {
   for (const std::string& name : g.members()) {
     try {
       out[prefix + name] = g.read_doubles(name);
@@ -86,7 +88,8 @@ std::map<std::string, std::vector<double>> datasets(const fs::path& h5) {
 class Checkpoint : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = talus::testing::fresh_dir(std::string("ckpt_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = talus::testing::fresh_dir(std::string("ckpt_") +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
   }
   void TearDown() override { fs::remove_all(dir_); }
   talus::testing::CliResult talus(const std::string& args) { return run_talus(dir_, TALUS_EXE, args, 120); }
@@ -198,7 +201,8 @@ TEST_P(StopSignal, WritesFinalCheckpointExitsCleanlyAndRestartMatches) {
   // Relaxation stops (converges) after about 800 steps; the signal follows the first checkpoint (step 20).
   constexpr int kSteps = 20000;
   write("case.toml", small_case(kSteps));
-  const pid_t pid = spawn(dir_, {"run", "case.toml", "--quiet", "--out", "stopped", "--threads", "1", "--checkpoint-every", "20"});
+  const pid_t pid =
+      spawn(dir_, {"run", "case.toml", "--quiet", "--out", "stopped", "--threads", "1", "--checkpoint-every", "20"});
   ASSERT_GT(pid, 0);
   const fs::path ckpt = dir_ / "stopped" / "checkpoint.h5";
   const auto start = std::chrono::steady_clock::now();
@@ -247,7 +251,8 @@ class BadCheckpoint : public Checkpoint {
   static void SetUpTestSuite() {
     source_ = talus::testing::fresh_dir("ckpt_bad_source");
     std::ofstream(source_ / "case.toml") << small_case(60);
-    const auto r = run_talus(source_, TALUS_EXE, "run case.toml --quiet --threads 1 --out good --checkpoint-every 40", 120);
+    const auto r =
+        run_talus(source_, TALUS_EXE, "run case.toml --quiet --threads 1 --out good --checkpoint-every 40", 120);
     ASSERT_EQ(r.code, 0) << r.err;
   }
   static void TearDownTestSuite() { fs::remove_all(source_); }

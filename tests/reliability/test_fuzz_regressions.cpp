@@ -33,10 +33,10 @@ using Target = int (*)(const std::uint8_t*, std::size_t);
 /// with `open`, the failures whose fix is pending (fuzz_inputs/open/<target>/).
 std::vector<fs::path> inputs(const std::string& target, bool open = false) {
   std::vector<fs::path> files;
-  const std::vector<fs::path> dirs =
-      open ? std::vector<fs::path>{fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs/open") / target}
-           : std::vector<fs::path>{fs::path(TALUS_REPO_DIR "/fuzz/corpus") / target,
-                                   fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs") / target};
+  const std::vector<fs::path> dirs = open
+      ? std::vector<fs::path>{fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs/open") / target}
+      : std::vector<fs::path>{fs::path(TALUS_REPO_DIR "/fuzz/corpus") / target,
+                              fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs") / target};
   for (const fs::path& dir : dirs) {
     if (!fs::exists(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir))
@@ -67,9 +67,15 @@ std::size_t replay(const std::string& target, Target run, bool open = false) {
 }  // namespace
 
 // The seed counts are those committed in fuzz/corpus/ (at least); an empty replay would test nothing.
-TEST(FuzzRegressions, CaseParserInputsOnlyEverThrowInputError) { EXPECT_GE(replay("case_parser", talus::fuzz::run_case_parser), 15u); }
-TEST(FuzzRegressions, PolyhedronInputsGiveInputErrorOrValidBlocks) { EXPECT_GE(replay("polyhedron", talus::fuzz::run_polyhedron), 9u); }
-TEST(FuzzRegressions, CutterInputsConserveVolumeWithValidBlocks) { EXPECT_GE(replay("cutter", talus::fuzz::run_cutter), 4u); }
+TEST(FuzzRegressions, CaseParserInputsOnlyEverThrowInputError) {
+  EXPECT_GE(replay("case_parser", talus::fuzz::run_case_parser), 15u);
+}
+TEST(FuzzRegressions, PolyhedronInputsGiveInputErrorOrValidBlocks) {
+  EXPECT_GE(replay("polyhedron", talus::fuzz::run_polyhedron), 9u);
+}
+TEST(FuzzRegressions, CutterInputsConserveVolumeWithValidBlocks) {
+  EXPECT_GE(replay("cutter", talus::fuzz::run_cutter), 4u);
+}
 // Contact: 3 seeds and the inputs of findings 8 and 12 (libccd's EPA looped on both; a hang here ends at
 // the CTest timeout).
 TEST(FuzzRegressions, ContactInputsGiveFiniteManifolds) { EXPECT_GE(replay("contact", talus::fuzz::run_contact), 5u); }
@@ -100,13 +106,13 @@ TEST(FuzzRegressions, OpenFindingsHold) {
 // volume overflows to infinity (1e300^3) and from_points returns an empty polyhedron instead of a block
 // or an InputError. Expected: an InputError naming the coordinate range (or a valid block).
 TEST(FuzzRegressions, FromPointsOverflowingVolumeIsRefused) {
-  const std::vector<talus::Vec3> pts = {{1e300, 0, 0}, {0, 1e300, 0}, {0, 0, 1e300}, {0, 0, 0}, {1e-300, 1e-300, 1e-300}};
+  const std::vector<talus::Vec3> pts = {
+      {1e300, 0, 0}, {0, 1e300, 0}, {0, 0, 1e300}, {0, 0, 0}, {1e-300, 1e-300, 1e-300}};
   try {
     const talus::blocks::Polyhedron p = talus::blocks::Polyhedron::from_points(pts, 1e-9);
     EXPECT_FALSE(p.empty());
     EXPECT_TRUE(std::isfinite(p.volume()));
-  } catch (const talus::InputError&) {
-  }
+  } catch (const talus::InputError&) {}
 }
 
 // Finding 2, fixed (blocks/polyhedron.cpp, Polyhedron::from_points): two input points exactly `tolerance`
@@ -115,8 +121,8 @@ TEST(FuzzRegressions, FromPointsOverflowingVolumeIsRefused) {
 // tolerance, the same test validate() applies; merged, every point has x = 0, so the set is flat and the
 // answer is an InputError. Either outcome below is consistent; a block that validate() rejects is not.
 TEST(FuzzRegressions, FromPointsMergesPointsExactlyToleranceApart) {
-  const std::vector<talus::Vec3> pts = {{0, 0, 0},    {0, 0, 1},     {0, 1, 0}, {0, 1, -8.375},
-                                        {0, 0, 1},    {-1e-9, 1, 0}, {0, 0, 1}, {0, -12.5, 118.1875}};
+  const std::vector<talus::Vec3> pts = {{0, 0, 0}, {0, 0, 1},     {0, 1, 0}, {0, 1, -8.375},
+                                        {0, 0, 1}, {-1e-9, 1, 0}, {0, 0, 1}, {0, -12.5, 118.1875}};
   try {
     const talus::blocks::Polyhedron p = talus::blocks::Polyhedron::from_points(pts, 1e-9);
     EXPECT_EQ(p.validate(1e-9), "");
@@ -132,26 +138,25 @@ TEST(FuzzRegressions, FromPointsMergesPointsExactlyToleranceApart) {
 // below bounds a region flat within 1e-12 m and from_halfspaces likewise returns volume <= 0.
 // Expected: InputError, or a block of positive volume that validate() accepts.
 TEST(FuzzRegressions, FromPointsFlatWithinToleranceIsRefused) {
-  const std::vector<talus::Vec3> pts = {{-1e-09, 3.0, 3.0}, {0.0, 0.0, 0.0}, {1.0, -12.5, 4.625}, {0.0, 0.0, 0.0},
-                                        {1.2500000000000001e-08, -37.5, -37.5}, {-1e-09, 3.0, 3.0}};
+  const std::vector<talus::Vec3> pts = {
+      {-1e-09, 3.0, 3.0}, {0.0, 0.0, 0.0}, {1.0, -12.5, 4.625}, {0.0, 0.0, 0.0}, {1.2500000000000001e-08, -37.5, -37.5},
+      {-1e-09, 3.0, 3.0}};
   try {
     const talus::blocks::Polyhedron p = talus::blocks::Polyhedron::from_points(pts, 1e-9);
     EXPECT_GT(p.volume(), 0.0);
     EXPECT_EQ(p.validate(1e-9), "");
-  } catch (const talus::InputError&) {
-  }
+  } catch (const talus::InputError&) {}
 }
 
 TEST(FuzzRegressions, FromHalfspacesFlatRegionIsRefused) {
   const auto plane = [](talus::Vec3 n, double d) { return talus::blocks::Plane{n, d}; };
   const std::vector<talus::blocks::Plane> planes = {
-      plane({3.0, 0.0, 0.0}, 1.0),          plane({-1.0, 0.0, 0.0}, 3.0),           plane({3.0, 3.0, -12.375}, 1.0),
-      plane({0.0, 3.0, 3.0}, 9.125),        plane({-12.5, -12.5, -12.5}, -12.5),    plane({9.125, 9.125, 9.125}, 9.125),
-      plane({9.125, 9.125, 0.0}, 3.0),      plane({-12.375, -11.875, 1.0}, 0.0)};
+      plane({3.0, 0.0, 0.0}, 1.0),     plane({-1.0, 0.0, 0.0}, 3.0),        plane({3.0, 3.0, -12.375}, 1.0),
+      plane({0.0, 3.0, 3.0}, 9.125),   plane({-12.5, -12.5, -12.5}, -12.5), plane({9.125, 9.125, 9.125}, 9.125),
+      plane({9.125, 9.125, 0.0}, 3.0), plane({-12.375, -11.875, 1.0}, 0.0)};
   try {
     const talus::blocks::Polyhedron p = talus::blocks::Polyhedron::from_halfspaces(planes, 1e-12);
     EXPECT_GT(p.volume(), 0.0);
     EXPECT_EQ(p.validate(1e-12), "");
-  } catch (const talus::InputError&) {
-  }
+  } catch (const talus::InputError&) {}
 }

@@ -25,7 +25,8 @@ inline std::string slurp(const std::filesystem::path& p) {
 
 /// An empty folder `<tmp>/talus_<name>_<pid>`, created anew.
 inline std::filesystem::path fresh_dir(const std::string& name) {
-  std::filesystem::path d = std::filesystem::temp_directory_path() / ("talus_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::path d =
+      std::filesystem::temp_directory_path() / ("talus_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
@@ -33,9 +34,11 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
 
 /// Runs `exe args` with `dir` as working folder and captures exit code, stdout and stderr (in files in
 /// `dir`). With `timeout_s` > 0 the process is killed (SIGKILL, exit 137) after that many seconds.
-inline CliResult run_talus(const std::filesystem::path& dir, const std::string& exe, const std::string& args, int timeout_s = 0) {
+inline CliResult run_talus(const std::filesystem::path& dir, const std::string& exe, const std::string& args,
+                           int timeout_s = 0) {
   const std::string prefix = timeout_s > 0 ? "timeout -s KILL " + std::to_string(timeout_s) + " " : std::string();
-  const std::string cmd = "cd '" + dir.string() + "' && " + prefix + "'" + exe + "' " + args + " >stdout.txt 2>stderr.txt";
+  const std::string cmd =
+      "cd '" + dir.string() + "' && " + prefix + "'" + exe + "' " + args + " >stdout.txt 2>stderr.txt";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
