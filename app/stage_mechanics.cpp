@@ -135,6 +135,7 @@ void run_mechanics(RunContext& ctx) {
                      "stage 'mechanics' needs blocks: run the 'cut' stage first or give [[block]] tables");
   engine::World world =
       ctx.model ? engine::build_world(*ctx.model, c.rock, m.gravity) : engine::build_world(m.blocks, c.rock, m.gravity);
+  world.set_simd_lanes(m.simd_lanes);
   engine::ContactModel* contacts =
       engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
   if (m.geometry_update_distance > 0.0 && ctx.model) {

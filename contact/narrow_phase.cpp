@@ -5,6 +5,8 @@
 #include <exception>
 #include <limits>
 
+#include "core/simd/dispatch.hpp"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -500,11 +502,6 @@ bool parallel_edges(const ConvexPolyhedron& a, int ea, const ConvexPolyhedron& b
 }
 
 #if defined(__x86_64__)
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-
 /// lo[f] = min over the vertices v of `other` of n_f . v for each face f of `faces` (at most 8), four faces
 /// per AVX2 register: the products and sums of Vec3::dot in its order and the minima in vertex order, as
 /// `lo = std::min(lo, n.dot(v))` does (_mm256_min_pd(h, lo) is h < lo ? h : lo), so bitwise the scalar
@@ -683,7 +680,7 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
   // most 8) are taken four faces per register, bitwise as below.
   double lo_a[8], lo_b[8];
 #if defined(__x86_64__)
-  const bool face_lanes = s.simd && a.face_normals.size() <= 8 && b.face_normals.size() <= 8 && cpu_has_avx2();
+  const bool face_lanes = simd::runs(s.simd_lanes, 4) && a.face_normals.size() <= 8 && b.face_normals.size() <= 8;
   if (face_lanes) {
     face_minima_avx2(a, b, lo_a);
     face_minima_avx2(b, a, lo_b);
@@ -766,7 +763,7 @@ bool polyhedron_polyhedron_common_plane(const ConvexPolyhedron& a, const ConvexP
   static thread_local std::vector<std::uint64_t> crossing;
   crossing.resize(std::size_t(na));
 #if defined(__x86_64__)
-  const bool vectorised = s.simd && cpu_has_avx2() && gauss_crossings_avx2(a, b, crossing.data());
+  const bool vectorised = simd::runs(s.simd_lanes, 4) && gauss_crossings_avx2(a, b, crossing.data());
 #else
   const bool vectorised = false;
 #endif

@@ -36,6 +36,7 @@ class NarrowPhase {
   bool detect(BodyId a, const Shape& shape_a, BodyId b, const Shape& shape_b, Manifold& out);
 
   const NarrowPhaseSettings& settings() const { return settings_; }
+  void set_simd_lanes(int lanes) { settings_.simd_lanes = lanes; }
   const NarrowPhaseCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = {}; }
 

@@ -28,10 +28,10 @@ struct NarrowPhaseSettings {
   /// update distance > 0, the only user). Off, polyhedron pairs report margin 0 and the search skips
   /// the runner-up bookkeeping (a comparison per axis and a square root per edge axis that beats it).
   bool track_normal_margin = false;
-  /// Run the Gauss-map test of the common-plane search four edge pairs at a time with AVX2 where the CPU
-  /// has it (shapes of at most 8 faces). The result is bitwise the same either way; the switch exists
-  /// so that tests and benchmarks can compare the two.
-  bool simd = true;
+  /// The SIMD setting (core/simd/dispatch.hpp; the engine sets it from World::simd_lanes): with 0 or 4 the
+  /// Gauss-map test of the common-plane search runs four edge pairs at a time with AVX2 where the CPU has it
+  /// (shapes of at most 8 faces), else the scalar test. The result is bitwise the same either way.
+  int simd_lanes = 0;
 };
 
 struct BroadPhaseSettings {

@@ -137,8 +137,6 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     throw InputError("geometry update distance must be finite and >= 0");
   if (!(settings.normal_margin_tolerance >= 0.0 && settings.normal_margin_tolerance <= 1e-2))
     throw InputError("normal margin tolerance must be in [0, 1e-2]");
-  if (settings.simd_lanes != 0 && settings.simd_lanes != 4 && settings.simd_lanes != 8)
-    throw InputError("simd lanes must be 0 (the widest), 4 or 8, got " + std::to_string(settings.simd_lanes));
   const double range = std::max({settings.detection.narrow.interaction_range, 2.0 * settings.geometry_update_distance,
                                  tension_interaction_range(world, settings)});
   settings_.detection.narrow.interaction_range = range;
@@ -282,6 +280,10 @@ void ContactModel::compute(World& world, double dt) {
   if (n != static_cast<int>(local_.size()))
     throw NumericalError("contact model built for a different number of blocks");
   view_valid_ = false;
+  if (settings_.detection.narrow.simd_lanes != world.simd_lanes()) {
+    settings_.detection.narrow.simd_lanes = world.simd_lanes();
+    for (contact::NarrowPhase& np : narrow_) np.set_simd_lanes(world.simd_lanes());
+  }
   // Which blocks have moved (or turned) by more than the update distance since their last detection?
   const double d = settings_.geometry_update_distance;
   moved_.assign(static_cast<std::size_t>(n), need_detection_ || d <= 0.0 ? 1 : 0);
@@ -1008,16 +1010,14 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   // independent). The vector kernel steps kept LinearCoulomb sub-contacts eight or four at a time, bitwise as the scalar path
   // (engine/coulomb_kernel.hpp); it has no dashpot and no in-situ stress.
   int width = 0;
-  const detail::KeptCoulombKernel step_lanes = settings_.simd && zeta == 0.0 && !initial_stress
-      ? detail::kept_coulomb_kernel(settings_.simd_lanes, width)
-      : nullptr;
+  const int simd_lanes = world.simd_lanes();
+  const detail::KeptCoulombKernel step_lanes =
+      zeta == 0.0 && !initial_stress ? detail::kept_coulomb_kernel(simd_lanes, width) : nullptr;
   const bool vector_kernel = step_lanes != nullptr;
   // The run form (4 lanes, AVX2) steps each whole face-face pair, also beside the 8-lane kernel unless 8 lanes
-  // were asked for: its contiguous loads and in-register resultant beat the 8-lane kernel's gathers (docs/
-  // performance/engine.md, "Session 14"). Bitwise alike: each width is bitwise the scalar path.
-  int run_width = 0;
-  const bool run_form =
-      vector_kernel && settings_.simd_lanes != 8 && detail::kept_coulomb_kernel(4, run_width) != nullptr;
+  // only were asked for: its contiguous loads and in-register resultant beat the 8-lane kernel's gathers
+  // (docs/engine.md, "Vector kernels"). Bitwise alike: each width is bitwise the scalar path.
+  const bool run_form = vector_kernel && simd::runs(simd_lanes, 4);
   detail::KeptCoulombArgs kernel{};
   if (vector_kernel && m > 0)
     kernel = {A,
@@ -1362,7 +1362,7 @@ void ContactModel::gather(World& world) {
         tk = Vec3(torque[0], torque[1], torque[2]);
       } else {
         const std::size_t first = pair_begin[k], end = first + pair_count[k];
-        // Eigen's cross and norm do the kernel's operations in its order (engine/lanes_vec3.hpp).
+        // Eigen's cross and norm do the kernel's operations in its order (core/simd/vec3.hpp).
         fk = force[first];
         tk = (point[first] - x).cross(force[first]);
         mk = force[first].norm();

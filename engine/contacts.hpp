@@ -72,13 +72,6 @@ struct ContactModelSettings {
   /// exists at the first force evaluation starts with the joint stresses this tensor induces on its plane
   /// (joints::joint_stress_from_tensor, joints::set_initial_stress), instead of an unloaded spring.
   std::optional<Mat3> initial_stress;
-  /// Step kept LinearCoulomb sub-contacts with the vector kernel where the CPU has one (engine/coulomb_kernel.hpp;
-  /// bitwise the results of the scalar path); false forces the scalar path.
-  bool simd = true;
-  /// Lanes of that kernel: 0 = the widest the CPU runs (8 with AVX-512, else 4 with AVX2), with the 4-lane run
-  /// form for whole face-face pairs; 4 or 8 = that one only (the scalar path where the CPU lacks it). The
-  /// results do not depend on it.
-  int simd_lanes = 0;
   /// Storage layout of the incremental path (geometry_update_distance > 0): the approach rule's pairs stored
   /// after all others (true), or the list in key order (false). The results do not depend on it; split, the law
   /// pass of a freshly cut 22^3 mass took 9.9 instead of 14.3 ms per step (docs/engine.md, "Split layout").

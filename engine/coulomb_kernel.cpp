@@ -4,7 +4,7 @@
 #include <cstring>
 #include <variant>
 
-#include "engine/simd_dispatch.hpp"
+#include "core/simd/dispatch.hpp"
 #include "joints/contact_state.hpp"
 
 namespace talus::engine::detail {
@@ -56,7 +56,7 @@ CoulombLaws view(const CoulombTable& t) {
 }
 
 KeptCoulombKernel kept_coulomb_kernel(int lanes, int& lanes_out) {
-  return widest_kernel<KeptCoulombKernel>(lanes, lanes_out, kept_coulomb_avx512, kept_coulomb_avx2);
+  return simd::pick<KeptCoulombKernel>(lanes, lanes_out, kept_coulomb_avx512, kept_coulomb_avx2);
 }
 
 }  // namespace talus::engine::detail

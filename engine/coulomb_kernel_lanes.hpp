@@ -11,9 +11,11 @@
 /// Every lane does the scalar path's operations in the same order (no FMA: the units are compiled with
 /// -ffp-contract=off), so each width is bitwise the scalar path.
 #include "engine/coulomb_kernel_args.hpp"
-#include "engine/lanes_vec3.hpp"
+#include "core/simd/vec3.hpp"
 
 namespace talus::engine::detail::lanes {
+
+using namespace ::talus::simd;
 
 // joints::PlaneRotation for an unchanged normal n and a spin with Taylor cos_t, sin_t, applied where `apply`.
 template <class S>
@@ -150,7 +152,7 @@ inline unsigned kept_coulomb_lanes(const KeptCoulombArgs& g, const std::size_t (
     shift = S::gather(g.history + kHistoryNormalShift, hi);
     state = S::gather(g.history + kHistoryState, hi);
   }
-  const M residual = S::residual(state);
+  const M residual = S::test_bit(state, kStateResidual);
   const D abs_twist = S::abs(twist);
   const M turned = S::neq(twist, zero);
   M done = S::lt(abs_twist, S::set1(1e-3));  // else std::cos/std::sin: scalar

@@ -1,11 +1,11 @@
 #include "engine/free_body_kernel.hpp"
 
-#include "engine/simd_dispatch.hpp"
+#include "core/simd/dispatch.hpp"
 
 namespace talus::engine::detail {
 
 FreeBodyKernel free_body_kernel(int lanes, int& lanes_out) {
-  return widest_kernel<FreeBodyKernel>(lanes, lanes_out, step_free_bodies_avx512, step_free_bodies_avx2);
+  return simd::pick<FreeBodyKernel>(lanes, lanes_out, step_free_bodies_avx512, step_free_bodies_avx2);
 }
 
 }  // namespace talus::engine::detail

@@ -9,9 +9,11 @@
 /// (World::integrate, engine/rotation.hpp and the Eigen 3.4 code they run) in the same order, with no FMA (the
 /// units are compiled with -ffp-contract=off), so each width is bitwise the scalar path.
 #include "engine/free_body_kernel_args.hpp"
-#include "engine/lanes_vec3.hpp"
+#include "core/simd/vec3.hpp"
 
 namespace talus::engine::detail::lanes {
+
+using namespace ::talus::simd;
 
 template <class S>
 struct Q4 {  // a quaternion per lane

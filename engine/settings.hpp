@@ -102,6 +102,9 @@ struct MechanicsSettings {
   /// Relative motion of a kept pair that does not count against its normal margin, as a fraction of
   /// r_a + r_b [-] (engine::ContactModelSettings::normal_margin_tolerance).
   double normal_margin_tolerance = 1e-7;
+  /// The SIMD setting of every vector kernel (World::set_simd_lanes, core/simd/dispatch.hpp): 0 = the widest
+  /// width the CPU runs, 1 = the scalar path, 4 or 8 = only the kernels of that width. Results do not depend on it.
+  int simd_lanes = 0;
   /// Steps between result snapshots (results.h5) of a cut model; 0 = first and last state only.
   std::int64_t snapshot_interval = 0;
   /// In-situ stress tensor [Pa], tension positive (compression < 0), symmetric; applied to every contact

@@ -255,11 +255,9 @@ void World::step(double dt) {
   check_stability(dt);
 }
 
-void World::set_integrate_simd_lanes(int lanes) {
-  if (lanes != 0 && lanes != 1 && lanes != 4 && lanes != 8)
-    throw InputError("integrate simd lanes must be 0 (the widest), 1 (the scalar path), 4 or 8, got " +
-                     std::to_string(lanes));
-  integrate_simd_lanes_ = lanes;
+void World::set_simd_lanes(int lanes) {
+  simd::check_lanes(lanes);
+  simd_lanes_ = lanes;
 }
 
 void World::integrate(double dt) {
@@ -275,7 +273,7 @@ void World::integrate(double dt) {
   // Runs of `width` free blocks go through the vector kernel, bitwise the scalar path (engine/free_body_kernel.hpp);
   // the lanes it hands back, and the blocks after the last full run of a chunk, through the scalar path.
   int width = 0;
-  const detail::FreeBodyKernel kernel = detail::free_body_kernel(integrate_simd_lanes_, width);
+  const detail::FreeBodyKernel kernel = detail::free_body_kernel(simd_lanes_, width);
   detail::FreeBodyArgs args{};
   if (kernel && n > 0) {
     const detail::FreeBodyDamping damping = !(alpha > 0) ? detail::FreeBodyDamping::None

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "blocks/polyhedron.hpp"
+#include "core/simd/dispatch.hpp"
 #include "core/timer.hpp"
 #include "core/types.hpp"
 #include "engine/energy.hpp"
@@ -145,11 +146,12 @@ class World {
   void set_damping(DampingKind kind, double alpha);
   DampingKind damping_kind() const { return damping_; }
   double damping_coefficient() const { return alpha_; }
-  /// Lanes of the free-block kernel of integrate (engine/free_body_kernel.hpp): 0 = the widest the CPU runs (8
-  /// with AVX-512, else 4 with AVX2), 1 = the scalar path only, 4 or 8 = that width (the scalar path where the
-  /// CPU lacks it). The results do not depend on it. Throws InputError for any other value.
-  void set_integrate_simd_lanes(int lanes);
-  int integrate_simd_lanes() const { return integrate_simd_lanes_; }
+  /// The SIMD setting of every vector kernel of the step (core/simd/dispatch.hpp): 0 = each at the widest width
+  /// the CPU runs (the default), 1 = the scalar path only, 4 or 8 = only the kernels of that width. It governs
+  /// the integrator's free-block kernel (engine/free_body_kernel.hpp) and, through the interactions, the narrow
+  /// phase and the law pass. The results do not depend on it. Throws InputError for any other value.
+  void set_simd_lanes(int lanes);
+  int simd_lanes() const { return simd_lanes_; }
   /// Free-block steps done by that kernel since construction (the others by the scalar path).
   std::uint64_t integrate_vector_lanes() const { return integrate_vector_lanes_; }
   /// Boundary face loads, applied every step (replacing any earlier set). Throws InputError on a body or
@@ -241,7 +243,7 @@ class World {
   Vec3 gravity_;
   DampingKind damping_ = DampingKind::None;
   double alpha_ = 0.0;
-  int integrate_simd_lanes_ = 0;
+  int simd_lanes_ = simd::kWidest;
   std::uint64_t integrate_vector_lanes_ = 0;
   std::vector<BoundaryFaceLoad> boundary_loads_;         // [[boundary]] face loads (state for checkpoints)
   std::vector<BoundaryFaceGeometry> boundary_geometry_;  // one per boundary_loads_ entry (derived)

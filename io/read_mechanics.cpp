@@ -6,6 +6,7 @@
 #include <string>
 
 #include "contact/settings.hpp"
+#include "core/simd/dispatch.hpp"
 #include "engine/scene.hpp"
 #include "io/read_sections.hpp"
 #include "joints/joint_law.hpp"
@@ -143,6 +144,11 @@ void read_mechanics(CaseTable& t, engine::MechanicsSettings& m) {
   m.normal_margin_tolerance = t.number("normal_margin_tolerance", m.normal_margin_tolerance, Range::closed(0.0, 1e-2));
   if (t.has("initial_stress")) m.initial_stress = stress_tensor(t, "initial_stress");
   m.snapshot_interval = t.integer("snapshot_interval", m.snapshot_interval, 0, 1000000000LL);
+  m.simd_lanes = static_cast<int>(t.integer("simd_lanes", m.simd_lanes, 0, 8));
+  if (!simd::valid_lanes(m.simd_lanes))
+    throw t.error(
+        "simd_lanes",
+        "expected 0 (the widest the CPU runs), 1 (the scalar path), 4 or 8, got " + std::to_string(m.simd_lanes));
 }
 
 void read_contact(CaseTable& t, contact::ContactSettings& c) {

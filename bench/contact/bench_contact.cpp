@@ -5,6 +5,7 @@
 #include "assembly.hpp"
 #include "contact/broad_phase.hpp"
 #include "contact/narrow_phase.hpp"
+#include "core/simd/dispatch.hpp"
 
 namespace talus::contact {
 namespace {
@@ -78,7 +79,7 @@ void BM_DetectionPass(benchmark::State& state) {
   bs.skin = 0.01;
   auto broad = make_broad_phase(bs);
   NarrowPhaseSettings ns;
-  ns.simd = state.range(2) != 0;
+  ns.simd_lanes = state.range(2) != 0 ? simd::kWidest : simd::kScalar;
   NarrowPhase narrow(ns);
   Manifold m;
   std::size_t contacts = 0, pairs = 0;
@@ -104,7 +105,7 @@ void BM_DetectionPass(benchmark::State& state) {
   state.counters["contacts"] = double(contacts);
   state.counters["ns_per_block"] =
       benchmark::Counter(double(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::string(to_string(kind)) + (ns.simd ? "" : " scalar"));
+  state.SetLabel(std::string(to_string(kind)) + (ns.simd_lanes != simd::kScalar ? "" : " scalar"));
 }
 // Args: blocks per side, broad phase (0 cell grid, 1 aabb tree), AVX2 Gauss-map test (1 on, 0 off).
 BENCHMARK(BM_DetectionPass)

@@ -9,6 +9,8 @@
 //   build/bin/engine_state_check --time 22 1000 [steps]   min / median step and stage times of RockMass, and
 //                                                          its narrow-phase pair tests per step
 //   valgrind --tool=callgrind build/bin/engine_state_check --only rock8_d1mm   instruction counts of one scene
+//   build/bin/engine_state_check --simd N   the same scenes under SIMD setting N (World::set_simd_lanes: 0, 1, 4,
+//                                           8); every setting must print the same lines
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +29,8 @@ using namespace talus;
 using namespace talus::engine;
 
 namespace {
+
+int g_simd_lanes = simd::kWidest;  // --simd
 
 struct Hash {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
@@ -102,6 +106,7 @@ void print(const char* name, int steps, const World& w, const ContactModel& c, b
 void rock_mass(const char* name, int n, double update_distance, int steps, bool bonded, bool stats) {
   bench::RockMassScene scene = bench::rock_mass_scene(n);
   World& w = scene.world;
+  w.set_simd_lanes(g_simd_lanes);
   ContactModelSettings cs = bench::rock_mass_contacts(update_distance);
   if (bonded) {  // peak and residual strength, dilation, contact dashpots
     cs.joint.cohesion = 2e4;
@@ -121,6 +126,7 @@ void rock_mass(const char* name, int n, double update_distance, int steps, bool 
 void cube_bed(const char* name, int n, double update_distance, int steps, bool stats) {
   bench::CubeScene scene = bench::cube_scene(n, n, n);
   World& w = scene.world;
+  w.set_simd_lanes(g_simd_lanes);
   ContactModelSettings cs;
   cs.joint.normal_stiffness = 5e7;
   cs.joint.shear_stiffness = 1.25e7;
@@ -140,6 +146,7 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
 void time_rock_mass(int n, double update_distance, int steps) {
   bench::RockMassScene scene = bench::rock_mass_scene(n);
   World& w = scene.world;
+  w.set_simd_lanes(g_simd_lanes);
   ContactModel* contacts = install_contacts(w, bench::rock_mass_contacts(update_distance));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
@@ -198,6 +205,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--stats") == 0) stats = true;
     if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    if (std::strcmp(argv[i], "--simd") == 0 && i + 1 < argc) g_simd_lanes = std::atoi(argv[++i]);
     if (std::strcmp(argv[i], "--time") == 0 && i + 2 < argc) {  // --time N D_UM: RockMass N^3, update distance D [um]
       const int n = std::atoi(argv[i + 1]);
       const double d = 1e-6 * std::atof(argv[i + 2]);

@@ -9,6 +9,7 @@
 #include "../../bench/contact/assembly.hpp"
 #include "contact/broad_phase.hpp"
 #include "contact/narrow_phase.hpp"
+#include "core/simd/dispatch.hpp"
 #include "shapes.hpp"
 
 namespace talus::contact {
@@ -196,8 +197,8 @@ TEST(NarrowSearch, DenseAssemblyPairsMatchPlainSearch) {
   EXPECT_GT(c.contacts, c.pairs * 9 / 10);
 }
 
-/// The AVX2 Gauss-map test (NarrowPhaseSettings::simd) against the scalar one: the same manifold, bit for
-/// bit, including the normal margin. On a CPU without AVX2 both runs take the scalar path.
+/// The AVX2 Gauss-map test (NarrowPhaseSettings::simd_lanes 4) against the scalar one (simd_lanes 1): the same
+/// manifold, bit for bit, including the normal margin. Skipped on a CPU without AVX2.
 bool same_bits(const Manifold& x, const Manifold& y) {
   if (!(x.type == y.type && x.normal == y.normal && x.gap == y.gap && x.area == y.area &&
         x.normal_margin == y.normal_margin && x.points.size() == y.points.size() &&
@@ -213,15 +214,16 @@ bool same_bits(const Manifold& x, const Manifold& y) {
 }
 
 TEST(NarrowSearch, SimdAndScalarGaussMapTestsAreBitwiseEqual) {
+  if (!simd::runs(4, 4)) GTEST_SKIP() << "this CPU has no AVX2: the narrow phase has no vector path to compare";
   Rng rng(20261217);
   int pairs = 0, contacts = 0;
   const auto compare = [&](const ConvexPolyhedron& a, const ConvexPolyhedron& b, NarrowPhaseSettings s) {
     for (const bool track : {false, true}) {
       s.track_normal_margin = track;
-      s.simd = true;
+      s.simd_lanes = 4;
       Manifold m1, m0;
       const bool hit1 = NarrowPhase(s).detect(0, a, 1, b, m1);
-      s.simd = false;
+      s.simd_lanes = simd::kScalar;
       const bool hit0 = NarrowPhase(s).detect(0, a, 1, b, m0);
       ++pairs;
       ASSERT_EQ(hit1, hit0) << pairs;

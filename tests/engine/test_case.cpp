@@ -79,6 +79,19 @@ TEST(MechanicsCase, BadValuesNameTheirKey) {
   EXPECT_EQ(error_of("mechanics.normal_margin_tolerance=1e-6"), "");
 }
 
+TEST(MechanicsCase, SimdLanesIsZeroOneFourOrEight) {
+  EXPECT_EQ(io::load_case(kCase).mechanics.simd_lanes, 0);
+  for (int lanes : {0, 1, 4, 8})
+    EXPECT_EQ(io::load_case(kCase, {"mechanics.simd_lanes=" + std::to_string(lanes)}).mechanics.simd_lanes, lanes);
+  for (const char* bad : {"2", "16", "-1", "4.5", "\"avx\""}) {
+    const std::string e = error_of(std::string("mechanics.simd_lanes=") + bad);
+    EXPECT_NE(e.find("mechanics.simd_lanes"), std::string::npos) << bad << ": " << e;
+  }
+  EXPECT_NE(
+      error_of("mechanics.simd_lanes=2").find("expected 0 (the widest the CPU runs), 1 (the scalar path), 4 or 8"),
+      std::string::npos);
+}
+
 TEST(MechanicsCase, PrismAndPolyhedronShapes) {
   // A right triangular prism (legs 1 m, height 2 m): volume 1 m^3; a tetrahedron hull: volume 1/6 m^3.
   engine::BlockSettings prism;

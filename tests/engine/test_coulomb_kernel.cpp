@@ -1,12 +1,11 @@
 // The law kernels (engine/coulomb_kernel.hpp: 4 lanes with AVX2, 8 with AVX-512) against the scalar law path:
-// the same scene stepped with ContactModelSettings::simd on (each width the CPU runs, and the widest with the
-// 4-lane run form for face-face pairs beside it) and off must end in a bitwise identical world and contact
-// state. The scenes
-// are cut rock masses relaxing with the geometry update distance d = 1 mm (so most sub-contacts are kept,
-// the kernel's case) and joints that stay elastic, open, slide at the residual strength, lose a peak
-// strength (scalar fallback) or dilate (scalar fallback). Each scene also asserts that both paths were
-// taken, so that a kernel that silently handed every lane back to the scalar path would fail. On a CPU
-// without a width the same runs check that the setting leaves the scalar path alone.
+// the same scene stepped under each SIMD setting that runs a kernel (World::set_simd_lanes 4, 8, and 0: the
+// widest with the 4-lane run form for face-face pairs beside it) and under the scalar setting 1 must end in a
+// bitwise identical world and contact state. The scenes are cut rock masses relaxing with the geometry update
+// distance d = 1 mm (so most sub-contacts are kept, the kernel's case) and joints that stay elastic, open, slide
+// at the residual strength, lose a peak strength (scalar fallback) or dilate (scalar fallback). Each scene also
+// asserts that both paths were taken, so that a kernel that silently handed every lane back to the scalar path
+// would fail. A setting whose width this CPU lacks is skipped, and says so.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -15,6 +14,7 @@
 
 #include "bench/engine/scene_rock_mass.hpp"
 #include "core/error.hpp"
+#include "core/simd/dispatch.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
 
@@ -29,17 +29,13 @@ struct Outcome {
   std::size_t separated = 0, slipping = 0, residual = 0;
 };
 
-/// The scalar law path (simd off), for relax()'s simd_lanes.
-constexpr int kScalar = -1;
-
-/// simd_lanes: kScalar, else ContactModelSettings::simd_lanes (0: the widest kernel, and the run form beside it).
+/// The scene relaxed `steps` steps under SIMD setting `simd_lanes` (World::set_simd_lanes).
 Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
   bench::RockMassScene scene = bench::rock_mass_scene(4, 2600.0);
   World& w = scene.world;
+  w.set_simd_lanes(simd_lanes);
   ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
   cs.joint = joint;
-  cs.simd = simd_lanes != kScalar;
-  cs.simd_lanes = simd_lanes == kScalar ? 0 : simd_lanes;
   ContactModel* c = install_contacts(w, cs);
   MechanicsSettings m;  // relax, local damping 0.8
   m.max_steps = 1;
@@ -88,70 +84,63 @@ joints::JointSettings coulomb() { return bench::rock_mass_contacts(1e-3).joint; 
 // The steps of the runs: 60 steps of a 4^3 mass (48 free blocks, about 1,100 sub-contacts).
 constexpr int kSteps = 60;
 
-/// Whether this CPU runs the kernel of `lanes` lanes.
-bool runs(int lanes) {
-  int width = 0;
-  return detail::kept_coulomb_kernel(lanes, width) != nullptr;
+/// Why a setting runs no law kernel on this CPU ("" if it runs one).
+std::string missing_width(int lanes) {
+  if (simd::widest(lanes) != 0) return "";
+  if (lanes == simd::kWidest) return "this CPU has neither AVX2 nor AVX-512: no law kernel to compare";
+  return "this CPU has no " + std::to_string(lanes) + "-lane law kernel (" +
+      (lanes == 8 ? "AVX-512 F and DQ" : "AVX2") + ")";
 }
 
-TEST(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
-  const Outcome s = relax(coulomb(), kScalar, kSteps);
+/// One SIMD setting that runs a law kernel: 0 (the widest, with the run form), 4 or 8.
+class CoulombKernel : public ::testing::TestWithParam<int> {};
+
+TEST_P(CoulombKernel, FrictionalMassIsBitwiseTheScalarPath) {
+  const int lanes = GetParam();
+  if (const std::string why = missing_width(lanes); !why.empty()) GTEST_SKIP() << why;
+  const Outcome s = relax(coulomb(), simd::kScalar, kSteps);
   EXPECT_EQ(s.vector_lanes, 0u);
-  for (int lanes : {0, 4, 8}) {
-    SCOPED_TRACE(lanes);
-    const Outcome v = relax(coulomb(), lanes, kSteps);
-    expect_identical(v, s);
-    if (!runs(lanes)) {
-      // Without that width the setting must leave the scalar path alone: nothing done by the kernel.
-      EXPECT_EQ(v.vector_lanes, 0u);
-      continue;
-    }
-    // Most law evaluations of a relaxing mass at d = 1 mm are kept sub-contacts: the kernel must do them.
-    EXPECT_GT(v.vector_lanes, v.law_steps / 2);
-    // The vertical joints and the edge and corner contacts of the cut mass open or slide at zero strength.
-    EXPECT_GT(v.separated, 0u);
-    EXPECT_GT(v.slipping, 0u);
-  }
+  const Outcome v = relax(coulomb(), lanes, kSteps);
+  expect_identical(v, s);
+  // Most law evaluations of a relaxing mass at d = 1 mm are kept sub-contacts: the kernel must do them.
+  EXPECT_GT(v.vector_lanes, v.law_steps / 2);
+  // The vertical joints and the edge and corner contacts of the cut mass open or slide at zero strength.
+  EXPECT_GT(v.separated, 0u);
+  EXPECT_GT(v.slipping, 0u);
 }
 
-TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
+TEST_P(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
+  const int lanes = GetParam();
+  if (const std::string why = missing_width(lanes); !why.empty()) GTEST_SKIP() << why;
   // Cohesion and tensile strength drop to residual on failure (the scalar path's step), then sliding at the
   // residual strength (the kernel's); with dilation every sliding lane goes back to the scalar path.
   for (double dilation : {0.0, 5.0}) {
+    SCOPED_TRACE("dilation " + std::to_string(dilation));
     joints::JointSettings j = coulomb();
     j.cohesion = 2e3;
     j.tensile_strength = 1e3;
     j.residual_cohesion = 0.0;
     j.residual_tensile_strength = 0.0;
     j.dilation_angle = dilation;
-    const Outcome s = relax(j, kScalar, kSteps);
+    const Outcome s = relax(j, simd::kScalar, kSteps);
     EXPECT_GT(s.residual, 0u);  // some joints lost their peak strength
     EXPECT_GT(s.slipping + s.separated, 0u);
-    for (int lanes : {0, 4, 8}) {
-      SCOPED_TRACE(std::to_string(lanes) + " lanes, dilation " + std::to_string(dilation));
-      const Outcome v = relax(j, lanes, kSteps);
-      expect_identical(v, s);
-      if (runs(lanes)) {
-        EXPECT_GT(v.vector_lanes, 0u);
-        EXPECT_LT(v.vector_lanes, v.law_steps);
-      } else {
-        EXPECT_EQ(v.vector_lanes, 0u);  // without that width: the scalar path only
-      }
-    }
+    const Outcome v = relax(j, lanes, kSteps);
+    expect_identical(v, s);
+    EXPECT_GT(v.vector_lanes, 0u);
+    EXPECT_LT(v.vector_lanes, v.law_steps);
   }
 }
 
-TEST(CoulombKernel, LaneWidthOtherThanZeroFourOrEightIsRejected) {
-  bench::RockMassScene scene = bench::rock_mass_scene(2, 2600.0);
-  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
-  cs.simd_lanes = 2;
-  try {
-    ContactModel model(scene.world, cs);
-    FAIL() << "simd_lanes = 2 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("simd lanes must be 0 (the widest), 4 or 8, got 2"), std::string::npos)
-        << e.what();
-  }
+INSTANTIATE_TEST_SUITE_P(Widths, CoulombKernel, ::testing::Values(simd::kWidest, 4, 8),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return p.param == simd::kWidest ? std::string("widest") : std::to_string(p.param) + "_lanes";
+                         });
+
+TEST(CoulombKernelSetting, ScalarSettingRunsNoKernel) {
+  const Outcome s = relax(coulomb(), simd::kScalar, 5);
+  EXPECT_EQ(s.vector_lanes, 0u);
+  EXPECT_GT(s.law_steps, 0u);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The free-body kernel of World::integrate (engine/free_body_kernel.hpp: 4 lanes with AVX2, 8 with AVX-512)
-// against the scalar path: the same scene stepped with World::set_integrate_simd_lanes 1 (scalar) and each width
-// the CPU runs must end in a bitwise identical state, with the same ledger after every step and the same angular
+// against the scalar path: the same scene stepped with World::set_simd_lanes 1 (scalar) and 4 and 8 (a width
+// the CPU lacks is skipped, and says so) must end in a bitwise identical state, with the same ledger after every step and the same angular
 // velocities and unbalanced forces. The scene has perturbed cubes falling and tumbling in a walled box (fixed walls
 // in the first batch of lanes, contacts), a fixed block with a prescribed velocity and angular velocity in the
 // middle of a batch, and 1 x 2 x 3 m blocks in free fall spinning slowly (the kernel's Taylor range), fast (a
@@ -18,8 +18,8 @@
 
 #include "bench/engine/scene_cubes.hpp"
 #include "core/error.hpp"
+#include "core/simd/dispatch.hpp"
 #include "engine/contacts.hpp"
-#include "engine/free_body_kernel.hpp"
 
 namespace talus::engine {
 namespace {
@@ -34,7 +34,7 @@ struct Outcome {
 constexpr int kSteps = 300;
 constexpr double kDt = 1.5e-3;  // [s]
 
-/// The scene stepped kSteps times with `lanes` (World::set_integrate_simd_lanes) and damping `kind`.
+/// The scene stepped kSteps times under SIMD setting `lanes` (World::set_simd_lanes) and damping `kind`.
 Outcome tumble(int lanes, DampingKind kind) {
   bench::CubeScene scene = bench::cube_scene(3, 3, 3);  // 5 fixed walls, then 27 cubes
   World& w = scene.world;
@@ -78,7 +78,7 @@ Outcome tumble(int lanes, DampingKind kind) {
   cs.contact_damping = 0.2;
   install_contacts(w, cs);
   w.set_damping(kind, kind == DampingKind::None ? 0.0 : 0.3);
-  w.set_integrate_simd_lanes(lanes);
+  w.set_simd_lanes(lanes);
   Outcome out;
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a of the bits
   const auto mix = [&h](double x) {
@@ -101,44 +101,49 @@ Outcome tumble(int lanes, DampingKind kind) {
   return out;
 }
 
-/// Whether this CPU runs the kernel of `lanes` lanes.
-bool runs(int lanes) {
-  int width = 0;
-  return detail::free_body_kernel(lanes, width) != nullptr;
+/// One width of the kernel: 4 or 8 lanes.
+class FreeBodyKernel : public ::testing::TestWithParam<int> {};
+
+TEST_P(FreeBodyKernel, TumblingBlocksAreBitwiseTheScalarPath) {
+  const int lanes = GetParam();
+  if (!simd::runs(lanes, lanes))
+    GTEST_SKIP() << "this CPU has no " << lanes << "-lane free-body kernel ("
+                 << (lanes == 8 ? "AVX-512 F and DQ" : "AVX2") << ")";
+  for (DampingKind kind : {DampingKind::None, DampingKind::Local, DampingKind::Combined}) {
+    SCOPED_TRACE("damping kind " + std::to_string(static_cast<int>(kind)));
+    const Outcome s = tumble(simd::kScalar, kind);
+    EXPECT_EQ(s.vector_lanes, 0u);
+    const Outcome v = tumble(lanes, kind);
+    EXPECT_EQ(v.state_hash, s.state_hash);
+    EXPECT_EQ(v.derived_hash, s.derived_hash);
+    // Most free blocks are in full batches and turn slowly; the fast spinners and the last batch do not.
+    EXPECT_GT(v.vector_lanes, v.free_block_steps / 2);
+    EXPECT_LT(v.vector_lanes, v.free_block_steps);
+  }
 }
 
-TEST(FreeBodyKernel, TumblingBlocksAreBitwiseTheScalarPath) {
-  for (DampingKind kind : {DampingKind::None, DampingKind::Local, DampingKind::Combined}) {
-    const Outcome s = tumble(1, kind);
-    EXPECT_EQ(s.vector_lanes, 0u);
-    for (int lanes : {4, 8}) {
-      SCOPED_TRACE(std::to_string(lanes) + " lanes, damping kind " + std::to_string(static_cast<int>(kind)));
-      const Outcome v = tumble(lanes, kind);
-      EXPECT_EQ(v.state_hash, s.state_hash);
-      EXPECT_EQ(v.derived_hash, s.derived_hash);
-      if (!runs(lanes)) {
-        EXPECT_EQ(v.vector_lanes, 0u);  // without that width the setting leaves the scalar path alone
-        continue;
-      }
-      // Most free blocks are in full batches and turn slowly; the fast spinners and the last batch do not.
-      EXPECT_GT(v.vector_lanes, v.free_block_steps / 2);
-      EXPECT_LT(v.vector_lanes, v.free_block_steps);
+INSTANTIATE_TEST_SUITE_P(Widths, FreeBodyKernel, ::testing::Values(4, 8),
+                         [](const ::testing::TestParamInfo<int>& p) { return std::to_string(p.param) + "_lanes"; });
+
+TEST(WorldSimdSetting, AcceptsZeroOneFourAndEightOnly) {
+  World w;
+  for (int lanes : {0, 1, 4, 8}) {
+    EXPECT_NO_THROW(w.set_simd_lanes(lanes));
+    EXPECT_EQ(w.simd_lanes(), lanes);
+  }
+  for (int lanes : {-1, 2, 3, 16}) {
+    try {
+      w.set_simd_lanes(lanes);
+      FAIL() << "simd lanes = " << lanes << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("simd lanes must be 0 (the widest the CPU runs), 1 (the scalar path), 4 "
+                                           "or 8, got " +
+                                           std::to_string(lanes)),
+                std::string::npos)
+          << e.what();
     }
   }
-}
-
-TEST(FreeBodyKernel, LaneWidthOtherThanZeroOneFourOrEightIsRejected) {
-  World w;
-  for (int lanes : {0, 1, 4, 8}) EXPECT_NO_THROW(w.set_integrate_simd_lanes(lanes));
-  try {
-    w.set_integrate_simd_lanes(2);
-    FAIL() << "integrate simd lanes = 2 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(
-        std::string(e.what()).find("integrate simd lanes must be 0 (the widest), 1 (the scalar path), 4 or 8, got 2"),
-        std::string::npos)
-        << e.what();
-  }
+  EXPECT_EQ(w.simd_lanes(), 8);  // a rejected value leaves the setting as it was
 }
 
 }  // namespace

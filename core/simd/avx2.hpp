@@ -1,12 +1,23 @@
 #pragma once
-/// The 4-lane type (AVX2) of the vector kernels (engine/coulomb_kernel_lanes.hpp, engine/free_body_kernel_lanes.hpp).
-/// Included only by the units compiled with -mavx2 -ffp-contract=off. Like the kernels it includes only plain
-/// headers (engine/coulomb_kernel_args.hpp says why), and its type has internal linkage: no other unit shares it.
+/// The 4-lane type (AVX2) of the vector kernels: a kernel body is written once as a template over a lane type
+/// (this one or core/simd/avx512.hpp) and instantiated in a unit of its own per width, compiled with that
+/// width's ISA flags (-mavx2 -ffp-contract=off here) and called only where the CPU has it (core/simd/dispatch.hpp).
+///
+/// Such a unit includes only plain headers: types, constants and templates of its own, no inline function of
+/// another header that other units also use (an inline function is emitted by every unit that uses it, the
+/// linker keeps one copy, and a copy compiled with AVX instructions would fault on a CPU without them). For
+/// the same reason the lane type has internal linkage: no other unit shares it.
+///
+/// The lane type S provides: W (lanes), D (W doubles), M (a lane mask), I (W 64-bit indices); set1, loadu, add,
+/// sub, mul, div, sqrt, max, min, abs, neg; lt, gt (ordered), neq (unordered); mand, mor, mandnot (~a & b);
+/// blend(a, b, m) = m ? b : a; zero_where(m, x) = m ? +0 : x; keep_where(m, x) = m ? x : +0; bits(m);
+/// index(long long[W]); gather(base, I); law(table, laws[W], same) (a per-law table entry per lane);
+/// test_bit(x, bit) (the lanes whose 64-bit pattern has the single bit `bit` set); ones(x) (the lanes with all
+/// bits set); store(p, x) (aligned), storeu; load3, store3 (W consecutive 3-vectors); load4, store4 (W
+/// consecutive 4-vectors); and, on 4 lanes only, transpose4.
 #include <immintrin.h>
 
-#include "engine/coulomb_kernel_args.hpp"
-
-namespace talus::engine::detail {
+namespace talus::simd {
 namespace {
 
 struct Avx2 {
@@ -37,7 +48,7 @@ struct Avx2 {
   static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
   static I index(const long long (&v)[W]) { return _mm256_set_epi64x(v[3], v[2], v[1], v[0]); }
   // Gathers as four scalar loads, not vgatherqpd: on AMD Zen 3 (family 25) the instruction is slower than the
-  // loads, and the law pass 11 % slower with it (docs/performance/engine.md, "Session 11"). Same values.
+  // loads (the law pass ran 11 % slower with it). Same values.
   static D gather(const double* base, I index) {
     alignas(32) long long i[W];
     _mm256_store_si256(reinterpret_cast<__m256i*>(i), index);
@@ -48,9 +59,9 @@ struct Avx2 {
     if (same) return _mm256_broadcast_sd(table + l[0]);
     return _mm256_set_pd(table[l[3]], table[l[2]], table[l[1]], table[l[0]]);
   }
-  static M residual(D state) {
-    const __m256i r = _mm256_set1_epi64x(kStateResidual);
-    return _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_castpd_si256(state), r), r));
+  static M test_bit(D x, long long bit) {
+    const __m256i r = _mm256_set1_epi64x(bit);
+    return _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_castpd_si256(x), r), r));
   }
   static M ones(D x) { return x; }
   static void store(double* p, D x) { _mm256_store_pd(p, x); }
@@ -92,4 +103,4 @@ struct Avx2 {
 };
 
 }  // namespace
-}  // namespace talus::engine::detail
+}  // namespace talus::simd

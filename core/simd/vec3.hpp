@@ -1,9 +1,8 @@
 #pragma once
-/// 3-vectors of lanes for the vector kernels (engine/coulomb_kernel_lanes.hpp, engine/free_body_kernel_lanes.hpp):
-/// lane l of each component is one element. Plain templates over a lane type S (engine/lanes_avx2.hpp,
-/// engine/lanes_avx512.hpp); includes nothing.
+/// 3-vectors of lanes for the vector kernels: lane l of each component is one element. Plain templates over a
+/// lane type S (core/simd/avx2.hpp, core/simd/avx512.hpp); includes nothing.
 
-namespace talus::engine::detail::lanes {
+namespace talus::simd {
 
 template <class S>
 struct V3 {
@@ -51,4 +50,4 @@ inline typename S::M nonzero(const V3<S>& a) {
   return S::mor(S::mor(S::neq(a.x, zero), S::neq(a.y, zero)), S::neq(a.z, zero));
 }
 
-}  // namespace talus::engine::detail::lanes
+}  // namespace talus::simd

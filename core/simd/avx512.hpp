@@ -1,8 +1,7 @@
 #pragma once
-/// The 8-lane type (AVX-512 F and DQ) of the vector kernels (engine/coulomb_kernel_lanes.hpp,
-/// engine/free_body_kernel_lanes.hpp). Included only by the units compiled with -mavx512f -mavx512dq
-/// -ffp-contract=off. Like the kernels it includes only plain headers (engine/coulomb_kernel_args.hpp says why),
-/// and its type has internal linkage: no other unit shares it.
+/// The 8-lane type (AVX-512 F and DQ) of the vector kernels, with the operations of core/simd/avx2.hpp (which
+/// says how a kernel unit uses it). Included only by the units compiled with -mavx512f -mavx512dq
+/// -ffp-contract=off; its type has internal linkage.
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_pd() as the unused source of sqrt, min, max (and the
 // gathers), which it then reports as used uninitialized; the warning points into the header.
 #if defined(__GNUC__) && !defined(__clang__)
@@ -15,9 +14,7 @@
 #pragma GCC diagnostic pop
 #endif
 
-#include "engine/coulomb_kernel_args.hpp"
-
-namespace talus::engine::detail {
+namespace talus::simd {
 namespace {
 
 struct Avx512 {
@@ -53,8 +50,8 @@ struct Avx512 {
     if (same) return _mm512_set1_pd(table[l[0]]);
     return _mm512_i32gather_pd(_mm256_set_epi32(l[7], l[6], l[5], l[4], l[3], l[2], l[1], l[0]), table, 8);
   }
-  static M residual(D state) {
-    return _mm512_test_epi64_mask(_mm512_castpd_si512(state), _mm512_set1_epi64(kStateResidual));
+  static M test_bit(D x, long long bit) {
+    return _mm512_test_epi64_mask(_mm512_castpd_si512(x), _mm512_set1_epi64(bit));
   }
   static M ones(D x) { return _mm512_test_epi64_mask(_mm512_castpd_si512(x), _mm512_castpd_si512(x)); }
   static void store(double* p, D x) { _mm512_store_pd(p, x); }
@@ -112,4 +109,4 @@ struct Avx512 {
 };
 
 }  // namespace
-}  // namespace talus::engine::detail
+}  // namespace talus::simd
