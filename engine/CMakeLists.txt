@@ -1,8 +1,8 @@
-talus_add_layer(engine SOURCES world.cpp contacts.cpp coulomb_kernel.cpp coulomb_kernel_avx2.cpp coulomb_kernel_avx512.cpp
+talus_add_layer(engine SOURCES world.cpp contacts.cpp contact_kernel.cpp contact_kernel_avx2.cpp contact_kernel_avx512.cpp
                 free_body_kernel.cpp free_body_kernel_avx2.cpp free_body_kernel_avx512.cpp
                 scene.cpp run.cpp PUBLIC_DEPS talus_contact OpenMP::OpenMP_CXX)
 # Each vector kernel is compiled for its instruction set (called only where the CPU has it) and without FMA
-# contraction, so that every width stays bitwise the scalar path (engine/coulomb_kernel_lanes.hpp,
+# contraction, so that every width stays bitwise the scalar path (engine/contact_kernel_lanes.hpp,
 # engine/free_body_kernel_lanes.hpp).
-set_source_files_properties(coulomb_kernel_avx2.cpp free_body_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
-set_source_files_properties(coulomb_kernel_avx512.cpp free_body_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off")
+set_source_files_properties(contact_kernel_avx2.cpp free_body_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+set_source_files_properties(contact_kernel_avx512.cpp free_body_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off")

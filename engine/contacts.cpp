@@ -41,15 +41,6 @@ inline bool approach_exceeded(double overlap, double drift, double tolerance) {
 /// A new sub-contact first detected across a gap (interaction range > 0) was never in contact [overlap m,
 /// radii r_a + r_b m]: it is not bonded and carries no in-situ stress.
 inline bool born_across_gap(double overlap, double radii) { return overlap < -1e-12 * radii; }
-constexpr std::uint32_t kNeverBonded = joints::kResidual | joints::kBrokenBridge;
-
-/// True for a law that carries no tension in any state (an inert pair of it may be kept while it separates,
-/// see ContactModel::kept_by_approach).
-bool tension_free(const joints::JointLaw& law) {
-  if (const auto* c = std::get_if<joints::LinearCoulomb>(&law))
-    return c->params().tensile_strength == 0.0 && c->params().residual_tensile_strength == 0.0;
-  return std::holds_alternative<joints::BartonBandis>(law) || std::holds_alternative<joints::ContinuouslyYielding>(law);
-}
 
 /// Reduced (inertial) mass of a pair [kg]: m_a m_b / (m_a + m_b), or the free block's mass against a fixed one.
 double pair_effective_mass(const World& world, BodyId a, BodyId b) {
@@ -155,10 +146,12 @@ ContactModel::ContactModel(const World& world, const ContactModelSettings& setti
     laws_.push_back(joints::make_joint_law(j));
     laws_.push_back(joints::make_bridge_law(j));
   }
-  coulomb_table_ = detail::CoulombTable(laws_);
+  coulomb_table_ = joints::LinearCoulombTable(laws_);
   for (const joints::JointLaw& l : laws_) {
-    law_uses_area_.push_back(joints::uses_area(l) ? 1 : 0);
-    law_tension_free_.push_back(joints::uses_area(l) && tension_free(l) ? 1 : 0);
+    const joints::LawTraits t = joints::traits(l);
+    law_uses_area_.push_back(t.uses_area ? 1 : 0);
+    law_tension_free_.push_back(t.uses_area && !t.carries_tension ? 1 : 0);
+    law_vector_.push_back(t.vector_kernel ? 1 : 0);
   }
   const int fractures = static_cast<int>(settings.fracture_joint.size());
   face_law_.resize(static_cast<std::size_t>(n));
@@ -910,7 +903,7 @@ std::uint8_t ContactModel::pair_rule(const World& world, std::size_t k) const {
   if (begin == end) return kPairGeneral;
   for (std::size_t s = begin; s < end; ++s) {
     const std::size_t law = static_cast<std::size_t>(law_of_[s]);
-    if (is_inert(current_.area[s], law_uses_area_[law]) || !coulomb_table_.is_coulomb[law]) return kPairGeneral;
+    if (is_inert(current_.area[s], law_uses_area_[law]) || !law_vector_[law]) return kPairGeneral;
   }
   return kPairCoulomb;
 }
@@ -1008,7 +1001,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   const std::array<std::size_t, 2>* chunk_start = chunk_start_.data();
   // One pass over the sub-contacts; energies are summed per fixed chunk in sub-contact order (thread-count
   // independent). The vector kernel steps kept LinearCoulomb sub-contacts eight or four at a time, bitwise as the scalar path
-  // (engine/coulomb_kernel.hpp); it has no dashpot and no in-situ stress.
+  // (engine/contact_kernel.hpp); it has no dashpot and no in-situ stress.
   int width = 0;
   const int simd_lanes = world.simd_lanes();
   const detail::KeptCoulombKernel step_lanes =
@@ -1018,7 +1011,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
   // only were asked for: its contiguous loads and in-register resultant beat the 8-lane kernel's gathers
   // (docs/engine.md, "Vector kernels"). Bitwise alike: each width is bitwise the scalar path.
   const bool run_form = vector_kernel && simd::runs(simd_lanes, 4);
-  detail::KeptCoulombArgs kernel{};
+  detail::KeptContactArgs kernel{};
+  const joints::LinearCoulombLaws coulomb = coulomb_table_.view();
   if (vector_kernel && m > 0)
     kernel = {A,
               B,
@@ -1037,12 +1031,11 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
               elastic,
               events,
               law_of,
-              detail::view(coulomb_table_),
               h,
               margin,
               exceeded,
               tolerance_factor};
-  const std::uint8_t* is_coulomb = coulomb_table_.is_coulomb.data();
+  const std::uint8_t* is_coulomb = law_vector_.data();
   if (!pair_rule_valid_ || pair_rule_.size() != pair_total) classify_pairs(world);
   // A record of an earlier pass (or of another pair, after a new pair list) never has this pass's stamp.
   const double stamp = ++resultant_stamp_;
@@ -1115,7 +1108,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
       // A sub-contact first detected across a gap (interaction range > 0) was never in contact: it is not
       // bonded (no peak tensile strength or cohesion, no intact bridge) and carries no in-situ stress.
       const bool gap = (fresh || initial_stress) && born_across_gap(k.overlap, radii);
-      if (fresh && gap) history[s].state |= kNeverBonded;
+      if (fresh && gap) joints::mark_never_bonded(history[s]);
       if (initial_stress && !gap) {
         const joints::JointStress js = joints::joint_stress_from_tensor(*settings_.initial_stress, n);
         joints::set_initial_stress(law, k, js.sigma_n, js.tau, history[s]);
@@ -1179,7 +1172,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
         drift[s] += pair_drift;
       } else {
         if (fresh_flag[s] != 0 && born_across_gap(overlap[s], world.radius(a) + world.radius(b)))
-          history[s].state |= kNeverBonded;
+          joints::mark_never_bonded(history[s]);
         // Written once, at the evaluation after the detection; kept, the slot holds these zeros (the merge and
         // the compaction copy them, a checkpoint restores them).
         force[s] = Vec3::Zero();
@@ -1221,7 +1214,7 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
     // Steps `count` sub-contacts by the kernel, those it leaves by the scalar path.
     const auto run_batch = [&](const std::size_t* slots, const std::size_t* at, int count) {
       double slip[8];
-      finish(slots, at, count, step_lanes(kernel, slots, count, slip), slip);
+      finish(slots, at, count, step_lanes(kernel, coulomb, slots, count, slip), slip);
     };
     // The pending batch, filled across pairs.
     std::size_t lane_slot[8], lane_at[8];
@@ -1252,7 +1245,8 @@ void ContactModel::evaluate_laws(const World& world, double dt, bool advance_all
           double slip[4];
           double* pair_sum =
               offset == 0 && pair_count[pair] == 4 ? resultant + detail::kResultantDoubles * (first / 4) : nullptr;
-          finish(slots, at, 4, detail::kept_coulomb_run_avx2(kernel, first + offset, slip, pair_sum, stamp), slip);
+          finish(slots, at, 4, detail::kept_coulomb_run_avx2(kernel, coulomb, first + offset, slip, pair_sum, stamp),
+                 slip);
           q += 4;
           left -= 4;
           continue;
@@ -1351,7 +1345,7 @@ void ContactModel::gather(World& world) {
       // The pair's resultant: the force sum, the torque sum about this block's centroid of each force at its
       // point, and the sum of the magnitudes, each over the pair's slots in slot order from the first slot's
       // term. The law kernel wrote it for the pairs it stepped as a run (stamped with this pass), with the same
-      // operations in the same order (engine/coulomb_kernel_lanes.hpp); the other pairs are summed here.
+      // operations in the same order (engine/contact_kernel_lanes.hpp); the other pairs are summed here.
       Vec3 fk, tk;
       double mk;
       const double* r = resultant + detail::kResultantDoubles * (pair_begin[k] / 4);

@@ -45,8 +45,9 @@
 #include "contact/shape.hpp"
 #include "joints/contact_state.hpp"
 #include "joints/joint_law.hpp"
+#include "joints/law_traits.hpp"
 #include "joints/settings.hpp"
-#include "engine/coulomb_kernel.hpp"
+#include "engine/contact_kernel.hpp"
 #include "engine/world.hpp"
 
 namespace talus::engine {
@@ -137,7 +138,7 @@ class ContactModel : public Interactions {
   std::uint64_t broad_phase_rebuilds() const {
     return broad_->rebuilds() + static_cast<std::uint64_t>(rebuilds_offset_);
   }
-  /// Sub-contact steps done by the vector kernel (engine/coulomb_kernel.hpp) since construction.
+  /// Sub-contact steps done by the vector kernel (engine/contact_kernel.hpp) since construction.
   std::uint64_t vector_lanes() const { return vector_lanes_; }
   /// Sub-contacts that are slipping (kSlipping in the last step).
   std::size_t slipping_count() const;
@@ -221,11 +222,12 @@ class ContactModel : public Interactions {
 
   ContactModelSettings settings_;
   joints::JointLaw law_;
-  std::vector<joints::JointLaw> laws_;          // [0] = law_, then per fracture: joint law, bridge law
-  detail::CoulombTable coulomb_table_{{}};      // LinearCoulomb parameters of laws_ (the vector kernel)
-  std::vector<std::uint8_t> law_uses_area_;     // per law of laws_: joints::uses_area
-  std::vector<std::uint8_t> law_tension_free_;  // per law of laws_: an area law that never carries tension
-  std::vector<std::vector<int>> face_law_;      // per block, per face: index into laws_
+  std::vector<joints::JointLaw> laws_;            // [0] = law_, then per fracture: joint law, bridge law
+  joints::LinearCoulombTable coulomb_table_{{}};  // LinearCoulomb parameters of laws_ (the vector kernel)
+  std::vector<std::uint8_t> law_uses_area_;       // per law of laws_: joints::uses_area
+  std::vector<std::uint8_t> law_tension_free_;    // per law of laws_: an area law that never carries tension
+  std::vector<std::uint8_t> law_vector_;          // per law of laws_: joints::LawTraits::vector_kernel
+  std::vector<std::vector<int>> face_law_;        // per block, per face: index into laws_
   int law_index(BodyId a, BodyId b, std::uint64_t feature) const;
   double stiffness_scale_ = 0.0;  // largest stiffness per area of the law [Pa/m]
   std::vector<contact::Shape> local_, posed_;

@@ -1,8 +1,8 @@
 #pragma once
 /// What every joint law reads and writes for one sub-contact in one step: the kinematics the engine
 /// measured (ContactKinematics), the per-contact history the law keeps between steps (ContactHistory,
-/// a fixed-size trivially copyable record held by the engine in one contiguous array) and the forces,
-/// energies and events the law returns (ContactResult).
+/// joints/contact_history.hpp: a fixed-size trivially copyable record held by the engine in one contiguous
+/// array) and the forces, energies and events the law returns (ContactResult).
 ///
 /// Sign conventions (all laws):
 ///  - `normal` is the unit contact normal pointing from body A to body B.
@@ -20,6 +20,7 @@
 
 #include "core/small_angle.hpp"
 #include "core/types.hpp"
+#include "joints/contact_history.hpp"
 
 namespace talus::joints {
 
@@ -40,60 +41,6 @@ struct ContactKinematics {
   /// r_A r_B / (r_A + r_B) [m], or r for a sphere on a wall (sphere laws only).
   double effective_radius = 0.0;
 };
-
-/// Events of one step (bits of ContactResult::events).
-enum ContactEvent : std::uint8_t {
-  kSlipping = 1u << 0,        ///< shear strength reached this step (frictional sliding)
-  kTensileFailure = 1u << 1,  ///< tensile strength exceeded this step: peak strength lost
-  kShearFailure = 1u << 2,    ///< shear strength exceeded this step: peak strength lost
-  kBridgeBroken = 1u << 3,    ///< a bonded rock bridge broke this step (with kTensile/kShearFailure)
-  kSeparated = 1u << 4,       ///< no force: the contact is open (beyond the tensile strength)
-};
-
-/// Persistent state bits (ContactHistory::state).
-enum ContactState : std::uint32_t {
-  kResidual = 1u << 0,      ///< peak strength lost; residual parameters apply from now on
-  kBrokenBridge = 1u << 1,  ///< the rock bridge is broken; the joint-set law applies
-  kPeakReached = 1u << 2,   ///< Barton-Bandis: peak shear strength reached once
-  kInitialised = 1u << 3,   ///< ContinuouslyYielding: friction_state holds phi_m
-};
-
-/// Per-contact history, one record per sub-contact, zero-initialised for a new contact
-/// (ContactHistory{}). One shared record for every law rather than one struct per law, because a
-/// bonded bridge switches law in place on breaking, and because the engine needs a single
-/// fixed-size, trivially copyable element type for its contiguous history array (and checkpoints).
-/// Each law documents which fields it uses; unused fields stay zero.
-struct alignas(64) ContactHistory {
-  // The first cache line holds what the default law (LinearCoulomb) reads and writes every step, so a
-  // sub-contact that does not slip touches one line of its record; the record is cache-line aligned.
-  /// Stored elastic shear: traction [Pa] for the joint laws (force = traction * area, so the force
-  /// follows a change of sub-contact area), force [N] for the sphere laws. World frame, in the plane.
-  std::array<double, 3> shear{};
-  /// Accumulated shear displacement vector u_s [m], world frame, rotated with the contact plane.
-  std::array<double, 3> shear_displacement{};
-  /// Normal displacement added to the geometric overlap [m]: dilation and any pre-stress closure
-  /// (LinearCoulomb, BartonBandis, BondedBridge after breaking).
-  double normal_shift = 0.0;
-  std::uint32_t state = 0;  ///< ContactState bits
-  std::uint32_t padding = 0;
-  // Second cache line.
-  /// Incremental laws: normal stress of the last step [Pa] (ContinuouslyYielding).
-  double normal_stress = 0.0;
-  /// Overlap of the last step [m] (incremental normal laws).
-  double last_overlap = 0.0;
-  /// Accumulated plastic shear displacement (path length) [m].
-  double plastic_shear = 0.0;
-  /// ContinuouslyYielding: bounding friction angle phi_m [rad] (valid once kInitialised is set).
-  double friction_state = 0.0;
-  /// ContinuouslyYielding: stiffness reduction factor r at the last shear reversal [-].
-  double reversal_factor = 0.0;
-  /// ContinuouslyYielding: unit direction of the last non-zero shear increment (reversal test) [-].
-  std::array<double, 3> last_direction{};
-};
-static_assert(std::is_trivially_copyable_v<ContactHistory>);
-static_assert(std::is_standard_layout_v<ContactHistory>);
-static_assert(sizeof(ContactHistory) == 128);
-static_assert(offsetof(ContactHistory, normal_stress) == 64);
 
 /// Output of one law evaluation.
 struct ContactResult {

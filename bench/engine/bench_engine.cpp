@@ -18,7 +18,7 @@
 #include <omp.h>
 
 #include "engine/contacts.hpp"
-#include "engine/coulomb_kernel.hpp"
+#include "engine/contact_kernel.hpp"
 #include "engine/free_body_kernel.hpp"
 #include "engine/run.hpp"
 #include "scene_cubes.hpp"

@@ -1,4 +1,4 @@
-// The law kernels (engine/coulomb_kernel.hpp: 4 lanes with AVX2, 8 with AVX-512) against the scalar law path:
+// The law kernels (engine/contact_kernel.hpp with joints/linear_coulomb_lanes.hpp: 4 lanes with AVX2, 8 with AVX-512) against the scalar law path:
 // the same scene stepped under each SIMD setting that runs a kernel (World::set_simd_lanes 4, 8, and 0: the
 // widest with the 4-lane run form for face-face pairs beside it) and under the scalar setting 1 must end in a
 // bitwise identical world and contact state. The scenes are cut rock masses relaxing with the geometry update
