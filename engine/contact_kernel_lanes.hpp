@@ -45,6 +45,49 @@ inline std::uint32_t spread4(unsigned m) {
   return static_cast<std::uint32_t>((m & 1u) | (m & 2u) << 7 | (m & 4u) << 14 | (m & 8u) << 21);
 }
 
+// The pair's resultant (engine/contact_kernel_args.hpp) of the forces f at the points p of a run of 4: the gather's
+// terms, summed here while they are in registers, so that the gather reads one record per pair instead of each
+// slot's force and point. Only the 4-lane type.
+template <class S>
+[[gnu::always_inline]] inline void store_resultant(double* resultant, double stamp, const V3<S>& f, const V3<S>& p,
+                                                   const V3<S>& xa, const V3<S>& xb) {
+  const typename S::D magnitude = S::sqrt(simd::dot<S>(f, f)), zero = S::set1(0.0);
+  const V3<S> ta = simd::cross<S>(simd::sub<S>(p, xa), f), tb = simd::cross<S>(simd::sub<S>(p, xb), f);
+  S::storeu(resultant + kResultantForce, lane_sums<S>(f.x, f.y, f.z, magnitude));
+  S::storeu(resultant + kResultantTorqueA, lane_sums<S>(ta.x, ta.y, ta.z, zero));
+  S::storeu(resultant + kResultantTorqueB, lane_sums<S>(tb.x, tb.y, tb.z, zero));
+  resultant[kResultantStamp] = stamp;
+}
+
+// The engine's stores of the lanes `mask` of slots `s` one by one: point, overlap, drift, force, normal force,
+// elastic energy, the event bits (L's), the re-detection test and the slip dissipation (into slip[l]).
+template <class S, class L>
+[[gnu::always_inline]] inline void store_lanes(const KeptContactArgs& g, const std::size_t (&s)[S::W], int count,
+                                               unsigned mask, const V3<S>& p, typename S::D overlap,
+                                               typename S::D drift, const V3<S>& f, typename S::D normal_force,
+                                               typename S::D elastic, typename S::D slip_energy, unsigned separated,
+                                               unsigned slipping, unsigned exceeded, double* slip) {
+  constexpr int W = S::W;
+  alignas(64) double out[11][W];
+  const typename S::D rows[11] = {p.x, p.y, p.z, overlap, drift, f.x, f.y, f.z, normal_force, elastic, slip_energy};
+  for (int row = 0; row < 11; ++row) S::store(out[row], rows[row]);
+  for (int l = 0; l < count; ++l) {
+    if (!(mask >> l & 1u)) continue;
+    const std::size_t sl = s[l];
+    double* pt = g.point + 3 * sl;
+    pt[0] = out[0][l], pt[1] = out[1][l], pt[2] = out[2][l];
+    g.overlap[sl] = out[3][l];
+    g.drift[sl] = out[4][l];
+    double* fs = g.force + 3 * sl;
+    fs[0] = out[5][l], fs[1] = out[6][l], fs[2] = out[7][l];
+    g.normal_force[sl] = out[8][l];
+    g.elastic[sl] = out[9][l];
+    g.events[sl] = L::events(separated, slipping, l);
+    g.exceeded[sl] = static_cast<std::uint8_t>(exceeded >> l & 1u);
+    slip[l] = out[10][l];
+  }
+}
+
 // The kernel over the W lanes `s` (lanes past `count` repeat the last one: read, never written). kRun: the
 // lanes are one pair's W consecutive slots (see kept_contact), read with contiguous loads and broadcasts.
 template <class S, class L, bool kRun>
@@ -121,38 +164,12 @@ inline unsigned kept_contact_lanes(const KeptContactArgs& g, const typename L::L
         __builtin_memcpy(g.events + i1s[0], &events, 4);
         __builtin_memcpy(g.exceeded + i1s[0], &tests, 4);
         S::storeu(slip, slip_energy);
-        // The pair's resultant (engine/contact_kernel_args.hpp): the gather's terms, summed here while they are
-        // in registers, so that the gather reads one record per pair instead of each slot's force and point.
-        if (resultant != nullptr) {
-          const D magnitude = S::sqrt(simd::dot<S>(f, f));
-          const V3<S> ta = simd::cross<S>(simd::sub<S>(p, xa), f), tb = simd::cross<S>(simd::sub<S>(p, xb), f);
-          const D zero = S::set1(0.0);
-          S::storeu(resultant + kResultantForce, lane_sums<S>(f.x, f.y, f.z, magnitude));
-          S::storeu(resultant + kResultantTorqueA, lane_sums<S>(ta.x, ta.y, ta.z, zero));
-          S::storeu(resultant + kResultantTorqueB, lane_sums<S>(tb.x, tb.y, tb.z, zero));
-          resultant[kResultantStamp] = stamp;
-        }
+        if (resultant != nullptr) store_resultant<S>(resultant, stamp, f, p, xa, xb);
         return;
       }
     }
-    alignas(64) double out[11][W];
-    const D rows[11] = {p.x, p.y, p.z, overlap, drift, f.x, f.y, f.z, normal_force, elastic, slip_energy};
-    for (int row = 0; row < 11; ++row) S::store(out[row], rows[row]);
-    for (int l = 0; l < count; ++l) {
-      if (!(mask >> l & 1u)) continue;
-      const std::size_t sl = s[l];
-      double* pt = g.point + 3 * sl;
-      pt[0] = out[0][l], pt[1] = out[1][l], pt[2] = out[2][l];
-      g.overlap[sl] = out[3][l];
-      g.drift[sl] = out[4][l];
-      double* fs = g.force + 3 * sl;
-      fs[0] = out[5][l], fs[1] = out[6][l], fs[2] = out[7][l];
-      g.normal_force[sl] = out[8][l];
-      g.elastic[sl] = out[9][l];
-      g.events[sl] = L::events(separated, slipping, l);
-      g.exceeded[sl] = static_cast<std::uint8_t>(exceeded_mask >> l & 1u);
-      slip[l] = out[10][l];
-    }
+    store_lanes<S, L>(g, s, count, mask, p, overlap, drift, f, normal_force, elastic, slip_energy, separated, slipping,
+                      exceeded_mask, slip);
   };
   return L::template step<kRun>(laws, law, same, g.history, i1s, n, twist, simd::scale<S>(h, v_rel), overlap,
                                 slot_d(g.area), (1u << count) - 1u, store);

@@ -55,33 +55,11 @@ struct LinearCoulombLanes {
   [[gnu::always_inline]] static unsigned step(const Laws& laws, const int (&law)[W], bool same, double* history,
                                               const long long (&slot)[W], const V& n, D twist, const V& shear_increment,
                                               D overlap, D area, unsigned count_mask, Out&& out) {
-    using namespace history_layout;
     const D half = S::set1(0.5), zero = S::set1(0.0);
     const auto table = [&](const double* t) { return S::law(t, law, same); };
-    // The LinearCoulomb part of the records (the first cache line of each).
     V tau_stored, us_stored;
     D shift, state;
-    if constexpr (kRun) {
-      // Two rows of four doubles per record, transposed to one register per field (contact_history.hpp
-      // asserts the order).
-      static_assert(W == 4, "the run form has 4 lanes");
-      const double* r = history + kDoubles * slot[0];
-      D a = S::loadu(r), b = S::loadu(r + kDoubles), c = S::loadu(r + 2 * kDoubles), d = S::loadu(r + 3 * kDoubles);
-      S::transpose4(a, b, c, d);
-      tau_stored = {a, b, c}, us_stored.x = d;
-      a = S::loadu(r + 4), b = S::loadu(r + kDoubles + 4), c = S::loadu(r + 2 * kDoubles + 4);
-      d = S::loadu(r + 3 * kDoubles + 4);
-      S::transpose4(a, b, c, d);
-      us_stored.y = a, us_stored.z = b, shift = c, state = d;
-    } else {
-      long long ih[W];
-      for (int l = 0; l < W; ++l) ih[l] = kDoubles * slot[l];
-      const typename S::I hi = S::index(ih);
-      tau_stored = simd::gather3<S>(history + kShear, hi);
-      us_stored = simd::gather3<S>(history + kShearDisplacement, hi);
-      shift = S::gather(history + kNormalShift, hi);
-      state = S::gather(history + kState, hi);
-    }
+    load<kRun>(history, slot, tau_stored, us_stored, shift, state);
     const M residual = S::test_bit(state, kResidual);
     // The spin about n (PlaneRotation with an unchanged normal), by the Taylor polynomials of
     // small_angle_cos_sin; a larger spin is the scalar law's (std::cos and std::sin).
@@ -142,31 +120,69 @@ struct LinearCoulombLanes {
     const V shear_force = simd::scale<S>(area, tau_kept);  // +0 where open (the area of such a lane is > 0)
     const D elastic =
         S::zero_where(open, S::mul(S::mul(half, area), S::add(S::div(S::mul(sigma, sigma), kn), S::div(tau2, ks))));
-    // The history: shear and u_s, the plastic shear of the sliding lanes.
+    store<kRun>(history, slot, mask, slide_mask, tau_kept, us_new, shift, state, plastic);
+    out(mask, normal_force, shear_force, elastic, slip, open_mask, slide_mask);
+    return mask;
+  }
+
+ private:
+  // The LinearCoulomb part of the records `slot` (the first cache line of each). kRun: two rows of four doubles
+  // per record of W consecutive records, transposed to one register per field (contact_history.hpp asserts the
+  // order); else gathers.
+  template <bool kRun>
+  [[gnu::always_inline]] static void load(const double* history, const long long (&slot)[W], V& shear,
+                                          V& shear_displacement, D& normal_shift, D& state) {
+    using namespace history_layout;
+    if constexpr (kRun) {
+      static_assert(W == 4, "the run form has 4 lanes");
+      const double* r = history + kDoubles * slot[0];
+      D a = S::loadu(r), b = S::loadu(r + kDoubles), c = S::loadu(r + 2 * kDoubles), d = S::loadu(r + 3 * kDoubles);
+      S::transpose4(a, b, c, d);
+      shear = {a, b, c}, shear_displacement.x = d;
+      a = S::loadu(r + 4), b = S::loadu(r + kDoubles + 4), c = S::loadu(r + 2 * kDoubles + 4);
+      d = S::loadu(r + 3 * kDoubles + 4);
+      S::transpose4(a, b, c, d);
+      shear_displacement.y = a, shear_displacement.z = b, normal_shift = c, state = d;
+    } else {
+      long long ih[W];
+      for (int l = 0; l < W; ++l) ih[l] = kDoubles * slot[l];
+      const typename S::I hi = S::index(ih);
+      shear = simd::gather3<S>(history + kShear, hi);
+      shear_displacement = simd::gather3<S>(history + kShearDisplacement, hi);
+      normal_shift = S::gather(history + kNormalShift, hi);
+      state = S::gather(history + kState, hi);
+    }
+  }
+
+  // The history of the lanes `mask`: shear and u_s, and the plastic shear of the sliding lanes. A whole run is the
+  // inverse of load's (normal_shift and state written back unchanged); other lanes one by one.
+  template <bool kRun>
+  [[gnu::always_inline]] static void store(double* history, const long long (&slot)[W], unsigned mask,
+                                           unsigned slide_mask, const V& shear, const V& shear_displacement,
+                                           D normal_shift, D state, D plastic) {
+    using namespace history_layout;
     if constexpr (kRun) {
       if (mask == (1u << W) - 1u) {
-        // The inverse of the run's loads (normal_shift and state written back unchanged).
         double* r = history + kDoubles * slot[0];
-        D a0 = tau_kept.x, b0 = tau_kept.y, c0 = tau_kept.z, d0 = us_new.x;
-        S::transpose4(a0, b0, c0, d0);
-        S::storeu(r, a0), S::storeu(r + kDoubles, b0), S::storeu(r + 2 * kDoubles, c0);
-        S::storeu(r + 3 * kDoubles, d0);
-        a0 = us_new.y, b0 = us_new.z, c0 = shift, d0 = state;
-        S::transpose4(a0, b0, c0, d0);
-        S::storeu(r + 4, a0), S::storeu(r + kDoubles + 4, b0), S::storeu(r + 2 * kDoubles + 4, c0);
-        S::storeu(r + 3 * kDoubles + 4, d0);
+        D a = shear.x, b = shear.y, c = shear.z, d = shear_displacement.x;
+        S::transpose4(a, b, c, d);
+        S::storeu(r, a), S::storeu(r + kDoubles, b), S::storeu(r + 2 * kDoubles, c), S::storeu(r + 3 * kDoubles, d);
+        a = shear_displacement.y, b = shear_displacement.z, c = normal_shift, d = state;
+        S::transpose4(a, b, c, d);
+        S::storeu(r + 4, a), S::storeu(r + kDoubles + 4, b), S::storeu(r + 2 * kDoubles + 4, c);
+        S::storeu(r + 3 * kDoubles + 4, d);
         if (slide_mask != 0) {
           alignas(64) double plastic_at[W];
           S::store(plastic_at, plastic);
           for (int l = 0; l < W; ++l)
             if (slide_mask >> l & 1u) history[kDoubles * slot[l] + kPlasticShear] += plastic_at[l];
         }
-        out(mask, normal_force, shear_force, elastic, slip, open_mask, slide_mask);
-        return mask;
+        return;
       }
     }
     alignas(64) double rows[7][W];
-    const D values[7] = {tau_kept.x, tau_kept.y, tau_kept.z, us_new.x, us_new.y, us_new.z, plastic};
+    const D values[7] = {shear.x, shear.y, shear.z, shear_displacement.x, shear_displacement.y, shear_displacement.z,
+                         plastic};
     for (int row = 0; row < 7; ++row) S::store(rows[row], values[row]);
     for (int l = 0; l < W; ++l) {
       if (!(mask >> l & 1u)) continue;
@@ -176,11 +192,8 @@ struct LinearCoulombLanes {
       h[kShearDisplacement + 2] = rows[5][l];
       if (slide_mask >> l & 1u) h[kPlasticShear] += rows[6][l];
     }
-    out(mask, normal_force, shear_force, elastic, slip, open_mask, slide_mask);
-    return mask;
   }
 
- private:
   // PlaneRotation for an unchanged normal n and a spin with Taylor cos_t, sin_t, applied where `apply`.
   [[gnu::always_inline]] static V spin(const V& v, const V& n, D cos_t, D sin_t, M apply) {
     const D one = S::set1(1.0), zero = S::set1(0.0);
