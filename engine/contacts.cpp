@@ -192,9 +192,8 @@ ContactModel* install_contacts(World& world, const ContactModelSettings& setting
 ContactModelState ContactModel::export_state() const {
   ContactModelState s;
   s.current = sub_contacts();
-  store_.export_slot_state(s.normal_old, s.fresh, s.keep);
-  s.detected_position = schedule_.detected_position();
-  s.detected_orientation = schedule_.detected_orientation();
+  s.slots = store_.export_slot_state();
+  s.detected = schedule_.detected_poses();
   s.broad_phase_bounds = detector_.rebuild_bounds();
   s.broad_phase_rebuilds = detector_.broad_phase_rebuilds();
   s.counters = detector_.counters();
@@ -218,22 +217,16 @@ void ContactModel::import_state(const ContactModelState& s) {
                        " entries, expected " + std::to_string(expected));
   };
   const SubContactArrays& c = s.current;
-  for (std::size_t size : {c.b.size(), c.feature.size(), c.type.size(), c.point.size(), c.normal.size(), c.area.size(),
-                           c.overlap.size(), c.history.size(), c.force.size(), c.normal_force.size(), c.elastic.size(),
-                           c.events.size(), c.normal_margin.size(), c.drift.size()})
-    check(size, m, "sub_contacts");
-  check(s.normal_old.size(), m, "normal_old");
-  check(s.fresh.size(), m, "fresh");
-  check(s.keep.size(), m, "keep");
-  check(s.detected_position.size(), n, "detected_position");
-  check(s.detected_orientation.size(), n, "detected_orientation");
+  for_each_field(c, [&](const char* what, const auto& array) { check(array.size(), m, what); });
+  for_each_field(s.slots, [&](const char* what, const auto& array) { check(array.size(), m, what); });
+  for_each_field(s.detected, [&](const char* what, const auto& array) { check(array.size(), n, what); });
   if (!s.broad_phase_bounds.empty()) check(s.broad_phase_bounds.size(), n, "broad_phase_bounds");
   for (std::size_t k = 0; k < m; ++k)
     if (c.a[k] < 0 || c.b[k] <= c.a[k] || static_cast<std::size_t>(c.b[k]) >= n)
       throw InputError("contact state: sub-contact " + std::to_string(k) + " names blocks " + std::to_string(c.a[k]) +
                        " and " + std::to_string(c.b[k]) + " of " + std::to_string(n));
-  store_.import(c, s.normal_old, s.fresh, s.keep);
-  schedule_.restore(s.detected_position, s.detected_orientation, s.need_detection);
+  store_.import(c, s.slots);
+  schedule_.restore(s.detected, s.need_detection);
   detector_.restore(s.broad_phase_bounds, s.broad_phase_rebuilds, s.counters);
   detections_ = s.detections;
   law_pass_.restore({s.first_evaluation, s.last_dt, s.elastic, s.friction, s.viscous, s.geometry});

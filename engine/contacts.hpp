@@ -99,13 +99,12 @@ class ContactModel : public Interactions {
 /// case; per-step scratch (posed shapes, manifolds, torques, per-step dissipation, gather lists, moved
 /// flags) is recomputed before it is read. The broad phase is restored by rebuilding it from
 /// `broad_phase_bounds` (its pair list and Verlet boxes are a function of the bounds of its last rebuild).
-/// A new ContactModel member that carries over between steps must be added here and in io/checkpoint.cpp.
+/// The arrays are field-listed structs (a new per-sub-contact or per-block field is declared there once); a new
+/// scalar must be added here, in export_state/import_state and in io/checkpoint.cpp.
 struct ContactModelState {
   SubContactArrays current;                      ///< sub-contacts with their joints::ContactHistory
-  std::vector<Vec3> normal_old;                  ///< per sub-contact
-  std::vector<std::uint8_t> fresh, keep;         ///< per sub-contact
-  std::vector<Vec3> detected_position;           ///< per block, at its last detection [m]
-  std::vector<Quat> detected_orientation;        ///< per block, at its last detection
+  SlotState slots;                               ///< per sub-contact, in key order
+  DetectedPoses detected;                        ///< per block, at its last detection
   std::vector<blocks::Aabb> broad_phase_bounds;  ///< bounds of the last broad-phase rebuild (empty: none yet)
   std::uint64_t broad_phase_rebuilds = 0;
   contact::NarrowPhaseCounters counters;

@@ -6,8 +6,8 @@ namespace talus::engine {
 
 DetectionSchedule::DetectionSchedule(int bodies, double update_distance, double tolerance)
     : update_distance_(update_distance), tolerance_(tolerance) {
-  detected_position_.resize(static_cast<std::size_t>(bodies));
-  detected_orientation_.resize(static_cast<std::size_t>(bodies));
+  detected_.position.resize(static_cast<std::size_t>(bodies));
+  detected_.orientation.resize(static_cast<std::size_t>(bodies));
 }
 
 bool DetectionSchedule::flag_moved(const World& world) {
@@ -17,8 +17,8 @@ bool DetectionSchedule::flag_moved(const World& world) {
   bool any = need_detection_ || d <= 0.0;
   if (!any)
     for (BodyId i = 0; i < n; ++i) {
-      const double turn = 2.0 * (world.orientation(i) * detected_orientation_[i].conjugate()).vec().norm();
-      if ((world.position(i) - detected_position_[i]).norm() + turn * world.radius(i) > d)
+      const double turn = 2.0 * (world.orientation(i) * detected_.orientation[i].conjugate()).vec().norm();
+      if ((world.position(i) - detected_.position[i]).norm() + turn * world.radius(i) > d)
         moved_[static_cast<std::size_t>(i)] = 1, any = true;
     }
   redetect_.clear();
@@ -74,8 +74,8 @@ const std::vector<std::uint8_t>& DetectionSchedule::kept_pairs(const std::vector
 void DetectionSchedule::record_poses(const World& world) {
   for (BodyId i = 0; i < world.body_count(); ++i)
     if (moved_[static_cast<std::size_t>(i)]) {
-      detected_position_[i] = world.position(i);
-      detected_orientation_[i] = world.orientation(i);
+      detected_.position[i] = world.position(i);
+      detected_.orientation[i] = world.orientation(i);
     }
 }
 
@@ -108,10 +108,8 @@ std::uint8_t DetectionSchedule::pair_rule(const World& world, const SubContactSt
   return kPairVector;
 }
 
-void DetectionSchedule::restore(const std::vector<Vec3>& position, const std::vector<Quat>& orientation,
-                                bool need_detection) {
-  detected_position_ = position;
-  detected_orientation_ = orientation;
+void DetectionSchedule::restore(const DetectedPoses& poses, bool need_detection) {
+  detected_ = poses;
   need_detection_ = need_detection;
 }
 

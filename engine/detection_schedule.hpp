@@ -10,9 +10,11 @@
 /// is re-detected only once it could have got deeper along its normal than that allowance (the approach rule,
 /// docs/engine.md, "Inert pairs").
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include "contact/broad_phase.hpp"
+#include "core/fields.hpp"
 #include "engine/contact_laws.hpp"
 #include "engine/sub_contact_store.hpp"
 #include "engine/world.hpp"
@@ -26,6 +28,17 @@ inline bool margin_exceeded(double drift, double margin, double tolerance) { ret
 inline bool approach_exceeded(double overlap, double drift, double tolerance) {
   return overlap + drift > 0.5 * tolerance;
 }
+
+/// The pose of each block at its last detection: what the moved rule measures against, restored by a checkpoint.
+struct DetectedPoses {
+  std::vector<Vec3> position;     ///< [m]
+  std::vector<Quat> orientation;  ///< principal frame -> world
+  static constexpr auto fields() {
+    return std::tuple{field("detected_position", &DetectedPoses::position),
+                      field("detected_orientation", &DetectedPoses::orientation)};
+  }
+};
+static_assert(covers_struct<DetectedPoses>(), "a member of DetectedPoses is not in DetectedPoses::fields()");
 
 class DetectionSchedule {
  public:
@@ -61,9 +74,8 @@ class DetectionSchedule {
                          const std::vector<contact::BodyPair>& pairs, std::size_t k) const;
 
   // ---- checkpoint / restart ----
-  const std::vector<Vec3>& detected_position() const { return detected_position_; }
-  const std::vector<Quat>& detected_orientation() const { return detected_orientation_; }
-  void restore(const std::vector<Vec3>& position, const std::vector<Quat>& orientation, bool need_detection);
+  const DetectedPoses& detected_poses() const { return detected_; }
+  void restore(const DetectedPoses& poses, bool need_detection);
 
  private:
   double update_distance_, tolerance_;
@@ -71,8 +83,7 @@ class DetectionSchedule {
   std::vector<contact::BodyPair> redetect_;  // pairs whose drift reached half their normal margin, sorted
   std::vector<std::size_t> redetect_pairs_;  // the same pairs as indices into the store's pairs
   std::vector<std::uint8_t> kept_;           // kept_pairs()
-  std::vector<Vec3> detected_position_;      // per block, at its last detection [m]
-  std::vector<Quat> detected_orientation_;   // per block, at its last detection
+  DetectedPoses detected_;                   // per block, at its last detection
   bool need_detection_ = true;
 };
 

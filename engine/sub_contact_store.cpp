@@ -13,25 +13,10 @@ namespace {
 /// Copies entries [from, from + count) of every per-slot array of `src` to `dst` at `to`.
 void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count, SubContactArrays& dst,
                 std::size_t to) {
-  const auto run = [&](const auto& x, auto& y) {
+  for_each_field_pair(src, dst, [&](const char*, const auto& x, auto& y) {
     std::copy(x.begin() + static_cast<std::ptrdiff_t>(from), x.begin() + static_cast<std::ptrdiff_t>(from + count),
               y.begin() + static_cast<std::ptrdiff_t>(to));
-  };
-  run(src.a, dst.a);
-  run(src.b, dst.b);
-  run(src.feature, dst.feature);
-  run(src.type, dst.type);
-  run(src.point, dst.point);
-  run(src.normal, dst.normal);
-  run(src.area, dst.area);
-  run(src.overlap, dst.overlap);
-  run(src.history, dst.history);
-  run(src.normal_margin, dst.normal_margin);
-  run(src.drift, dst.drift);
-  run(src.force, dst.force);
-  run(src.normal_force, dst.normal_force);
-  run(src.elastic, dst.elastic);
-  run(src.events, dst.events);
+  });
 }
 
 }  // namespace
@@ -39,11 +24,11 @@ void copy_slots(const SubContactArrays& src, std::size_t from, std::size_t count
 void SubContactArrays::clear() { resize(0); }
 
 void SubContactArrays::reserve(std::size_t n) {
-  for_each_array([n](auto& v) { v.reserve(n); });
+  for_each_field(*this, [n](const char*, auto& v) { v.reserve(n); });
 }
 
 void SubContactArrays::resize(std::size_t n) {
-  for_each_array([n](auto& v) { v.resize(n); });
+  for_each_field(*this, [n](const char*, auto& v) { v.resize(n); });
 }
 
 double pair_effective_mass(const World& world, BodyId a, BodyId b) {
@@ -288,8 +273,8 @@ void SubContactStore::reserve_storage(std::size_t count) {
     x.resize(room);
     x.resize(size);
   };
-  current_.for_each_array(touch);
-  previous_.for_each_array(touch);
+  for_each_field(current_, [&](const char*, auto& x) { touch(x); });
+  for_each_field(previous_, [&](const char*, auto& x) { touch(x); });
   touch(normal_old_), touch(area_old_), touch(elastic_old_), touch(effective_mass_), touch(law_of_), touch(fresh_);
   touch(keep_), touch(previous_normal_old_), touch(previous_effective_mass_), touch(previous_law_of_);
   touch(previous_fresh_), touch(previous_keep_);
@@ -509,28 +494,28 @@ void SubContactStore::index_slots(const World& world, const ContactLaws& laws,
   layout_changed_ = false;
 }
 
-void SubContactStore::export_slot_state(std::vector<Vec3>& normal_old, std::vector<std::uint8_t>& fresh,
-                                        std::vector<std::uint8_t>& keep) const {
+SlotState SubContactStore::export_slot_state() const {
+  SlotState s;
   if (compact_) {
-    normal_old.assign(normal_old_.begin(), normal_old_.end());
-    fresh.assign(fresh_.begin(), fresh_.end());
-    keep.assign(keep_.begin(), keep_.end());
-    return;
+    s.normal_old.assign(normal_old_.begin(), normal_old_.end());
+    s.fresh.assign(fresh_.begin(), fresh_.end());
+    s.keep.assign(keep_.begin(), keep_.end());
+    return s;
   }
   for (std::size_t k = 0; k < pair_count_.size(); ++k)
     for (std::size_t t = pair_begin_[k]; t < pair_begin_[k] + pair_count_[k]; ++t) {
-      normal_old.push_back(normal_old_[t]);
-      fresh.push_back(fresh_[t]);
-      keep.push_back(keep_[t]);
+      s.normal_old.push_back(normal_old_[t]);
+      s.fresh.push_back(fresh_[t]);
+      s.keep.push_back(keep_[t]);
     }
+  return s;
 }
 
-void SubContactStore::import(const SubContactArrays& list, const std::vector<Vec3>& normal_old,
-                             const std::vector<std::uint8_t>& fresh, const std::vector<std::uint8_t>& keep) {
+void SubContactStore::import(const SubContactArrays& list, const SlotState& flags) {
   current_ = list;
-  normal_old_.assign(normal_old.begin(), normal_old.end());
-  fresh_.assign(fresh.begin(), fresh.end());
-  keep_.assign(keep.begin(), keep.end());
+  normal_old_.assign(flags.normal_old.begin(), flags.normal_old.end());
+  fresh_.assign(flags.fresh.begin(), flags.fresh.end());
+  keep_.assign(flags.keep.begin(), flags.keep.end());
   layout_changed_ = true;  // law indices, reduced masses and pair rules are rebuilt for the new list
   split_ = false;
   pair_rule_valid_ = false;

@@ -14,9 +14,11 @@
 /// the split layout also stores the approach rule's pairs after all others (docs/engine.md, "Split layout").
 #include <array>
 #include <cstdint>
+#include <tuple>
 #include <vector>
 
 #include "contact/manifold.hpp"
+#include "core/fields.hpp"
 #include "core/huge_pages.hpp"
 #include "engine/contact_detection.hpp"
 #include "engine/contact_laws.hpp"
@@ -37,6 +39,9 @@ enum PairRule : std::uint8_t {
   kPairVector = 2,    ///< every sub-contact with an area and a law with a vector kernel: the kernel's while kept
 };
 
+/// The sub-contacts, one entry per sub-contact in every array: the list a checkpoint restores. One declaration:
+/// the store resizes, copies and compacts every member of fields(), the checkpoint writes and reads them. Adding a
+/// per-sub-contact field: declare it here and list it in fields() (the assertion below fails until it is listed).
 struct SubContactArrays {
   HugePageVector<BodyId> a, b;
   HugePageVector<std::uint64_t> feature;
@@ -61,13 +66,41 @@ struct SubContactArrays {
   void clear();
   void resize(std::size_t n);
   void reserve(std::size_t n);
-  /// Calls f(v) for every per-slot array v (one list of them for resize, reserve and the storage's room).
-  template <class F>
-  void for_each_array(F&& f) {
-    f(a), f(b), f(feature), f(type), f(point), f(normal), f(area), f(overlap), f(history), f(force), f(normal_force);
-    f(elastic), f(events), f(normal_margin), f(drift);
+
+  /// Every member with its checkpoint name, in checkpoint order.
+  static constexpr auto fields() {
+    using S = SubContactArrays;
+    return std::tuple{field("a", &S::a),
+                      field("b", &S::b),
+                      field("feature", &S::feature),
+                      field("type", &S::type),
+                      field("point", &S::point),
+                      field("normal", &S::normal),
+                      field("area", &S::area),
+                      field("overlap", &S::overlap),
+                      field("history", &S::history),
+                      field("force", &S::force),
+                      field("normal_force", &S::normal_force),
+                      field("elastic", &S::elastic),
+                      field("events", &S::events),
+                      field("normal_margin", &S::normal_margin),
+                      field("drift", &S::drift)};
   }
 };
+static_assert(covers_struct<SubContactArrays>(),
+              "a member of SubContactArrays is not in SubContactArrays::fields(): list it there");
+
+/// The per-sub-contact flags of the step that a checkpoint restores beside the list (SubContactArrays), in key
+/// order: the normal of the previous step, new (no shear increment yet), kept without re-detection.
+struct SlotState {
+  std::vector<Vec3> normal_old;
+  std::vector<std::uint8_t> fresh, keep;
+  static constexpr auto fields() {
+    return std::tuple{field("normal_old", &SlotState::normal_old), field("fresh", &SlotState::fresh),
+                      field("keep", &SlotState::keep)};
+  }
+};
+static_assert(covers_struct<SlotState>(), "a member of SlotState is not in SlotState::fields(): list it there");
 
 /// The area a detected sub-contact represents [m^2]: its own, or joints::point_contact_area for a point-like one.
 class SubContactArea {
@@ -173,12 +206,10 @@ class SubContactStore {
   double dropped_energy() const { return dropped_; }
 
   // ---- checkpoint / restart ----
-  /// The list's normal_old, fresh and keep in key order.
-  void export_slot_state(std::vector<Vec3>& normal_old, std::vector<std::uint8_t>& fresh,
-                         std::vector<std::uint8_t>& keep) const;
+  /// The flags of the list in key order.
+  SlotState export_slot_state() const;
   /// Restores a list in key order with its flags; then build_pair_index() against the restored broad phase.
-  void import(const SubContactArrays& list, const std::vector<Vec3>& normal_old, const std::vector<std::uint8_t>& fresh,
-              const std::vector<std::uint8_t>& keep);
+  void import(const SubContactArrays& list, const SlotState& flags);
 
  private:
   /// The previous sub-contacts of a re-detected pair, in feature order: the merge source of write_detected.

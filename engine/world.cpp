@@ -58,10 +58,10 @@ BodyId World::add_body(const BodyDefinition& def) {
   const Mat3& axes = mp.principal_axes;  // columns: principal axes in world coordinates, right-handed
   const Quat q0(axes);
 
-  position_.push_back(mp.centroid);
-  orientation_.push_back(q0.normalized());
-  initial_position_.push_back(mp.centroid);
-  initial_orientation_.push_back(q0.normalized());
+  body_.position.push_back(mp.centroid);
+  body_.orientation.push_back(q0.normalized());
+  body_.initial_position.push_back(mp.centroid);
+  body_.initial_orientation.push_back(q0.normalized());
   local_shape_.push_back(def.shape.transformed(axes.transpose(), -(axes.transpose() * mp.centroid)));
   double r = 0.0;
   for (const Vec3& v : local_shape_.back().vertices()) r = std::max(r, v.norm());
@@ -71,22 +71,22 @@ BodyId World::add_body(const BodyDefinition& def) {
 
   const double m = def.density * mp.volume;
   mass_.push_back(m);
-  inertia_.push_back(def.density * mp.principal_moments);
+  body_.inertia.push_back(def.density * mp.principal_moments);
   fixed_.push_back(def.fixed ? 1 : 0);
-  inv_mass_.push_back(def.fixed ? 0.0 : 1.0 / m);
-  applied_force_.push_back(def.applied_force);
-  applied_torque_.push_back(def.applied_torque);
-  prescribed_velocity_.push_back(def.fixed ? def.velocity : Vec3::Zero());
-  prescribed_omega_.push_back(def.fixed ? def.angular_velocity : Vec3::Zero());
-  velocity_.push_back(def.velocity);
-  const Mat3 inertia_world = axes * inertia_.back().asDiagonal() * axes.transpose();
-  angular_momentum_.push_back(inertia_world * def.angular_velocity);
-  omega_.push_back(def.angular_velocity);
-  force_.push_back(Vec3::Zero());
-  torque_.push_back(Vec3::Zero());
-  contact_force_.push_back(Vec3::Zero());
-  contact_torque_.push_back(Vec3::Zero());
-  contact_force_abs_.push_back(0.0);
+  body_.inv_mass.push_back(def.fixed ? 0.0 : 1.0 / m);
+  body_.applied_force.push_back(def.applied_force);
+  body_.applied_torque.push_back(def.applied_torque);
+  body_.prescribed_velocity.push_back(def.fixed ? def.velocity : Vec3::Zero());
+  body_.prescribed_omega.push_back(def.fixed ? def.angular_velocity : Vec3::Zero());
+  body_.velocity.push_back(def.velocity);
+  const Mat3 inertia_world = axes * body_.inertia.back().asDiagonal() * axes.transpose();
+  body_.angular_momentum.push_back(inertia_world * def.angular_velocity);
+  body_.omega.push_back(def.angular_velocity);
+  body_.force.push_back(Vec3::Zero());
+  body_.torque.push_back(Vec3::Zero());
+  body_.contact_force.push_back(Vec3::Zero());
+  body_.contact_torque.push_back(Vec3::Zero());
+  body_.contact_force_abs.push_back(0.0);
   boundary_force_.push_back(Vec3::Zero());
   boundary_torque_.push_back(Vec3::Zero());
 
@@ -99,23 +99,23 @@ double World::rotation_angle(BodyId i) const {
 }
 
 Mat3 World::inertia_world(BodyId i) const {
-  const Mat3 R = orientation_[i].toRotationMatrix();
-  return R * inertia_[i].asDiagonal() * R.transpose();
+  const Mat3 R = body_.orientation[i].toRotationMatrix();
+  return R * body_.inertia[i].asDiagonal() * R.transpose();
 }
 
 blocks::Polyhedron World::world_shape(BodyId i) const {
-  return local_shape_[i].transformed(orientation_[i].toRotationMatrix(), position_[i]);
+  return local_shape_[i].transformed(body_.orientation[i].toRotationMatrix(), body_.position[i]);
 }
 
 void World::set_velocity(BodyId i, const Vec3& v) {
-  if (fixed_[i]) prescribed_velocity_[i] = v;
-  velocity_[i] = v;
+  if (fixed_[i]) body_.prescribed_velocity[i] = v;
+  body_.velocity[i] = v;
 }
 
 void World::set_angular_velocity(BodyId i, const Vec3& w) {
-  if (fixed_[i]) prescribed_omega_[i] = w;
-  angular_momentum_[i] = inertia_world(i) * w;
-  omega_[i] = w;
+  if (fixed_[i]) body_.prescribed_omega[i] = w;
+  body_.angular_momentum[i] = inertia_world(i) * w;
+  body_.omega[i] = w;
 }
 
 void World::set_damping(DampingKind kind, double alpha) {
@@ -152,7 +152,7 @@ FaceResultant World::boundary_face_resultant(const BoundaryFaceLoad& load) const
 
 FaceResultant World::boundary_face_resultant(const BoundaryFaceLoad& load, const BoundaryFaceGeometry& g) const {
   // The face's area vector and centroid are fixed in the body frame; a step only turns them with the block.
-  const Mat3 R = orientation_[load.body].toRotationMatrix();
+  const Mat3 R = body_.orientation[load.body].toRotationMatrix();
   const Vec3 arm = R * g.centroid;  // face centroid - block centroid [m]
   const Vec3 S = R * g.area;        // outward area vector [m^2]
   FaceResultant r;
@@ -189,7 +189,7 @@ CriticalStep World::critical_step(double k) const {
     const double kt = k * surface_area_[i];
     const double kr = kt * radius_[i] * radius_[i];
     const double dt_t = std::sqrt(2.0 * inertial_mass(i) / kt);
-    const double dt_r = std::sqrt(2.0 * inertia_[i].minCoeff() / kr);
+    const double dt_r = std::sqrt(2.0 * body_.inertia[i].minCoeff() / kr);
     const double dt = std::min(dt_t, dt_r);
     if (dt < best.dt) best = {dt, i, dt_r < dt_t};
   }
@@ -204,13 +204,13 @@ void World::scale_density(double k, double dt, double safety) {
     const double kt = k * surface_area_[i];
     const double kr = kt * radius_[i] * radius_[i];
     const double dt_t = std::sqrt(2.0 * inertial_mass(i) / kt);
-    const double dt_r = std::sqrt(2.0 * inertia_[i].minCoeff() / kr);
-    if (dt_t < target) inv_mass_[i] /= (target / dt_t) * (target / dt_t);
+    const double dt_r = std::sqrt(2.0 * body_.inertia[i].minCoeff() / kr);
+    if (dt_t < target) body_.inv_mass[i] /= (target / dt_t) * (target / dt_t);
     if (dt_r < target) {
       // Keep the world angular velocity: the angular momentum scales with the moments.
       const double s = (target / dt_r) * (target / dt_r);
-      inertia_[i] *= s;
-      angular_momentum_[i] *= s;
+      body_.inertia[i] *= s;
+      body_.angular_momentum[i] *= s;
     }
   }
 }
@@ -219,7 +219,8 @@ void World::start_ledger() {
   double kinetic = 0.0, floor = 0.0;
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
-    const double e = 0.5 * velocity_[i].squaredNorm() * inertial_mass(i) + 0.5 * omega_[i].dot(angular_momentum_[i]);
+    const double e =
+        0.5 * body_.velocity[i].squaredNorm() * inertial_mass(i) + 0.5 * body_.omega[i].dot(body_.angular_momentum[i]);
     kinetic += e;
     // Growth below the energy of lifting every block by 1 nm (or 1e-9 of its kinetic energy) is
     // round-off territory and is not judged.
@@ -234,9 +235,9 @@ void World::step(double dt) {
     throw NumericalError("time step must be positive and finite, got " + std::to_string(dt));
   if (steps_ == 0) start_ledger();
   compute_boundary_loads();
-  std::fill(contact_force_.begin(), contact_force_.end(), Vec3::Zero());
-  std::fill(contact_torque_.begin(), contact_torque_.end(), Vec3::Zero());
-  std::fill(contact_force_abs_.begin(), contact_force_abs_.end(), 0.0);
+  std::fill(body_.contact_force.begin(), body_.contact_force.end(), Vec3::Zero());
+  std::fill(body_.contact_torque.begin(), body_.contact_torque.end(), Vec3::Zero());
+  std::fill(body_.contact_force_abs.begin(), body_.contact_force_abs.end(), 0.0);
   if (interactions_) {
     Stopwatch sw;
     interactions_->compute(*this, dt);
@@ -281,21 +282,21 @@ void World::integrate(double dt) {
                                                          : detail::FreeBodyDamping::Local;
     args = {.fixed = fixed_.data(),
             .mass = mass_.data(),
-            .inv_mass = inv_mass_.data(),
-            .inertia = inertia_[0].data(),
-            .applied_force = applied_force_[0].data(),
+            .inv_mass = body_.inv_mass.data(),
+            .inertia = body_.inertia[0].data(),
+            .applied_force = body_.applied_force[0].data(),
             .boundary_force = boundary_force_[0].data(),
-            .applied_torque = applied_torque_[0].data(),
+            .applied_torque = body_.applied_torque[0].data(),
             .boundary_torque = boundary_torque_[0].data(),
-            .contact_force = contact_force_[0].data(),
-            .contact_torque = contact_torque_[0].data(),
-            .position = position_[0].data(),
-            .velocity = velocity_[0].data(),
-            .angular_momentum = angular_momentum_[0].data(),
-            .orientation = orientation_[0].coeffs().data(),
-            .omega = omega_[0].data(),
-            .force = force_[0].data(),
-            .torque = torque_[0].data(),
+            .contact_force = body_.contact_force[0].data(),
+            .contact_torque = body_.contact_torque[0].data(),
+            .position = body_.position[0].data(),
+            .velocity = body_.velocity[0].data(),
+            .angular_momentum = body_.angular_momentum[0].data(),
+            .orientation = body_.orientation[0].coeffs().data(),
+            .omega = body_.omega[0].data(),
+            .force = body_.force[0].data(),
+            .torque = body_.torque[0].data(),
             .gravity = {g.x(), g.y(), g.z()},
             .kick = h,
             .dt = dt,
@@ -309,55 +310,57 @@ void World::integrate(double dt) {
     std::array<double, 5> s{0, 0, 0, 0, 0};
     const auto step_body = [&](int i) {
       if (fixed_[i]) {
-        velocity_[i] = prescribed_velocity_[i];
-        omega_[i] = prescribed_omega_[i];
+        body_.velocity[i] = body_.prescribed_velocity[i];
+        body_.omega[i] = body_.prescribed_omega[i];
         // Power the moving boundary delivers to the blocks it touches.
-        s[2] -= (contact_force_[i].dot(velocity_[i]) + contact_torque_[i].dot(omega_[i])) * dt;
-        force_[i] = contact_force_[i];
-        torque_[i] = contact_torque_[i];
-        position_[i] += dt * velocity_[i];
-        rotate_prescribed(orientation_[i], omega_[i], dt);
+        s[2] -= (body_.contact_force[i].dot(body_.velocity[i]) + body_.contact_torque[i].dot(body_.omega[i])) * dt;
+        body_.force[i] = body_.contact_force[i];
+        body_.torque[i] = body_.contact_torque[i];
+        body_.position[i] += dt * body_.velocity[i];
+        rotate_prescribed(body_.orientation[i], body_.omega[i], dt);
         return;
       }
       const Vec3 f_grav = mass_[i] * g;
-      const Vec3 f_load = applied_force_[i] + boundary_force_[i];
-      const Vec3 t_load = applied_torque_[i] + boundary_torque_[i];
-      const Vec3 f = f_grav + f_load + contact_force_[i];
-      const Vec3 t = t_load + contact_torque_[i];
-      force_[i] = f;
-      torque_[i] = t;
+      const Vec3 f_load = body_.applied_force[i] + boundary_force_[i];
+      const Vec3 t_load = body_.applied_torque[i] + boundary_torque_[i];
+      const Vec3 f = f_grav + f_load + body_.contact_force[i];
+      const Vec3 t = t_load + body_.contact_torque[i];
+      body_.force[i] = f;
+      body_.torque[i] = t;
       Vec3 fd = Vec3::Zero(), td = Vec3::Zero();
       if (alpha > 0 && combined) {
         // -alpha |F| (sign v - sign F) / 2 = alpha F while F opposes v, else 0 (also at v = 0).
         for (int k = 0; k < 3; ++k) {
-          fd[k] = f[k] * velocity_[i][k] < 0 ? alpha * f[k] : 0.0;
-          td[k] = t[k] * omega_[i][k] < 0 ? alpha * t[k] : 0.0;
+          fd[k] = f[k] * body_.velocity[i][k] < 0 ? alpha * f[k] : 0.0;
+          td[k] = t[k] * body_.omega[i][k] < 0 ? alpha * t[k] : 0.0;
         }
       } else if (alpha > 0) {
         for (int k = 0; k < 3; ++k) {
-          fd[k] = -alpha * std::abs(f[k]) * sign(velocity_[i][k]);
-          td[k] = -alpha * std::abs(t[k]) * sign(omega_[i][k]);
+          fd[k] = -alpha * std::abs(f[k]) * sign(body_.velocity[i][k]);
+          td[k] = -alpha * std::abs(t[k]) * sign(body_.omega[i][k]);
         }
       }
       // Translation.
-      const Vec3 v_old = velocity_[i];
-      velocity_[i] += (h * inv_mass_[i]) * (f + fd);
-      const Vec3 vbar = 0.5 * (v_old + velocity_[i]);
+      const Vec3 v_old = body_.velocity[i];
+      body_.velocity[i] += (h * body_.inv_mass[i]) * (f + fd);
+      const Vec3 vbar = 0.5 * (v_old + body_.velocity[i]);
       s[1] += f_grav.dot(vbar) * h;
       s[2] += f_load.dot(vbar) * h;
       s[3] += fd.dot(vbar) * h;
-      s[4] += contact_force_[i].dot(vbar) * h;
-      position_[i] += dt * velocity_[i];
+      s[4] += body_.contact_force[i].dot(vbar) * h;
+      body_.position[i] += dt * body_.velocity[i];
       // Rotation: kick the world angular momentum, then rotate freely at constant L.
-      const Vec3 L_old = angular_momentum_[i];
-      angular_momentum_[i] += h * (t + td);
-      const Vec3 wbar = angular_velocity_of(orientation_[i], 0.5 * (L_old + angular_momentum_[i]), inertia_[i]);
+      const Vec3 L_old = body_.angular_momentum[i];
+      body_.angular_momentum[i] += h * (t + td);
+      const Vec3 wbar =
+          angular_velocity_of(body_.orientation[i], 0.5 * (L_old + body_.angular_momentum[i]), body_.inertia[i]);
       s[2] += t_load.dot(wbar) * h;
       s[3] += td.dot(wbar) * h;
-      s[4] += contact_torque_[i].dot(wbar) * h;
-      rotate_free_body(orientation_[i], angular_momentum_[i], inertia_[i], dt);
-      omega_[i] = angular_velocity_of(orientation_[i], angular_momentum_[i], inertia_[i]);
-      s[0] += 0.5 * velocity_[i].squaredNorm() / inv_mass_[i] + 0.5 * omega_[i].dot(angular_momentum_[i]);
+      s[4] += body_.contact_torque[i].dot(wbar) * h;
+      rotate_free_body(body_.orientation[i], body_.angular_momentum[i], body_.inertia[i], dt);
+      body_.omega[i] = angular_velocity_of(body_.orientation[i], body_.angular_momentum[i], body_.inertia[i]);
+      s[0] += 0.5 * body_.velocity[i].squaredNorm() / body_.inv_mass[i] +
+          0.5 * body_.omega[i].dot(body_.angular_momentum[i]);
     };
     const int end = std::min(n, (c + 1) * kChunk);
     int i = c * kChunk;
@@ -412,11 +415,11 @@ void World::check_stability(double dt) const {
   double worst_e = -1.0;
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
-    if (!finite(position_[i]) || !finite(velocity_[i]) || !finite(angular_momentum_[i])) {
+    if (!finite(body_.position[i]) || !finite(body_.velocity[i]) || !finite(body_.angular_momentum[i])) {
       worst = i;
       break;
     }
-    const double e = velocity_[i].squaredNorm() + omega_[i].squaredNorm() * radius_[i] * radius_[i];
+    const double e = body_.velocity[i].squaredNorm() + body_.omega[i].squaredNorm() * radius_[i] * radius_[i];
     if (e > worst_e) worst_e = e, worst = i;
   }
   double suggested = 0.5 * dt;
@@ -439,8 +442,9 @@ World::UnbalancedRatios World::unbalanced_ratios() const {
   int count = 0;
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
-    fsum += 0.5 * ((mass_[i] * gravity_ + applied_force_[i] + boundary_force_[i]).norm() + contact_force_abs_[i]);
-    const double u = force_[i].norm();
+    fsum +=
+        0.5 * ((mass_[i] * gravity_ + body_.applied_force[i] + boundary_force_[i]).norm() + body_.contact_force_abs[i]);
+    const double u = body_.force[i].norm();
     usum += u;
     if (u > umax) umax = u, r.worst = i;
     ++count;
@@ -462,34 +466,17 @@ std::uint64_t World::state_hash() const {
     }
   };
   for (BodyId i = 0; i < body_count(); ++i) {
-    mix(position_[i].data(), 3);
-    mix(velocity_[i].data(), 3);
-    mix(angular_momentum_[i].data(), 3);
-    mix(orientation_[i].coeffs().data(), 4);
+    mix(body_.position[i].data(), 3);
+    mix(body_.velocity[i].data(), 3);
+    mix(body_.angular_momentum[i].data(), 3);
+    mix(body_.orientation[i].coeffs().data(), 4);
   }
   return h;
 }
 
 WorldState World::export_state() const {
   WorldState s;
-  s.position = position_;
-  s.velocity = velocity_;
-  s.angular_momentum = angular_momentum_;
-  s.omega = omega_;
-  s.orientation = orientation_;
-  s.force = force_;
-  s.torque = torque_;
-  s.contact_force = contact_force_;
-  s.contact_torque = contact_torque_;
-  s.contact_force_abs = contact_force_abs_;
-  s.inv_mass = inv_mass_;
-  s.inertia = inertia_;
-  s.applied_force = applied_force_;
-  s.applied_torque = applied_torque_;
-  s.prescribed_velocity = prescribed_velocity_;
-  s.prescribed_omega = prescribed_omega_;
-  s.initial_position = initial_position_;
-  s.initial_orientation = initial_orientation_;
+  s.bodies = body_;
   s.gravity = gravity_;
   s.damping = damping_;
   s.alpha = alpha_;
@@ -503,48 +490,13 @@ WorldState World::export_state() const {
 }
 
 void World::import_state(const WorldState& s) {
-  const std::size_t n = position_.size();
-  const auto check = [n](std::size_t size, const char* what) {
-    if (size != n)
-      throw InputError(std::string("state array '") + what + "' has " + std::to_string(size) +
+  const std::size_t n = body_.position.size();
+  for_each_field(s.bodies, [n](const char* what, const auto& array) {
+    if (array.size() != n)
+      throw InputError(std::string("state array '") + what + "' has " + std::to_string(array.size()) +
                        " entries, the world has " + std::to_string(n) + " blocks");
-  };
-  check(s.position.size(), "position");
-  check(s.velocity.size(), "velocity");
-  check(s.angular_momentum.size(), "angular_momentum");
-  check(s.omega.size(), "omega");
-  check(s.orientation.size(), "orientation");
-  check(s.force.size(), "force");
-  check(s.torque.size(), "torque");
-  check(s.contact_force.size(), "contact_force");
-  check(s.contact_torque.size(), "contact_torque");
-  check(s.contact_force_abs.size(), "contact_force_abs");
-  check(s.inv_mass.size(), "inv_mass");
-  check(s.inertia.size(), "inertia");
-  check(s.applied_force.size(), "applied_force");
-  check(s.applied_torque.size(), "applied_torque");
-  check(s.prescribed_velocity.size(), "prescribed_velocity");
-  check(s.prescribed_omega.size(), "prescribed_omega");
-  check(s.initial_position.size(), "initial_position");
-  check(s.initial_orientation.size(), "initial_orientation");
-  position_ = s.position;
-  velocity_ = s.velocity;
-  angular_momentum_ = s.angular_momentum;
-  omega_ = s.omega;
-  orientation_ = s.orientation;
-  force_ = s.force;
-  torque_ = s.torque;
-  contact_force_ = s.contact_force;
-  contact_torque_ = s.contact_torque;
-  contact_force_abs_ = s.contact_force_abs;
-  inv_mass_ = s.inv_mass;
-  inertia_ = s.inertia;
-  applied_force_ = s.applied_force;
-  applied_torque_ = s.applied_torque;
-  prescribed_velocity_ = s.prescribed_velocity;
-  prescribed_omega_ = s.prescribed_omega;
-  initial_position_ = s.initial_position;
-  initial_orientation_ = s.initial_orientation;
+  });
+  body_ = s.bodies;
   gravity_ = s.gravity;
   damping_ = s.damping;
   alpha_ = s.alpha;
@@ -568,8 +520,8 @@ std::uint64_t World::geometry_hash() const {
   for (BodyId i = 0; i < body_count(); ++i) {
     mix(&mass_[i], sizeof(double));
     mix(&fixed_[i], 1);
-    mix(initial_position_[i].data(), 3 * sizeof(double));
-    mix(initial_orientation_[i].coeffs().data(), 4 * sizeof(double));
+    mix(body_.initial_position[i].data(), 3 * sizeof(double));
+    mix(body_.initial_orientation[i].coeffs().data(), 4 * sizeof(double));
     for (const Vec3& v : local_shape_[i].vertices()) mix(v.data(), 3 * sizeof(double));
   }
   return h;

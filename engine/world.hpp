@@ -20,6 +20,7 @@
 #include "blocks/polyhedron.hpp"
 #include "core/simd/dispatch.hpp"
 #include "core/timer.hpp"
+#include "engine/body_state.hpp"
 #include "core/types.hpp"
 #include "engine/energy.hpp"
 #include "engine/settings.hpp"
@@ -98,24 +99,24 @@ class World {
 
   /// Adds a block. Throws InputError if the shape has no volume or the density is not positive.
   BodyId add_body(const BodyDefinition& def);
-  int body_count() const { return static_cast<int>(position_.size()); }
+  int body_count() const { return static_cast<int>(body_.position.size()); }
 
   // ---- per-body state (read) ----
-  const Vec3& position(BodyId i) const { return position_[i]; }                      ///< centroid [m]
-  const Quat& orientation(BodyId i) const { return orientation_[i]; }                ///< principal frame -> world
-  const Vec3& velocity(BodyId i) const { return velocity_[i]; }                      ///< at the last half step [m/s]
-  const Vec3& angular_velocity(BodyId i) const { return omega_[i]; }                 ///< world frame [rad/s]
-  const Vec3& angular_momentum(BodyId i) const { return angular_momentum_[i]; }      ///< world [kg m^2/s]
-  Vec3 displacement(BodyId i) const { return position_[i] - initial_position_[i]; }  ///< [m]
+  const Vec3& position(BodyId i) const { return body_.position[i]; }                  ///< centroid [m]
+  const Quat& orientation(BodyId i) const { return body_.orientation[i]; }            ///< principal frame -> world
+  const Vec3& velocity(BodyId i) const { return body_.velocity[i]; }                  ///< at the last half step [m/s]
+  const Vec3& angular_velocity(BodyId i) const { return body_.omega[i]; }             ///< world frame [rad/s]
+  const Vec3& angular_momentum(BodyId i) const { return body_.angular_momentum[i]; }  ///< world [kg m^2/s]
+  Vec3 displacement(BodyId i) const { return body_.position[i] - body_.initial_position[i]; }  ///< [m]
   /// Rotation since t = 0 (world frame): R such that x_now - c_now = R (x_0 - c_0).
-  Quat rotation_since_start(BodyId i) const { return orientation_[i] * initial_orientation_[i].conjugate(); }
+  Quat rotation_since_start(BodyId i) const { return body_.orientation[i] * body_.initial_orientation[i].conjugate(); }
   /// Angle of rotation_since_start [rad], in [0, pi].
   double rotation_angle(BodyId i) const;
   double mass(BodyId i) const { return mass_[i]; }  ///< real mass [kg]
   /// Inertial mass used in the equation of motion (differs from mass() only with density scaling) [kg].
-  double inertial_mass(BodyId i) const { return inv_mass_[i] > 0 ? 1.0 / inv_mass_[i] : mass_[i]; }
-  const Vec3& principal_inertia(BodyId i) const { return inertia_[i]; }  ///< [kg m^2] (inertial)
-  Mat3 inertia_world(BodyId i) const;                                    ///< [kg m^2]
+  double inertial_mass(BodyId i) const { return body_.inv_mass[i] > 0 ? 1.0 / body_.inv_mass[i] : mass_[i]; }
+  const Vec3& principal_inertia(BodyId i) const { return body_.inertia[i]; }  ///< [kg m^2] (inertial)
+  Mat3 inertia_world(BodyId i) const;                                         ///< [kg m^2]
   bool fixed(BodyId i) const { return fixed_[i] != 0; }
   const std::string& name(BodyId i) const { return name_[i]; }
   /// Shape in the body (principal) frame [m].
@@ -123,23 +124,25 @@ class World {
   /// Shape in world coordinates now [m].
   blocks::Polyhedron world_shape(BodyId i) const;
   /// World coordinates of a point given in the body frame [m].
-  Vec3 to_world(BodyId i, const Vec3& local) const { return orientation_[i] * local + position_[i]; }
+  Vec3 to_world(BodyId i, const Vec3& local) const { return body_.orientation[i] * local + body_.position[i]; }
   /// Velocity of the material point at world position p [m/s].
-  Vec3 point_velocity(BodyId i, const Vec3& p) const { return velocity_[i] + omega_[i].cross(p - position_[i]); }
+  Vec3 point_velocity(BodyId i, const Vec3& p) const {
+    return body_.velocity[i] + body_.omega[i].cross(p - body_.position[i]);
+  }
   /// Bounding radius: largest distance of a vertex from the centroid [m].
   double radius(BodyId i) const { return radius_[i]; }
   const double* radius_data() const { return radius_.data(); }  ///< radius() of every block, contiguous [m]
   /// Total force of the last step before damping (gravity + applied + contacts) [N].
-  const Vec3& unbalanced_force(BodyId i) const { return force_[i]; }
-  const Vec3& unbalanced_torque(BodyId i) const { return torque_[i]; }
+  const Vec3& unbalanced_force(BodyId i) const { return body_.force[i]; }
+  const Vec3& unbalanced_torque(BodyId i) const { return body_.torque[i]; }
   /// Sum of the magnitudes of the contact forces on the block in the last step [N].
-  double contact_force_magnitude(BodyId i) const { return contact_force_abs_[i]; }
+  double contact_force_magnitude(BodyId i) const { return body_.contact_force_abs[i]; }
 
   // ---- loads and control ----
   void set_velocity(BodyId i, const Vec3& v);
   void set_angular_velocity(BodyId i, const Vec3& w);
-  void set_applied_force(BodyId i, const Vec3& f) { applied_force_[i] = f; }
-  void set_applied_torque(BodyId i, const Vec3& t) { applied_torque_[i] = t; }
+  void set_applied_force(BodyId i, const Vec3& f) { body_.applied_force[i] = f; }
+  void set_applied_torque(BodyId i, const Vec3& t) { body_.applied_torque[i] = t; }
   const Vec3& gravity() const { return gravity_; }
   void set_gravity(const Vec3& g) { gravity_ = g; }
   /// Damping kind (local or combined, both with coefficient alpha in [0, 1)); kind None disables it.
@@ -172,9 +175,9 @@ class World {
   /// Adds a contact resultant (force at the centroid plus torque about it) and the magnitude of the
   /// force to block i. Not thread safe: call it from a deterministic serial or per-body loop.
   void add_contact_resultant(BodyId i, const Vec3& force, const Vec3& torque, double magnitude) {
-    contact_force_[i] += force;
-    contact_torque_[i] += torque;
-    contact_force_abs_[i] += magnitude;
+    body_.contact_force[i] += force;
+    body_.contact_torque[i] += torque;
+    body_.contact_force_abs[i] += magnitude;
   }
 
   // ---- time stepping ----
@@ -219,23 +222,12 @@ class World {
   BoundaryFaceGeometry boundary_face_geometry(const BoundaryFaceLoad& load) const;
   FaceResultant boundary_face_resultant(const BoundaryFaceLoad& load, const BoundaryFaceGeometry& g) const;
 
-  // hot per-body state
-  std::vector<Vec3> position_, velocity_, angular_momentum_, omega_;
-  std::vector<Quat> orientation_;
-  std::vector<Vec3> force_, torque_;                  // total of the last step, before damping
-  std::vector<Vec3> contact_force_, contact_torque_;  // written by Interactions
-  std::vector<double> contact_force_abs_;
-  std::vector<double> inv_mass_;  // inertial; 0 for fixed blocks
-  std::vector<Vec3> inertia_;     // principal moments (inertial) [kg m^2]
+  // per-body state a run changes (restored by a checkpoint)
+  BodyState body_;
+  // per-body data rebuilt from the case or recomputed every step
   std::vector<std::uint8_t> fixed_;
-  // per-body data read every step but rarely changed
   std::vector<double> mass_;
-  std::vector<Vec3> applied_force_, applied_torque_;
-  std::vector<Vec3> prescribed_velocity_, prescribed_omega_;
   std::vector<Vec3> boundary_force_, boundary_torque_;  // resultants of boundary_loads_, this step
-  // cold
-  std::vector<Vec3> initial_position_;
-  std::vector<Quat> initial_orientation_;
   std::vector<blocks::Polyhedron> local_shape_;
   std::vector<double> radius_, surface_area_;
   std::vector<std::string> name_;
@@ -267,23 +259,12 @@ class World {
   std::uint64_t geometry_hash() const;
 };
 
-/// Everything of a World a checkpoint restores: every per-body array that changes during a run or that the
-/// run driver modifies (density scaling changes inv_mass and inertia; set_velocity the prescribed
-/// velocities), and the scalar run state. Shapes, names, real masses, surface areas, radii and the fixed
-/// flags are rebuilt from the case (checked by World::geometry_hash). A new World member that changes
-/// during a run must be added here, in export_state/import_state and in io/checkpoint.cpp.
+/// Everything of a World a checkpoint restores: the per-body arrays (BodyState: a new per-body field is declared
+/// there once) and the scalar run state. Shapes, names, real masses, surface areas, radii and the fixed flags are
+/// rebuilt from the case (checked by World::geometry_hash). A new scalar of the run state must be added here, in
+/// export_state/import_state and in io/checkpoint.cpp.
 struct WorldState {
-  std::vector<Vec3> position, velocity, angular_momentum, omega;  ///< [m], [m/s], [kg m^2/s], [rad/s]
-  std::vector<Quat> orientation;
-  std::vector<Vec3> force, torque;                          ///< last step, before damping [N], [N m]
-  std::vector<Vec3> contact_force, contact_torque;          ///< last step [N], [N m]
-  std::vector<double> contact_force_abs;                    ///< [N]
-  std::vector<double> inv_mass;                             ///< inertial [1/kg]
-  std::vector<Vec3> inertia;                                ///< inertial principal moments [kg m^2]
-  std::vector<Vec3> applied_force, applied_torque;          ///< [N], [N m]
-  std::vector<Vec3> prescribed_velocity, prescribed_omega;  ///< [m/s], [rad/s]
-  std::vector<Vec3> initial_position;                       ///< [m]
-  std::vector<Quat> initial_orientation;
+  BodyState bodies;
   Vec3 gravity = Vec3::Zero();  ///< [m/s^2]
   DampingKind damping = DampingKind::None;
   double alpha = 0.0;  ///< local damping coefficient [-]

@@ -3,10 +3,12 @@
 #include <bit>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
+#include "core/fields.hpp"
 #include "core/version.hpp"
 #include "io/hdf5.hpp"
 
@@ -14,21 +16,12 @@ namespace talus::io {
 
 namespace {
 
-static_assert(sizeof(joints::ContactHistory) == 16 * sizeof(std::int64_t),
-              "history is stored as 16 int64 per sub-contact");
-constexpr int kHistoryWords = 16;
-
 std::int64_t as_int(std::uint64_t v) { return std::bit_cast<std::int64_t>(v); }
 std::uint64_t as_uint(std::int64_t v) { return std::bit_cast<std::uint64_t>(v); }
 
 // ---- writing ----
 
 void put(const h5::Group& g, const std::string& name, const std::vector<double>& v) { g.write(name, v, {v.size()}); }
-
-// The engine's per-sub-contact arrays use their own allocator (core/huge_pages.hpp).
-void put(const h5::Group& g, const std::string& name, const HugePageVector<double>& v) {
-  put(g, name, std::vector<double>(v.begin(), v.end()));
-}
 
 void put(const h5::Group& g, const std::string& name, const std::vector<std::int64_t>& v) {
   g.write(name, v, {v.size()});
@@ -105,6 +98,108 @@ void assign(std::vector<T, Alloc>& to, const std::vector<T>& from) {
   to.assign(from.begin(), from.end());
 }
 
+// ---- a field-listed array (core/fields.hpp) as one dataset, by element type ----
+
+/// The history records as one dataset per field of joints::kHistoryFields below group `name` (n x count).
+template <class Alloc>
+void put_array(const h5::Group& g, const std::string& name, const std::vector<joints::ContactHistory, Alloc>& v) {
+  const h5::Group h = g.create_group(name);
+  for (const joints::HistoryField& f : joints::kHistoryFields) {
+    if (f.kind == joints::HistoryField::kPadding) continue;
+    std::vector<double> d;
+    std::vector<std::int64_t> i;
+    for (const joints::ContactHistory& r : v) {
+      const auto* base = reinterpret_cast<const unsigned char*>(&r) + f.offset;
+      for (std::size_t k = 0; k < f.count; ++k) {
+        if (f.kind == joints::HistoryField::kDouble) {
+          double x;
+          std::memcpy(&x, base + k * sizeof(double), sizeof x);
+          d.push_back(x);
+        } else {
+          std::uint32_t x;
+          std::memcpy(&x, base + k * sizeof(x), sizeof x);
+          i.push_back(static_cast<std::int64_t>(x));
+        }
+      }
+    }
+    const h5::Dims dims = f.count == 1 ? h5::Dims{v.size()} : h5::Dims{v.size(), f.count};
+    if (f.kind == joints::HistoryField::kDouble) h.write(f.name, d, dims);
+    else h.write(f.name, i, dims);
+  }
+}
+
+template <class T, class Alloc>
+void put_array(const h5::Group& g, const std::string& name, const std::vector<T, Alloc>& v) {
+  if constexpr (std::is_same_v<T, Vec3> || std::is_same_v<T, Quat> || std::is_same_v<T, double>) {
+    put(g, name, std::vector<T>(v.begin(), v.end()));
+  } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+    std::vector<std::int64_t> d(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) d[k] = as_int(v[k]);
+    put(g, name, d);
+  } else {  // integers and integer enums
+    put_ints(g, name, v);
+  }
+}
+
+template <class Alloc>
+void get_array(const h5::Group& g, const std::string& name, std::vector<joints::ContactHistory, Alloc>& v) {
+  const h5::Group h = g.open_group(name);
+  bool sized = false;
+  for (const joints::HistoryField& f : joints::kHistoryFields) {
+    if (f.kind == joints::HistoryField::kPadding) continue;
+    const std::vector<double> d =
+        f.kind == joints::HistoryField::kDouble ? get_doubles(h, f.name, f.count) : std::vector<double>{};
+    const std::vector<std::int64_t> i =
+        f.kind == joints::HistoryField::kUint32 ? get_ints(h, f.name, f.count) : std::vector<std::int64_t>{};
+    const std::size_t n = (f.kind == joints::HistoryField::kDouble ? d.size() : i.size()) / f.count;
+    if (!sized) v.assign(n, joints::ContactHistory{}), sized = true;
+    if (n != v.size()) bad(h, f.name, "has " + std::to_string(n) + " records, expected " + std::to_string(v.size()));
+    for (std::size_t r = 0; r < n; ++r) {
+      auto* base = reinterpret_cast<unsigned char*>(&v[r]) + f.offset;
+      for (std::size_t k = 0; k < f.count; ++k) {
+        if (f.kind == joints::HistoryField::kDouble) {
+          std::memcpy(base + k * sizeof(double), &d[r * f.count + k], sizeof(double));
+        } else {
+          const std::int64_t x = i[r * f.count + k];
+          if (x < 0 || x > std::int64_t{0xffffffff}) bad(h, f.name, "value out of range of 32 bits");
+          const std::uint32_t u = static_cast<std::uint32_t>(x);
+          std::memcpy(base + k * sizeof(u), &u, sizeof u);
+        }
+      }
+    }
+  }
+}
+
+template <class T, class Alloc>
+void get_array(const h5::Group& g, const std::string& name, std::vector<T, Alloc>& v) {
+  if constexpr (std::is_same_v<T, Vec3>) {
+    assign(v, get_vec3(g, name));
+  } else if constexpr (std::is_same_v<T, Quat>) {
+    assign(v, get_quat(g, name));
+  } else if constexpr (std::is_same_v<T, double>) {
+    assign(v, get_doubles(g, name));
+  } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+    v.clear();
+    for (std::int64_t x : get_ints(g, name)) v.push_back(as_uint(x));
+  } else if constexpr (std::is_same_v<T, contact::ContactType>) {
+    assign(v, get_as<contact::ContactType>(g, name));
+    for (contact::ContactType t : v)
+      if (static_cast<int>(t) >= contact::kContactTypeCount) bad(g, name, "unknown contact type");
+  } else {
+    assign(v, get_as<T>(g, name));
+  }
+}
+
+/// Every field of a field-listed struct as one dataset named after it.
+template <class S>
+void put_fields(const h5::Group& g, const S& s) {
+  for_each_field(s, [&](const char* name, const auto& array) { put_array(g, name, array); });
+}
+template <class S>
+void get_fields(const h5::Group& g, S& s) {
+  for_each_field(s, [&](const char* name, auto& array) { get_array(g, name, array); });
+}
+
 constexpr int kEnergyTerms = 10;
 std::vector<double> energy_terms(const engine::EnergyLedger& e) {
   return {e.kinetic, e.kinetic_initial, e.elastic, e.elastic_initial, e.gravity,
@@ -120,24 +215,7 @@ std::vector<std::int64_t> counter_values(const contact::NarrowPhaseCounters& c) 
 }
 
 void write_world(const h5::Group& g, const engine::WorldState& w) {
-  put(g, "position", w.position);
-  put(g, "velocity", w.velocity);
-  put(g, "angular_momentum", w.angular_momentum);
-  put(g, "omega", w.omega);
-  put(g, "orientation", w.orientation);
-  put(g, "force", w.force);
-  put(g, "torque", w.torque);
-  put(g, "contact_force", w.contact_force);
-  put(g, "contact_torque", w.contact_torque);
-  put(g, "contact_force_abs", w.contact_force_abs);
-  put(g, "inv_mass", w.inv_mass);
-  put(g, "inertia", w.inertia);
-  put(g, "applied_force", w.applied_force);
-  put(g, "applied_torque", w.applied_torque);
-  put(g, "prescribed_velocity", w.prescribed_velocity);
-  put(g, "prescribed_omega", w.prescribed_omega);
-  put(g, "initial_position", w.initial_position);
-  put(g, "initial_orientation", w.initial_orientation);
+  put_fields(g, w.bodies);
   put(g, "gravity", std::vector<double>{w.gravity.x(), w.gravity.y(), w.gravity.z()});
   put(g, "energy", energy_terms(w.energy));
   g.set_attribute("damping_kind", static_cast<std::int64_t>(w.damping));
@@ -171,24 +249,7 @@ void write_world(const h5::Group& g, const engine::WorldState& w) {
 
 engine::WorldState read_world(const h5::Group& g) {
   engine::WorldState w;
-  w.position = get_vec3(g, "position");
-  w.velocity = get_vec3(g, "velocity");
-  w.angular_momentum = get_vec3(g, "angular_momentum");
-  w.omega = get_vec3(g, "omega");
-  w.orientation = get_quat(g, "orientation");
-  w.force = get_vec3(g, "force");
-  w.torque = get_vec3(g, "torque");
-  w.contact_force = get_vec3(g, "contact_force");
-  w.contact_torque = get_vec3(g, "contact_torque");
-  w.contact_force_abs = get_doubles(g, "contact_force_abs");
-  w.inv_mass = get_doubles(g, "inv_mass");
-  w.inertia = get_vec3(g, "inertia");
-  w.applied_force = get_vec3(g, "applied_force");
-  w.applied_torque = get_vec3(g, "applied_torque");
-  w.prescribed_velocity = get_vec3(g, "prescribed_velocity");
-  w.prescribed_omega = get_vec3(g, "prescribed_omega");
-  w.initial_position = get_vec3(g, "initial_position");
-  w.initial_orientation = get_quat(g, "initial_orientation");
+  get_fields(g, w.bodies);
   const std::vector<double> gr = get_doubles(g, "gravity");
   if (gr.size() != 3) bad(g, "gravity", "expected 3 values");
   w.gravity = Vec3(gr[0], gr[1], gr[2]);
@@ -231,31 +292,9 @@ engine::WorldState read_world(const h5::Group& g) {
 }
 
 void write_contacts(const h5::Group& g, const engine::ContactModelState& s) {
-  const engine::SubContactArrays& c = s.current;
-  put_ints(g, "a", c.a);
-  put_ints(g, "b", c.b);
-  std::vector<std::int64_t> feature(c.feature.size());
-  for (std::size_t k = 0; k < feature.size(); ++k) feature[k] = as_int(c.feature[k]);
-  put(g, "feature", feature);
-  put_ints(g, "type", c.type);
-  put(g, "point", c.point);
-  put(g, "normal", c.normal);
-  put(g, "area", c.area);
-  put(g, "overlap", c.overlap);
-  std::vector<std::int64_t> history(c.history.size() * kHistoryWords);
-  if (!history.empty()) std::memcpy(history.data(), c.history.data(), history.size() * sizeof(std::int64_t));
-  g.write("history", history, {c.history.size(), kHistoryWords});
-  put(g, "force", c.force);
-  put(g, "normal_force", c.normal_force);
-  put(g, "elastic", c.elastic);
-  put_ints(g, "events", c.events);
-  put(g, "normal_margin", c.normal_margin);
-  put(g, "drift", c.drift);
-  put(g, "normal_old", s.normal_old);
-  put_ints(g, "fresh", s.fresh);
-  put_ints(g, "keep", s.keep);
-  put(g, "detected_position", s.detected_position);
-  put(g, "detected_orientation", s.detected_orientation);
+  put_fields(g, s.current);
+  put_fields(g, s.slots);
+  put_fields(g, s.detected);
   std::vector<double> bounds;
   for (const blocks::Aabb& b : s.broad_phase_bounds)
     bounds.insert(bounds.end(), {b.min.x(), b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z()});
@@ -274,32 +313,9 @@ void write_contacts(const h5::Group& g, const engine::ContactModelState& s) {
 
 engine::ContactModelState read_contacts(const h5::Group& g) {
   engine::ContactModelState s;
-  engine::SubContactArrays& c = s.current;
-  assign(c.a, get_as<BodyId>(g, "a"));
-  assign(c.b, get_as<BodyId>(g, "b"));
-  for (std::int64_t f : get_ints(g, "feature")) c.feature.push_back(as_uint(f));
-  assign(c.type, get_as<contact::ContactType>(g, "type"));
-  for (contact::ContactType t : c.type)
-    if (static_cast<int>(t) >= contact::kContactTypeCount) bad(g, "type", "unknown contact type");
-  assign(c.point, get_vec3(g, "point"));
-  assign(c.normal, get_vec3(g, "normal"));
-  assign(c.area, get_doubles(g, "area"));
-  assign(c.overlap, get_doubles(g, "overlap"));
-  const std::vector<std::int64_t> history = get_ints(g, "history", kHistoryWords);
-  c.history.resize(history.size() / kHistoryWords);
-  if (!history.empty())
-    std::memcpy(static_cast<void*>(c.history.data()), history.data(), history.size() * sizeof(std::int64_t));
-  assign(c.force, get_vec3(g, "force"));
-  assign(c.normal_force, get_doubles(g, "normal_force"));
-  assign(c.elastic, get_doubles(g, "elastic"));
-  assign(c.events, get_as<std::uint8_t>(g, "events"));
-  assign(c.normal_margin, get_doubles(g, "normal_margin"));
-  assign(c.drift, get_doubles(g, "drift"));
-  s.normal_old = get_vec3(g, "normal_old");
-  s.fresh = get_as<std::uint8_t>(g, "fresh");
-  s.keep = get_as<std::uint8_t>(g, "keep");
-  s.detected_position = get_vec3(g, "detected_position");
-  s.detected_orientation = get_quat(g, "detected_orientation");
+  get_fields(g, s.current);
+  get_fields(g, s.slots);
+  get_fields(g, s.detected);
   const std::vector<double> bounds = get_doubles(g, "broad_phase_bounds", 6);
   for (std::size_t k = 0; k + 6 <= bounds.size(); k += 6) {
     blocks::Aabb b;

@@ -39,8 +39,9 @@ inline constexpr std::uint32_t kNeverBonded = kResidual | kBrokenBridge;
 /// fixed-size, trivially copyable element type for its contiguous history array (and checkpoints).
 /// Each law documents which fields it uses; unused fields stay zero.
 ///
-/// Adding a field: declare it in the second cache line (the first is the vector kernel's, see below) and
-/// list it in kHistoryFields (the checkpoint writes that list; an assertion below fails until it is listed).
+/// Adding a field: declare it in the second cache line (the first is the vector kernel's, see below) and list it
+/// in kHistoryFields (the checkpoint writes that list; an assertion below fails until it is listed); the
+/// layout constants the vector kernels use follow from the declaration.
 struct alignas(64) ContactHistory {
   // The first cache line holds what the default law (LinearCoulomb) reads and writes every step, so a
   // sub-contact that does not slip touches one line of its record; the record is cache-line aligned.
@@ -98,5 +99,49 @@ static_assert(offsetof(ContactHistory, padding) == offsetof(ContactHistory, stat
               "ContactHistory: `padding` must follow `state` in the same 8 bytes");
 static_assert(offsetof(ContactHistory, padding) + sizeof(ContactHistory::padding) == 64,
               "ContactHistory: the first cache line is the LinearCoulomb part, exactly; new fields go after it");
+
+/// One field of ContactHistory as a checkpoint stores it: `count` values of `kind` from byte `offset`.
+struct HistoryField {
+  enum Kind : std::uint8_t {
+    kDouble,   ///< IEEE double, stored as such
+    kUint32,   ///< unsigned 32-bit integer (bit field), stored as a 64-bit integer
+    kPadding,  ///< always zero, not stored
+  };
+  const char* name;
+  std::size_t offset;  ///< [bytes]
+  std::size_t count;
+  Kind kind;
+  constexpr std::size_t bytes() const { return count * (kind == kDouble ? sizeof(double) : sizeof(std::uint32_t)); }
+};
+
+/// Every field of ContactHistory in declaration order: the checkpoint writes and reads these (io/checkpoint.cpp).
+inline constexpr HistoryField kHistoryFields[] = {
+    {"shear", offsetof(ContactHistory, shear), 3, HistoryField::kDouble},
+    {"shear_displacement", offsetof(ContactHistory, shear_displacement), 3, HistoryField::kDouble},
+    {"normal_shift", offsetof(ContactHistory, normal_shift), 1, HistoryField::kDouble},
+    {"state", offsetof(ContactHistory, state), 1, HistoryField::kUint32},
+    {"padding", offsetof(ContactHistory, padding), 1, HistoryField::kPadding},
+    {"normal_stress", offsetof(ContactHistory, normal_stress), 1, HistoryField::kDouble},
+    {"last_overlap", offsetof(ContactHistory, last_overlap), 1, HistoryField::kDouble},
+    {"plastic_shear", offsetof(ContactHistory, plastic_shear), 1, HistoryField::kDouble},
+    {"friction_state", offsetof(ContactHistory, friction_state), 1, HistoryField::kDouble},
+    {"reversal_factor", offsetof(ContactHistory, reversal_factor), 1, HistoryField::kDouble},
+    {"last_direction", offsetof(ContactHistory, last_direction), 3, HistoryField::kDouble},
+};
+
+/// True if kHistoryFields tiles ContactHistory: each field starts where the one before ends, the first at 0, the
+/// last ends at sizeof(ContactHistory). So a field added to the record (or padding the compiler would insert)
+/// cannot go unlisted.
+constexpr bool history_fields_tile_the_record() {
+  std::size_t end = 0;
+  for (const HistoryField& f : kHistoryFields) {
+    if (f.offset != end) return false;
+    end += f.bytes();
+  }
+  return end == sizeof(ContactHistory);
+}
+static_assert(history_fields_tile_the_record(),
+              "ContactHistory has a field (or padding) that kHistoryFields does not list: list every field in "
+              "declaration order, and pad the record to a whole cache line with an explicit kPadding field");
 
 }  // namespace talus::joints

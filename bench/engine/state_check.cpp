@@ -69,8 +69,8 @@ std::uint64_t contact_hash(const ContactModelState& s) {
   }
   h.vec(c.force), h.vec(c.normal_force), h.vec(c.elastic), h.vec(c.events);
   h.vec(c.normal_margin), h.vec(c.drift);
-  h.vec(s.normal_old), h.vec(s.fresh), h.vec(s.keep), h.vec(s.detected_position);
-  for (const Quat& q : s.detected_orientation) h.bytes(q.coeffs().data(), 4 * sizeof(double));
+  h.vec(s.slots.normal_old), h.vec(s.slots.fresh), h.vec(s.slots.keep), h.vec(s.detected.position);
+  for (const Quat& q : s.detected.orientation) h.bytes(q.coeffs().data(), 4 * sizeof(double));
   for (const blocks::Aabb& b : s.broad_phase_bounds)
     h.bytes(b.min.data(), 3 * sizeof(double)), h.bytes(b.max.data(), 3 * sizeof(double));
   h.value(s.broad_phase_rebuilds), h.value(s.counters.pairs_tested), h.value(s.need_detection),

@@ -139,10 +139,10 @@ TEST(Determinism, TwoSeparateRunsGiveTheSameStateHash) {
 TEST(Checkpoint, ImportRejectsAStateOfAnotherWorld) {
   SlopeScene a = sliding_block(0.0);
   WorldState s = a.world.export_state();
-  s.position.pop_back();
+  s.bodies.position.pop_back();
   EXPECT_THROW(a.world.import_state(s), InputError);
   ContactModelState c = a.contacts->export_state();
-  c.detected_position.emplace_back(Vec3::Zero());
+  c.detected.position.emplace_back(Vec3::Zero());
   EXPECT_THROW(a.contacts->import_state(c), InputError);
 }
 

@@ -67,7 +67,7 @@ Outcome tumble(int lanes, DampingKind kind) {
   // The zero coefficients of the orientations (of the axis-aligned blocks) made -0: the same rotations, whose bits
   // a sub-rotation by theta = 0 must keep (the scalar path returns early; cos 1, sin 0 would give +0).
   WorldState state = w.export_state();
-  for (Quat& q : state.orientation)
+  for (Quat& q : state.bodies.orientation)
     for (int k = 0; k < 4; ++k)
       if (q.coeffs()[k] == 0.0) q.coeffs()[k] = -0.0;
   w.import_state(state);

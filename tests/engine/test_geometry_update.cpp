@@ -358,8 +358,8 @@ TEST(RockMass, SplitStorageStepsAsTheKeyOrder) {
     EXPECT_EQ(std::memcmp(&x.current.history[s], &y.current.history[s], sizeof(joints::ContactHistory)), 0) << s;
     EXPECT_EQ(x.current.force[s], y.current.force[s]) << s;
     EXPECT_EQ(x.current.drift[s], y.current.drift[s]) << s;
-    EXPECT_EQ(x.keep[s], y.keep[s]) << s;
-    EXPECT_EQ(x.fresh[s], y.fresh[s]) << s;
+    EXPECT_EQ(x.slots.keep[s], y.slots.keep[s]) << s;
+    EXPECT_EQ(x.slots.fresh[s], y.slots.fresh[s]) << s;
   }
   // And a restart from the split model's state (restored in key order) goes on bit for bit.
   SteppedMass restarted(true, 4);

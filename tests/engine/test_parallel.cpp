@@ -47,8 +47,8 @@ void check_resultants(const World& w, const ContactModel& c, Outcome& o) {
   const WorldState state = w.export_state();
   for (BodyId i = 0; i < w.body_count(); ++i) {
     const std::size_t u = static_cast<std::size_t>(i);
-    o.resultant_error = std::max(o.resultant_error, (state.contact_force[u] - force[u]).norm());
-    o.magnitude_error = std::max(o.magnitude_error, std::abs(state.contact_force_abs[u] - magnitude[u]));
+    o.resultant_error = std::max(o.resultant_error, (state.bodies.contact_force[u] - force[u]).norm());
+    o.magnitude_error = std::max(o.magnitude_error, std::abs(state.bodies.contact_force_abs[u] - magnitude[u]));
     o.largest_magnitude = std::max(o.largest_magnitude, magnitude[u]);
   }
 }

@@ -1,13 +1,18 @@
 // io/checkpoint: what write_checkpoint stores, read_checkpoint returns bit for bit (every member of the
-// engine state structs, infinite bounds, empty arrays), and a damaged file is an InputError naming it.
+// engine state structs, infinite bounds, empty arrays), and a damaged file is an InputError naming it. The
+// per-body and per-sub-contact arrays and the history record are walked through their field lists
+// (engine/body_state.hpp, engine/sub_contact_store.hpp, joints/contact_history.hpp), so a field added there is
+// checked here without a change to this test.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <type_traits>
 
 #include "core/error.hpp"
+#include "core/fields.hpp"
 #include "core/version.hpp"
 #include "engine/scenes.hpp"
 #include "io/checkpoint.hpp"
@@ -24,6 +29,12 @@ bool same(const std::vector<T, Alloc>& x, const std::vector<T, Alloc>& y) {
   return x.size() == y.size() &&
       (x.empty() ||
        std::memcmp(static_cast<const void*>(x.data()), static_cast<const void*>(y.data()), x.size() * sizeof(T)) == 0);
+}
+
+/// Every field of a field-listed struct (core/fields.hpp) is bitwise the same in x and y.
+template <class S>
+void expect_same_fields(const S& x, const S& y) {
+  for_each_field_pair(x, y, [](const char* name, const auto& u, const auto& v) { EXPECT_TRUE(same(u, v)) << name; });
 }
 
 /// A checkpoint of a block that has slid for 150 steps on a slope (contacts with shear history), with
@@ -77,18 +88,7 @@ TEST(CheckpointFile, RoundTripIsBitExact) {
   EXPECT_EQ(b.body_count, a.body_count);
   EXPECT_EQ(b.geometry_hash, a.geometry_hash);
   const engine::WorldState &x = a.world, &y = b.world;
-  for (auto member :
-       {&engine::WorldState::position, &engine::WorldState::velocity, &engine::WorldState::angular_momentum,
-        &engine::WorldState::omega, &engine::WorldState::force, &engine::WorldState::torque,
-        &engine::WorldState::contact_force, &engine::WorldState::contact_torque, &engine::WorldState::inertia,
-        &engine::WorldState::applied_force, &engine::WorldState::applied_torque,
-        &engine::WorldState::prescribed_velocity, &engine::WorldState::prescribed_omega,
-        &engine::WorldState::initial_position})
-    EXPECT_TRUE(same(x.*member, y.*member));
-  EXPECT_TRUE(same(x.orientation, y.orientation));
-  EXPECT_TRUE(same(x.initial_orientation, y.initial_orientation));
-  EXPECT_TRUE(same(x.contact_force_abs, y.contact_force_abs));
-  EXPECT_TRUE(same(x.inv_mass, y.inv_mass));
+  expect_same_fields(x.bodies, y.bodies);
   EXPECT_EQ(std::memcmp(x.gravity.data(), y.gravity.data(), sizeof(Vec3)), 0);
   EXPECT_EQ(x.damping, y.damping);
   EXPECT_EQ(x.alpha, y.alpha);
@@ -109,24 +109,9 @@ TEST(CheckpointFile, RoundTripIsBitExact) {
   }
 
   const engine::ContactModelState &c = a.contacts, &d = b.contacts;
-  EXPECT_EQ(c.current.a, d.current.a);
-  EXPECT_EQ(c.current.b, d.current.b);
-  EXPECT_EQ(c.current.feature, d.current.feature);
-  EXPECT_TRUE(same(c.current.type, d.current.type));
-  EXPECT_TRUE(same(c.current.point, d.current.point));
-  EXPECT_TRUE(same(c.current.normal, d.current.normal));
-  EXPECT_TRUE(same(c.current.area, d.current.area));
-  EXPECT_TRUE(same(c.current.overlap, d.current.overlap));
-  EXPECT_TRUE(same(c.current.history, d.current.history));
-  EXPECT_TRUE(same(c.current.force, d.current.force));
-  EXPECT_TRUE(same(c.current.normal_force, d.current.normal_force));
-  EXPECT_TRUE(same(c.current.elastic, d.current.elastic));
-  EXPECT_EQ(c.current.events, d.current.events);
-  EXPECT_TRUE(same(c.normal_old, d.normal_old));
-  EXPECT_EQ(c.fresh, d.fresh);
-  EXPECT_EQ(c.keep, d.keep);
-  EXPECT_TRUE(same(c.detected_position, d.detected_position));
-  EXPECT_TRUE(same(c.detected_orientation, d.detected_orientation));
+  expect_same_fields(c.current, d.current);
+  expect_same_fields(c.slots, d.slots);
+  expect_same_fields(c.detected, d.detected);
   EXPECT_TRUE(same(c.broad_phase_bounds, d.broad_phase_bounds));
   EXPECT_EQ(std::memcmp(&c.counters, &d.counters, sizeof(c.counters)), 0);
   EXPECT_EQ(c.broad_phase_rebuilds, d.broad_phase_rebuilds);
@@ -151,6 +136,89 @@ TEST(CheckpointFile, RoundTripIsBitExact) {
   EXPECT_EQ(b.snapshots[0].centroids, a.snapshots[0].centroids);
   EXPECT_EQ(b.snapshots[0].rotations, a.snapshots[0].rotations);
   EXPECT_EQ(b.snapshots[0].velocity, a.snapshots[0].velocity);
+  fs::remove_all(dir);
+}
+
+/// Fills every element of `v` (n of them) with values that differ between elements and from the default of the
+/// type, `seed` making the arrays differ from one another.
+template <class T>
+T value(std::size_t k, int seed) {
+  const double x = 1.25 + static_cast<double>(seed) * 1000.0 + static_cast<double>(k);
+  if constexpr (std::is_same_v<T, double>) {
+    return k == 1 ? -0.0 : k == 2 ? std::numeric_limits<double>::infinity() : x;
+  } else if constexpr (std::is_same_v<T, Vec3>) {
+    return Vec3(x, -x, k == 0 ? -0.0 : 1e-300 * x);
+  } else if constexpr (std::is_same_v<T, Quat>) {
+    return Quat(x, 0.5, -x, k == 0 ? -0.0 : 2.0 * x);
+  } else if constexpr (std::is_same_v<T, joints::ContactHistory>) {
+    // every stored field of the record (the padding stays 0, as the engine keeps it)
+    joints::ContactHistory h;
+    int field = 0;
+    for (const joints::HistoryField& f : joints::kHistoryFields) {
+      auto* base = reinterpret_cast<unsigned char*>(&h) + f.offset;
+      for (std::size_t c = 0; c < f.count; ++c, ++field) {
+        if (f.kind == joints::HistoryField::kDouble) {
+          const double y = x + 0.125 * field;
+          std::memcpy(base + c * sizeof(double), &y, sizeof y);
+        } else if (f.kind == joints::HistoryField::kUint32) {
+          const std::uint32_t y = 0x80000000u | static_cast<std::uint32_t>(seed * 64 + static_cast<int>(k) + field);
+          std::memcpy(base + c * sizeof y, &y, sizeof y);
+        }
+      }
+    }
+    return h;
+  } else if constexpr (std::is_same_v<T, contact::ContactType>) {
+    return static_cast<T>(1 + (k + static_cast<std::size_t>(seed)) % (contact::kContactTypeCount - 1));
+  } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+    return 0xf000000000000000ULL + static_cast<std::uint64_t>(seed) * 4096 + k;
+  } else {  // small integers: ids, flags, event bits
+    return static_cast<T>(1 + (k * 7 + static_cast<std::size_t>(seed)) % 100);
+  }
+}
+
+/// Fills `v` with n values that differ between elements and from the default of the type, `seed` making the
+/// arrays differ from one another.
+template <class T, class Alloc>
+void fill(std::vector<T, Alloc>& v, std::size_t n, int seed) {
+  std::vector<T> values;
+  for (std::size_t k = 0; k < n; ++k) values.push_back(value<T>(k, seed));
+  v.assign(values.begin(), values.end());
+}
+
+template <class S>
+void fill_fields(S& s, std::size_t n, int& seed) {
+  for_each_field(s, [&](const char*, auto& array) { fill(array, n, ++seed); });
+}
+
+// Every declared per-body and per-sub-contact field (and every field of the history record) round-trips: each is
+// filled with values of its own, unlike any default, so a field the writer or the reader skipped would come back
+// empty or different and fail here.
+TEST(CheckpointFile, EveryDeclaredFieldRoundTrips) {
+  const fs::path dir = talus::testing::fresh_dir("checkpoint_fields");
+  Checkpoint a;
+  a.talus_version = kVersion;
+  a.case_json = "{}";
+  int seed = 0;
+  fill_fields(a.world.bodies, 5, seed);
+  fill_fields(a.contacts.current, 7, seed);
+  fill_fields(a.contacts.slots, 7, seed);
+  fill_fields(a.contacts.detected, 5, seed);
+  a.run.dt = 1e-3;
+  write_checkpoint(dir / "c.h5", a);
+  const Checkpoint b = read_checkpoint(dir / "c.h5");
+  expect_same_fields(a.world.bodies, b.world.bodies);
+  expect_same_fields(a.contacts.current, b.contacts.current);
+  expect_same_fields(a.contacts.slots, b.contacts.slots);
+  expect_same_fields(a.contacts.detected, b.contacts.detected);
+  // The history field by field, by name (the record compare above covers the bytes).
+  ASSERT_EQ(b.contacts.current.history.size(), 7u);
+  for (const joints::HistoryField& f : joints::kHistoryFields)
+    for (std::size_t k = 0; k < 7; ++k)
+      EXPECT_EQ(
+          std::memcmp(reinterpret_cast<const unsigned char*>(&a.contacts.current.history[k]) + f.offset,
+                      reinterpret_cast<const unsigned char*>(&b.contacts.current.history[k]) + f.offset, f.bytes()),
+          0)
+          << f.name;
   fs::remove_all(dir);
 }
 
