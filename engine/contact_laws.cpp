@@ -13,6 +13,9 @@ namespace {
 /// Safety factor on the opening at which a bonded contact reaches its tensile strength (docs/engine.md).
 constexpr double kTensionRangeFactor = 2.0;
 
+/// True for a model whose normal stiffness is the hyperbola's (its initial stiffness enters the time step).
+bool uses_hyperbola(const joints::JointSettings& j) { return j.model == "barton_bandis" || j.model == "bandis_coulomb"; }
+
 }  // namespace
 
 ContactLaws::ContactLaws(const World& world, const ContactModelSettings& settings) {
@@ -48,8 +51,8 @@ ContactLaws::ContactLaws(const World& world, const ContactModelSettings& setting
   }
   for (const joints::JointSettings& j : settings.fracture_joint)
     stiffness_scale_ = std::max({stiffness_scale_, j.normal_stiffness, j.shear_stiffness,
-                                 j.model == "barton_bandis" ? j.bb_initial_normal_stiffness : 0.0});
-  if (settings.joint.model == "barton_bandis")
+                                 uses_hyperbola(j) ? j.bb_initial_normal_stiffness : 0.0});
+  if (uses_hyperbola(settings.joint))
     stiffness_scale_ = std::max(stiffness_scale_, settings.joint.bb_initial_normal_stiffness);
 }
 

@@ -48,6 +48,16 @@ std::size_t ContactModel::slipping_count() const {
       std::count_if(events.begin(), events.end(), [](std::uint8_t e) { return (e & joints::kSlipping) != 0; }));
 }
 
+std::vector<joints::JointOpening> ContactModel::openings() const {
+  const SubContactArrays& c = sub_contacts();
+  std::vector<joints::JointOpening> out(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const joints::JointLaw& law = laws_.laws()[static_cast<std::size_t>(laws_.law_of(c.a[i], c.b[i], c.feature[i]))];
+    out[i] = joints::opening(law, c.overlap[i], c.history[i]);
+  }
+  return out;
+}
+
 void ContactModel::ensure_pair_index() {
   if (!store_.pair_index_valid() && !store_.build_pair_index(detector_.pairs()))
     throw NumericalError("contact model: a sub-contact is not a candidate pair of the broad phase");

@@ -58,6 +58,10 @@ class ContactModel : public Interactions {
   std::uint64_t vector_lanes() const { return law_pass_.vector_lanes(); }
   /// Sub-contacts that are slipping (kSlipping in the last step).
   std::size_t slipping_count() const;
+  /// The opening of every sub-contact in sub_contacts() order, from its joint law (joints::opening): the normal
+  /// closure that carries its normal stress and the part of it that shear dilation added [m], for the mechanical
+  /// aperture b = b0 - closure + dilation of a flow model (docs/joints.md, "Opening of a joint").
+  std::vector<joints::JointOpening> openings() const;
 
   // ---- checkpoint / restart (docs/reliability.md) ----
   /// The state a checkpoint must hold to continue bit for bit (see ContactModelState).

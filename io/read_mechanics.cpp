@@ -20,7 +20,7 @@ const Range kPositive = Range::positive();
 const Range kNonNegative = Range::non_negative();
 
 void read_joint(CaseTable& t, joints::JointSettings& j) {
-  j.model = t.choice("model", j.model, {"coulomb", "barton_bandis", "continuously_yielding"});
+  j.model = t.choice("model", j.model, {"coulomb", "barton_bandis", "continuously_yielding", "bandis_coulomb"});
   j.normal_stiffness = t.number("normal_stiffness", j.normal_stiffness, kPositive);
   j.shear_stiffness = t.number("shear_stiffness", j.shear_stiffness, kPositive);
   j.friction_angle = t.number("friction_angle", j.friction_angle, kAngle);

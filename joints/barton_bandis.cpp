@@ -9,7 +9,7 @@ namespace talus::joints {
 
 using detail::check;
 
-BartonBandis::BartonBandis(const Params& p) : p_(p) {
+BartonBandis::BartonBandis(const Params& p) : p_(p), closure_(p.initial_normal_stiffness, p.max_closure) {
   const double half_pi = 0.5 * kPi;
   check(p.initial_normal_stiffness > 0.0 && std::isfinite(p.initial_normal_stiffness), "bb_initial_normal_stiffness",
         "initial normal stiffness K_ni must be a finite number > 0 [Pa/m]");
@@ -24,45 +24,15 @@ BartonBandis::BartonBandis(const Params& p) : p_(p) {
   check(p.max_friction_angle >= p.residual_friction_angle && p.max_friction_angle < half_pi, "max_friction_angle",
         "maximum friction angle must be in [phi_r, 90) deg");
   check(p.residual_jrc >= 0.0 && p.residual_jrc <= p.jrc, "residual_jrc", "residual JRC must be in [0, jrc]");
-  const double x = kClosureFraction;
-  dv_c_ = x * p.max_closure;
-  sigma_c_ = p.initial_normal_stiffness * dv_c_ / (1.0 - x);
-  k_c_ = p.initial_normal_stiffness / ((1.0 - x) * (1.0 - x));
-  energy_c_ = p.initial_normal_stiffness * p.max_closure * p.max_closure * (-x - std::log1p(-x));
 }
 
-double BartonBandis::normal_stress(double dv) const {
-  if (dv <= 0.0) return 0.0;
-  if (dv <= dv_c_) return p_.initial_normal_stiffness * dv / (1.0 - dv / p_.max_closure);
-  return sigma_c_ + k_c_ * (dv - dv_c_);
-}
+double BartonBandis::normal_stress(double dv) const { return closure_.stress(dv); }
 
-double BartonBandis::normal_tangent(double dv) const {
-  if (dv <= 0.0) return p_.initial_normal_stiffness;
-  if (dv <= dv_c_) {
-    const double s = 1.0 - dv / p_.max_closure;
-    return p_.initial_normal_stiffness / (s * s);
-  }
-  return k_c_;
-}
+double BartonBandis::normal_tangent(double dv) const { return closure_.tangent(dv); }
 
-double BartonBandis::closure(double sigma_n) const {
-  if (sigma_n <= 0.0) return 0.0;
-  // sigma (1 - dv/Vm) = Kni dv  ->  dv = sigma / (Kni + sigma / Vm)
-  if (sigma_n <= sigma_c_) return sigma_n / (p_.initial_normal_stiffness + sigma_n / p_.max_closure);
-  return dv_c_ + (sigma_n - sigma_c_) / k_c_;
-}
+double BartonBandis::closure(double sigma_n) const { return closure_.closure(sigma_n); }
 
-double BartonBandis::normal_energy(double dv) const {
-  if (dv <= 0.0) return 0.0;
-  if (dv <= dv_c_) {
-    // integral_0^dv Kni s / (1 - s/Vm) ds = Kni Vm^2 (-x - ln(1 - x)),  x = dv / Vm
-    const double x = dv / p_.max_closure;
-    return p_.initial_normal_stiffness * p_.max_closure * p_.max_closure * (-x - std::log1p(-x));
-  }
-  const double e = dv - dv_c_;
-  return energy_c_ + sigma_c_ * e + 0.5 * k_c_ * e * e;
-}
+double BartonBandis::normal_energy(double dv) const { return closure_.energy(dv); }
 
 double BartonBandis::shear_strength(double sigma_n, double jrc) const {
   if (sigma_n <= 0.0) return 0.0;

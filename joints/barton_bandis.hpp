@@ -6,21 +6,22 @@
 ///             70 deg, Barton & Choubey's upper limit) and the log term at >= 0 (sigma_n >= JCS)
 ///   tau     = tau_old - k_s du_s, radially returned to tau_p
 /// The hyperbola has an asymptote at dv = V_m. Above dv = kClosureFraction * V_m the curve is
-/// continued by its tangent, so that a finite force and stiffness exist for any overlap (an explicit
-/// code must never evaluate an infinite stress).
+/// continued by its tangent (joints/hyperbolic_closure.hpp), so that a finite force and stiffness exist for any
+/// overlap (an explicit code must never evaluate an infinite stress).
 /// Peak to residual: once tau_p is first reached, JRC drops to residual_jrc (default: JRC, i.e.
 /// perfectly plastic at the peak).
 ///
 /// History used: shear (traction [Pa]), shear_displacement, normal_shift, plastic_shear, state.
 #include "core/types.hpp"
 #include "joints/contact_state.hpp"
+#include "joints/hyperbolic_closure.hpp"
 
 namespace talus::joints {
 
 class BartonBandis {
  public:
   /// Closure fraction dv/V_m beyond which the hyperbola is continued linearly [-].
-  static constexpr double kClosureFraction = 0.99;
+  static constexpr double kClosureFraction = HyperbolicClosure::kClosureFraction;
 
   struct Params {
     double initial_normal_stiffness = 1e10;          ///< K_ni [Pa/m], > 0
@@ -53,7 +54,7 @@ class BartonBandis {
 
  private:
   Params p_;
-  double dv_c_, sigma_c_, k_c_, energy_c_;  // end of the hyperbola and its tangent continuation
+  HyperbolicClosure closure_;
 };
 
 /// Peak shear displacement of a joint of length L [m] and roughness JRC (Barton & Bandis 1982):

@@ -56,18 +56,19 @@ struct alignas(64) ContactHistory {
   std::uint32_t state = 0;    ///< ContactState bits
   std::uint32_t padding = 0;  ///< always 0: the vector kernel reads state as the low half of 64 bits
   // Second cache line.
-  /// Incremental laws: normal stress of the last step [Pa] (ContinuouslyYielding).
-  double normal_stress = 0.0;
-  /// Overlap of the last step [m] (incremental normal laws).
-  double last_overlap = 0.0;
   /// Accumulated plastic shear displacement (path length) [m].
   double plastic_shear = 0.0;
+  /// The part of normal_shift that shear dilation added [m] (joints::opening; 0 for a law without dilation).
+  double dilation = 0.0;
   /// ContinuouslyYielding: bounding friction angle phi_m [rad] (valid once kInitialised is set).
   double friction_state = 0.0;
   /// ContinuouslyYielding: stiffness reduction factor r at the last shear reversal [-].
   double reversal_factor = 0.0;
   /// ContinuouslyYielding: unit direction of the last non-zero shear increment (reversal test) [-].
   std::array<double, 3> last_direction{};
+  /// Always 0: room for one more 8-byte field in the second cache line (a field beyond it grows the record to
+  /// three lines).
+  std::uint64_t reserved = 0;
 };
 static_assert(std::is_trivially_copyable_v<ContactHistory>);
 static_assert(std::is_standard_layout_v<ContactHistory>);
@@ -105,13 +106,15 @@ struct HistoryField {
   enum Kind : std::uint8_t {
     kDouble,   ///< IEEE double, stored as such
     kUint32,   ///< unsigned 32-bit integer (bit field), stored as a 64-bit integer
-    kPadding,  ///< always zero, not stored
+    kPadding,  ///< always zero, not stored; `count` is in bytes
   };
   const char* name;
   std::size_t offset;  ///< [bytes]
   std::size_t count;
   Kind kind;
-  constexpr std::size_t bytes() const { return count * (kind == kDouble ? sizeof(double) : sizeof(std::uint32_t)); }
+  constexpr std::size_t bytes() const {
+    return kind == kDouble ? count * sizeof(double) : kind == kUint32 ? count * sizeof(std::uint32_t) : count;
+  }
 };
 
 /// Every field of ContactHistory in declaration order: the checkpoint writes and reads these (io/checkpoint.cpp).
@@ -120,13 +123,13 @@ inline constexpr HistoryField kHistoryFields[] = {
     {"shear_displacement", offsetof(ContactHistory, shear_displacement), 3, HistoryField::kDouble},
     {"normal_shift", offsetof(ContactHistory, normal_shift), 1, HistoryField::kDouble},
     {"state", offsetof(ContactHistory, state), 1, HistoryField::kUint32},
-    {"padding", offsetof(ContactHistory, padding), 1, HistoryField::kPadding},
-    {"normal_stress", offsetof(ContactHistory, normal_stress), 1, HistoryField::kDouble},
-    {"last_overlap", offsetof(ContactHistory, last_overlap), 1, HistoryField::kDouble},
+    {"padding", offsetof(ContactHistory, padding), sizeof(ContactHistory::padding), HistoryField::kPadding},
     {"plastic_shear", offsetof(ContactHistory, plastic_shear), 1, HistoryField::kDouble},
+    {"dilation", offsetof(ContactHistory, dilation), 1, HistoryField::kDouble},
     {"friction_state", offsetof(ContactHistory, friction_state), 1, HistoryField::kDouble},
     {"reversal_factor", offsetof(ContactHistory, reversal_factor), 1, HistoryField::kDouble},
     {"last_direction", offsetof(ContactHistory, last_direction), 3, HistoryField::kDouble},
+    {"reserved", offsetof(ContactHistory, reserved), sizeof(ContactHistory::reserved), HistoryField::kPadding},
 };
 
 /// True if kHistoryFields tiles ContactHistory: each field starts where the one before ends, the first at 0, the

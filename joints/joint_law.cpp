@@ -50,6 +50,17 @@ ContinuouslyYielding::Params continuously_yielding_params(const JointSettings& s
   return p;
 }
 
+BandisCoulomb::Params bandis_coulomb_params(const JointSettings& s) {
+  BandisCoulomb::Params p;
+  p.initial_normal_stiffness = s.bb_initial_normal_stiffness;
+  p.max_closure = s.bb_max_closure;
+  p.shear_stiffness = s.shear_stiffness;
+  p.friction_angle = deg2rad(s.friction_angle);
+  p.dilation_angle = deg2rad(s.dilation_angle);
+  p.dilation_limit = s.dilation_limit;
+  return p;
+}
+
 BondedBridge::Params bridge_params(const JointSettings& s) {
   BondedBridge::Params p;
   p.normal_stiffness = s.bridge_normal_stiffness.value_or(s.normal_stiffness);
@@ -65,9 +76,11 @@ RockJointLaw make_rock_joint_law(const JointSettings& s) {
     if (s.model == "coulomb") return LinearCoulomb(coulomb_params(s));
     if (s.model == "barton_bandis") return BartonBandis(barton_bandis_params(s));
     if (s.model == "continuously_yielding") return ContinuouslyYielding(continuously_yielding_params(s));
-    detail::fail(
-        "model",
-        "unknown joint model '" + s.model + "' (expected \"coulomb\", \"barton_bandis\" or \"continuously_yielding\")");
+    if (s.model == "bandis_coulomb") return BandisCoulomb(bandis_coulomb_params(s));
+    detail::fail("model",
+                 "unknown joint model '" + s.model +
+                     "' (expected \"coulomb\", \"barton_bandis\", \"continuously_yielding\" or "
+                     "\"bandis_coulomb\")");
   } catch (const InputError&) {
     detail::rethrow_in_table("joint");
   }
@@ -113,6 +126,15 @@ bool set_initial_stress(const JointLaw& law, const ContactKinematics& k, double 
           l.set_initial_stress(k, sigma_n, tau, h);
           return true;
         }
+      },
+      law);
+}
+
+JointOpening opening(const JointLaw& law, double overlap, const ContactHistory& h) {
+  return std::visit(
+      [&](const auto& l) {
+        if constexpr (requires { l.opening(overlap, h); }) return l.opening(overlap, h);
+        else return JointOpening{overlap + h.normal_shift, h.dilation};
       },
       law);
 }

@@ -15,8 +15,8 @@
 
 namespace talus::joints {
 
-using JointLaw =
-    std::variant<LinearCoulomb, BartonBandis, ContinuouslyYielding, BondedBridge, LinearSpringDashpot, HertzMindlin>;
+using JointLaw = std::variant<LinearCoulomb, BartonBandis, ContinuouslyYielding, BandisCoulomb, BondedBridge,
+                              LinearSpringDashpot, HertzMindlin>;
 
 inline ContactResult evaluate(const JointLaw& law, const ContactKinematics& k, ContactHistory& h) {
   return std::visit([&](const auto& l) { return l.evaluate(k, h); }, law);
@@ -47,6 +47,20 @@ inline JointStress joint_stress_from_tensor(const Mat3& stress, const Vec3& n) {
   return {-sn, -(t - sn * n)};
 }
 
+/// The normal opening state of a sub-contact, for a flow model: its mechanical aperture is b = b0 - closure +
+/// dilation, b0 the aperture at zero normal stress (docs/joints.md, "Opening of a joint").
+struct JointOpening {
+  /// The normal closure that carries the joint's normal stress [m]: u_n + u_shift (the normal stress is the law's
+  /// function of it: linear, hyperbolic, ...); < 0 where the joint is open.
+  double closure = 0.0;
+  /// The part of the closure that shear dilation added [m] (0 for a law without dilation).
+  double dilation = 0.0;
+};
+/// The opening of a sub-contact at overlap u_n [m] with history `h` under `law`: a law may define
+/// `JointOpening opening(double overlap, const ContactHistory&) const`; every other law reports the record's
+/// closure (overlap + normal_shift) and dilation.
+JointOpening opening(const JointLaw& law, double overlap, const ContactHistory& h);
+
 /// True for the laws whose stiffness is per unit area (they need ContactKinematics::area > 0).
 bool uses_area(const JointLaw& law);
 
@@ -65,6 +79,7 @@ JointLaw make_sphere_law(const JointSettings& s);
 LinearCoulomb::Params coulomb_params(const JointSettings& s);
 BartonBandis::Params barton_bandis_params(const JointSettings& s);
 ContinuouslyYielding::Params continuously_yielding_params(const JointSettings& s);
+BandisCoulomb::Params bandis_coulomb_params(const JointSettings& s);
 BondedBridge::Params bridge_params(const JointSettings& s);
 
 }  // namespace talus::joints

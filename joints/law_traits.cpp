@@ -12,8 +12,8 @@ LawTraits traits(const JointLaw& law) {
     t.carries_tension = c->params().tensile_strength != 0.0 || c->params().residual_tensile_strength != 0.0;
     t.vector_kernel = true;
   } else {
-    t.carries_tension =
-        !std::holds_alternative<BartonBandis>(law) && !std::holds_alternative<ContinuouslyYielding>(law);
+    t.carries_tension = !std::holds_alternative<BartonBandis>(law) &&
+        !std::holds_alternative<ContinuouslyYielding>(law) && !std::holds_alternative<BandisCoulomb>(law);
   }
   return t;
 }

@@ -12,7 +12,7 @@
 /// normal-spring energy gained by dilation is taken out of the slip dissipation, so that work =
 /// change of elastic energy + dissipation holds (dissipation stays >= 0 while tan(psi) <= tau/sigma_n).
 ///
-/// History used: shear (traction [Pa]), shear_displacement, normal_shift, plastic_shear, state.
+/// History used: shear (traction [Pa]), shear_displacement, normal_shift, plastic_shear, dilation, state.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -130,6 +130,7 @@ inline ContactResult LinearCoulomb::respond(const Vec3& du, double overlap, doub
       const double lim = p_.dilation_limit > 0.0 ? p_.dilation_limit : std::numeric_limits<double>::infinity();
       const double d = tan_psi_ * (std::min(us_new.norm(), lim) - std::min(us_old.norm(), lim));
       h.normal_shift += d;
+      h.dilation += d;
       // Dilation against a confined joint raises sigma_n. The energy that stores in the normal spring,
       // A (sigma d + kn d^2 / 2), is work of the shear force that is not dissipated.
       out.slip_dissipation -= A * (sigma * d + 0.5 * kn * d * d);

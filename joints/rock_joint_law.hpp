@@ -3,13 +3,14 @@
 /// std::variant over the law classes, dispatched with std::visit (a jump on the index).
 #include <variant>
 
+#include "joints/bandis_coulomb.hpp"
 #include "joints/barton_bandis.hpp"
 #include "joints/continuously_yielding.hpp"
 #include "joints/linear_coulomb.hpp"
 
 namespace talus::joints {
 
-using RockJointLaw = std::variant<LinearCoulomb, BartonBandis, ContinuouslyYielding>;
+using RockJointLaw = std::variant<LinearCoulomb, BartonBandis, ContinuouslyYielding, BandisCoulomb>;
 
 inline ContactResult evaluate(const RockJointLaw& law, const ContactKinematics& k, ContactHistory& h) {
   return std::visit([&](const auto& l) { return l.evaluate(k, h); }, law);

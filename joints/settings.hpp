@@ -9,7 +9,8 @@
 namespace talus::joints {
 
 struct JointSettings {
-  /// Law of the rock joints: "coulomb" (LinearCoulomb), "barton_bandis", "continuously_yielding".
+  /// Law of the rock joints: "coulomb" (LinearCoulomb), "barton_bandis", "continuously_yielding",
+  /// "bandis_coulomb" (BandisCoulomb).
   std::string model = "coulomb";
 
   // --- shared by the rock joint laws ---

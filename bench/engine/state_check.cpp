@@ -1,5 +1,5 @@
 // Bitwise fingerprint of a few engine runs, for A/B checks of changes that must not change results
-// (docs/performance/engine.md, "Session 3"). Each scene runs a fixed number of steps and prints the world
+// (docs/engine.md, "Verification"). Each scene runs a fixed number of steps and prints the world
 // state hash (World::state_hash), a hash of the complete exported contact state (ContactModel::export_state:
 // every sub-contact array with its joint history, keep/fresh flags, previous normals, detection poses) and
 // the energy ledger in hexadecimal floating point. Two builds give the same results iff the lines match.
@@ -58,13 +58,15 @@ std::uint64_t contact_hash(const ContactModelState& s) {
   const SubContactArrays& c = s.current;
   h.vec(c.a), h.vec(c.b), h.vec(c.feature), h.vec(c.type), h.vec(c.point), h.vec(c.normal), h.vec(c.area);
   h.vec(c.overlap);
-  // The history field by field in the order of its first layout (session 3), so fingerprints do not depend on
-  // the record's layout.
+  // The history field by field in the order of the record's first layout, so that fingerprints do not depend on
+  // the layout: two fields of that layout that no law wrote (a normal stress and an overlap of the last step)
+  // hash as the zeros they held; a field added since (the dilation) does not enter the fingerprint.
   const std::size_t nh = c.history.size();
   h.value(nh);
+  const double never_written = 0.0;
   for (const joints::ContactHistory& r : c.history) {
-    h.value(r.shear), h.value(r.shear_displacement), h.value(r.normal_shift), h.value(r.normal_stress);
-    h.value(r.last_overlap), h.value(r.plastic_shear), h.value(r.friction_state), h.value(r.reversal_factor);
+    h.value(r.shear), h.value(r.shear_displacement), h.value(r.normal_shift), h.value(never_written);
+    h.value(never_written), h.value(r.plastic_shear), h.value(r.friction_state), h.value(r.reversal_factor);
     h.value(r.last_direction), h.value(r.state), h.value(r.padding);
   }
   h.vec(c.force), h.vec(c.normal_force), h.vec(c.elastic), h.vec(c.events);

@@ -87,7 +87,8 @@ struct ColumnScene {
   World world;
   ContactModel* contacts = nullptr;
 };
-inline ColumnScene column_scene(double kn, double rho, double g) {
+/// Three 1 m cubes of density rho stacked on a fixed base, under gravity g, with the contact settings `contacts`.
+inline ColumnScene column_scene(const ContactModelSettings& contacts, double rho, double g) {
   ColumnScene s{World(Vec3(0, 0, -g))};
   BodyDefinition base;
   base.shape = blocks::Polyhedron::box(Vec3(-1, -1, -1), Vec3(1, 1, 0));
@@ -99,8 +100,11 @@ inline ColumnScene column_scene(double kn, double rho, double g) {
     d.density = rho;
     s.world.add_body(d);
   }
-  s.contacts = install_contacts(s.world, contact_settings(kn, kn, 30.0));
+  s.contacts = install_contacts(s.world, contacts);
   return s;
+}
+inline ColumnScene column_scene(double kn, double rho, double g) {
+  return column_scene(contact_settings(kn, kn, 30.0), rho, g);
 }
 
 }  // namespace talus::engine::testing

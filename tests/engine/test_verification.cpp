@@ -106,6 +106,38 @@ TEST(Column, JointStressIsTheWeightAboveAndClosureIsSigmaOverKn) {
   }
 }
 
+TEST(Column, OpeningOfABandisJointIsTheHyperbolaClosureOfTheWeightAbove) {
+  // The column under the Bandis-Coulomb law: joint k carries sigma = (3 - k) rho g [Pa] and closes by the
+  // hyperbola's dv = sigma V_m / (K_ni V_m + sigma), e.g. 76,518 Pa -> 7.11e-5 m, 7 % less than sigma / K_ni, so
+  // the 0.1 % tolerance (the relaxation's residual, as above) tells the two apart. No sliding: no dilation.
+  const double kni = 1e9, vm = 1e-3, rho = 2600.0, g = 9.81;
+  ContactModelSettings cs = contact_settings(kni, kni, 30.0);
+  cs.joint.model = "bandis_coulomb";
+  cs.joint.bb_initial_normal_stiffness = kni;
+  cs.joint.bb_max_closure = vm;
+  cs.joint.dilation_angle = 10.0;
+  ColumnScene col = column_scene(cs, rho, g);
+  MechanicsSettings m;
+  m.ratio_max = 1e-7;
+  m.ratio_mean = 1e-8;
+  const RunReport rep = run(col.world, m);
+  ASSERT_TRUE(rep.converged) << rep.stop_reason;
+  const SubContactArrays& sc = col.contacts->sub_contacts();
+  const std::vector<joints::JointOpening> open = col.contacts->openings();
+  ASSERT_EQ(open.size(), sc.size());
+  int checked = 0;
+  for (std::size_t s = 0; s < sc.size(); ++s) {
+    if (sc.b[s] != sc.a[s] + 1) continue;
+    const double sigma = (3 - sc.a[s]) * rho * g;
+    const double dv = sigma * vm / (kni * vm + sigma);
+    EXPECT_NEAR(open[s].closure, dv, 1e-3 * dv) << "joint " << sc.a[s];
+    EXPECT_EQ(open[s].dilation, 0.0);
+    EXPECT_NEAR(sc.normal_force[s] / sc.area[s], sigma, 1e-3 * sigma) << "joint " << sc.a[s];
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
 TEST(CornerDrop, StopsOnTheFaceAndSettles) {
   // A 1 m cube, a corner pointing down, dropped from 0.1 m onto a fixed plate. The corner contact has
   // the point stiffness kn * 0.1 m^2 = 1e8 N/m; at the impact speed sqrt(2 g 0.1) = 1.4 m/s its largest
@@ -160,8 +192,8 @@ TEST(PointContact, AreaVanishesWithACoplanarStripAndPointContactsKeepTheEquivale
   // (w >= 10 delta, so that z stays the axis of least penetration); (c) turned 45 deg about y, a ridge
   // pressed into the face (EdgeFace, two ends); (d) a corner pressed into it (VertexFace). A contact of two
   // coplanar faces carries its polygon's area, w, and nothing once it is a segment: the limit of the strip.
-  // Until session 8 the slivers and the segment got the point-contact area A_eq = 0.1 V^(2/3) = 0.1 m^2 at
-  // each vertex, a stiffness jump of 11 orders of magnitude at the threshold. The ridge and the corner are
+  // Giving the slivers and the segment the point-contact area A_eq = 0.1 V^(2/3) = 0.1 m^2 at each vertex would
+  // be a stiffness jump of 11 orders of magnitude at the threshold. The ridge and the corner are
   // point-like by nature and keep A_eq per sub-contact, so a corner cannot pass through a face.
   // Tolerances: areas 1e-12 relative (sums of 2-4 weights) plus 2e-11 m^2 (the strip's width is 1 - (1 - w)
   // in doubles, 1e-16 m, and polygons below the area threshold or within the common plane's tie tolerance
