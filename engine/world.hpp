@@ -59,7 +59,7 @@ struct FaceResultant {
 };
 
 /// Forces between blocks (contact detection + joint laws). World::step() calls compute() once per step,
-/// after gravity and applied loads are set and before damping and integration. An implementation adds
+/// after gravity and applied loads are set and before integration (which applies the damping). An implementation adds
 /// its per-body resultants with World::add_contact_resultants() and keeps its own energy terms.
 class Interactions {
  public:
@@ -194,7 +194,8 @@ class World {
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
   const EnergyLedger& energy() const { return energy_; }
-  /// Wall seconds per step stage ("contacts" and its sub-stages, "damping", "integrate").
+  /// Wall seconds per step stage: "contacts" (the total of contacts.broad_phase, contacts.narrow_phase,
+  /// contacts.list, contacts.joint_forces and contacts.gather) and "integrate" (which includes the damping).
   StageTimes& stage_times() { return stage_times_; }
   const StageTimes& stage_times() const { return stage_times_; }
 
