@@ -194,8 +194,7 @@ class World {
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
   const EnergyLedger& energy() const { return energy_; }
-  /// Wall seconds per step stage: "contacts" (the total of contacts.broad_phase, contacts.narrow_phase,
-  /// contacts.list, contacts.joint_forces and contacts.gather) and "integrate" (which includes the damping).
+  /// Wall seconds per stage: "contacts" (the sum of its five contacts.* stages), "integrate" (with the damping).
   StageTimes& stage_times() { return stage_times_; }
   const StageTimes& stage_times() const { return stage_times_; }
 
