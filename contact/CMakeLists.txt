@@ -2,5 +2,5 @@
 # CGAL is used only in exact_reference.cpp, FCL only in broad_phase_tree.cpp, libccd only in gjk.cpp.
 talus_add_layer(contact
   SOURCES shape.cpp settings.cpp narrow_phase.cpp gjk.cpp exact_reference.cpp broad_phase.cpp broad_phase_tree.cpp
-  PUBLIC_DEPS talus_blocks talus_joints
+  PUBLIC_DEPS talus_blocks
   PRIVATE_DEPS fcl PkgConfig::CCD CGAL::CGAL)
