@@ -229,6 +229,34 @@ std::vector<Fracture> generate_fractures(const ModelSettings& s, std::uint64_t s
   return out;
 }
 
+std::vector<std::vector<Vec3>> patch_squares(const Fracture& f, const std::vector<Vec3>& region) {
+  std::vector<std::vector<Vec3>> out;
+  if (f.shape != FractureShape::Patches || region.empty()) return out;
+  const Vec3 n = f.plane.normal, u = n.unitOrthogonal(), v = n.cross(u);
+  const double h = f.patch_size, side = std::sqrt(f.persistence) * h;
+  double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+  for (const Vec3& p : region) {
+    umin = std::min(umin, u.dot(p - f.center));
+    umax = std::max(umax, u.dot(p - f.center));
+    vmin = std::min(vmin, v.dot(p - f.center));
+    vmax = std::max(vmax, v.dot(p - f.center));
+  }
+  const double uc = u.dot(f.center), vc = v.dot(f.center);
+  for (double i = std::floor(umin / h); i * h < umax; i += 1.0)
+    for (double j = std::floor(vmin / h); j * h < vmax; j += 1.0) {
+      const std::uint64_t hash = mix(f.patch_seed ^ mix(std::uint64_t(std::int64_t(i)) * 0x9E37ull) ^
+                                     mix(std::uint64_t(std::int64_t(j)) * 0x85EBull + 1));
+      const double x0 = i * h + (h - side) * unit_from(hash), y0 = j * h + (h - side) * unit_from(mix(hash));
+      std::vector<Vec3> q = region;
+      q = clip_polygon(q, Plane{-u, -(uc + x0)});
+      q = clip_polygon(q, Plane{u, uc + x0 + side});
+      q = clip_polygon(q, Plane{-v, -(vc + y0)});
+      q = clip_polygon(q, Plane{v, vc + y0 + side});
+      if (q.size() >= 3) out.push_back(std::move(q));
+    }
+  return out;
+}
+
 double fracture_fraction(const Fracture& f, const std::vector<Vec3>& face) {
   const double area = polygon_area(face);
   if (!(area > 0)) return 0.0;
@@ -238,29 +266,8 @@ double fracture_fraction(const Fracture& f, const std::vector<Vec3>& face) {
     case FractureShape::Disc: open = polygon_disc_overlap(face, f.center, f.radius); break;
     case FractureShape::Polygon: open = polygon_polygon_overlap(face, f.polygon, f.plane.normal); break;
     case FractureShape::Patches: {
-      const Vec3 n = f.plane.normal, u = n.unitOrthogonal(), v = n.cross(u);
-      const double h = f.patch_size, side = std::sqrt(f.persistence) * h;
-      double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
-      for (const Vec3& p : face) {
-        umin = std::min(umin, u.dot(p - f.center));
-        umax = std::max(umax, u.dot(p - f.center));
-        vmin = std::min(vmin, v.dot(p - f.center));
-        vmax = std::max(vmax, v.dot(p - f.center));
-      }
       open = 0.0;
-      const double uc = u.dot(f.center), vc = v.dot(f.center);
-      for (double i = std::floor(umin / h); i * h < umax; i += 1.0)
-        for (double j = std::floor(vmin / h); j * h < vmax; j += 1.0) {
-          const std::uint64_t hash = mix(f.patch_seed ^ mix(std::uint64_t(std::int64_t(i)) * 0x9E37ull) ^
-                                         mix(std::uint64_t(std::int64_t(j)) * 0x85EBull + 1));
-          const double x0 = i * h + (h - side) * unit_from(hash), y0 = j * h + (h - side) * unit_from(mix(hash));
-          std::vector<Vec3> q = face;
-          q = clip_polygon(q, Plane{-u, -(uc + x0)});
-          q = clip_polygon(q, Plane{u, uc + x0 + side});
-          q = clip_polygon(q, Plane{-v, -(vc + y0)});
-          q = clip_polygon(q, Plane{v, vc + y0 + side});
-          if (q.size() >= 3) open += polygon_area(q);
-        }
+      for (const std::vector<Vec3>& q : patch_squares(f, face)) open += polygon_area(q);
       break;
     }
   }

@@ -64,4 +64,8 @@ struct Model {
 /// according to the shape of `f` [-]. 1 for a persistent fracture.
 double fracture_fraction(const Fracture& f, const std::vector<Vec3>& face);
 
+/// The open patches of a Patches fracture `f` inside the planar convex polygon `region` (in the plane
+/// of `f`), each clipped to `region`, in cell order. Empty for other shapes.
+std::vector<std::vector<Vec3>> patch_squares(const Fracture& f, const std::vector<Vec3>& region);
+
 }  // namespace talus::blocks

@@ -1,0 +1,145 @@
+#include "flow/flow.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+
+namespace talus::flow {
+
+std::vector<double> element_transmissivity(const Discretisation& d, std::span<const double> aperture,
+                                           const Fluid& fluid) {
+  std::vector<double> t(d.elements());
+  for (std::size_t e = 0; e < t.size(); ++e) t[e] = transmissivity(aperture[d.element_fracture[e]], fluid);
+  return t;
+}
+
+PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
+                                       const Fluid& fluid, const std::string& solver, double tolerance,
+                                       int max_iterations) {
+  PermeabilityTensor k;
+  const Vec3 centre = 0.5 * (net.lo + net.hi);
+  const double volume = (net.hi - net.lo).prod();
+  Boundary first = linear_boundary(d, Vec3::UnitX(), centre);
+  FlowSystem sys(d, first.fixed, make_solver(solver, tolerance, max_iterations));
+  sys.set_transmissivity(t);
+  for (int g = 0; g < 3; ++g) {
+    // -grad h = e_g: head falls along axis g.
+    const Boundary b = linear_boundary(d, Vec3::Unit(g), centre);
+    const HeadSolution s = sys.solve(b.head);
+    Vec3 moment = Vec3::Zero();
+    for (std::size_t i = 0; i < d.nodes(); ++i) {
+      if (!b.fixed[i]) continue;
+      moment -= (d.node(i) - centre) * s.reaction[i];
+      k.face_outflow[g][b.face[i]] -= s.reaction[i];
+    }
+    k.conductivity.col(g) = moment / volume;
+    k.balance_error = std::max(k.balance_error, s.balance_error);
+    k.reports[g] = s.report;
+  }
+  k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
+  k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
+  const double norm = k.permeability.norm();
+  k.asymmetry = norm > 0 ? (k.permeability - k.permeability.transpose()).norm() / norm : 0.0;
+  Eigen::SelfAdjointEigenSolver<Mat3> es(k.symmetric);
+  for (int c = 0; c < 3; ++c) {
+    k.principal[c] = es.eigenvalues()[2 - c];
+    k.directions.col(c) = es.eigenvectors().col(2 - c);
+  }
+  return k;
+}
+
+std::vector<double> element_flux(const Discretisation& d, std::span<const double> t, std::span<const double> head) {
+  std::vector<double> out;
+  if (d.method == Method::Graph) {
+    out.resize(d.elements());
+    for (std::size_t c = 0; c < d.couplings(); ++c)
+      out[d.ce[c]] = t[d.ce[c]] * d.cg[c] * (head[d.ci[c]] - head[d.cj[c]]);
+    return out;
+  }
+  out.assign(3 * d.elements(), 0.0);
+  for (std::size_t e = 0; e < d.elements(); ++e) {
+    const int* n = &d.element_nodes[3 * e];
+    const Vec3 x[3] = {d.node(n[0]), d.node(n[1]), d.node(n[2])};
+    const Vec3 normal = (x[1] - x[0]).cross(x[2] - x[0]);
+    const double area2 = normal.norm();
+    if (!(area2 > 0)) continue;
+    Vec3 grad = Vec3::Zero();
+    for (int k = 0; k < 3; ++k) grad += head[n[k]] * (normal / area2).cross(x[(k + 2) % 3] - x[(k + 1) % 3]) / area2;
+    const Vec3 q = -t[e] * grad;
+    for (int c = 0; c < 3; ++c) out[3 * e + c] = q[c];
+  }
+  return out;
+}
+
+std::uint8_t condition_faces(const FlowSettings& s) {
+  std::uint8_t bits = s.tensor ? 0x3F : 0;
+  for (const FaceCondition& f : s.boundary) bits |= std::uint8_t(1u << int(f.face));
+  return bits;
+}
+
+namespace {
+
+void check_percolation(FlowRun& r, const FlowSettings& s) {
+  // Faces at the highest and the lowest head: does some cluster touch both?
+  if (s.boundary.size() < 2 || !r.faces) return;
+  if (!(r.faces->inflow > 0))
+    r.warnings.push_back("no flow: the network does not connect faces of different head (" +
+                         std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
+}
+
+}  // namespace
+
+FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi,
+                 const FlowSettings& s, std::uint64_t seed) {
+  FlowRun r;
+  const std::uint8_t faces = condition_faces(s);
+  if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
+  const Fluid fluid{s.viscosity, s.density, s.gravity};
+  {
+    Stopwatch w;
+    r.network = build_network(fractures, lo, hi, s.network, faces);
+    r.apertures = assign_apertures(r.network, fractures, s.aperture, seed);
+    r.network_s = w.seconds();
+  }
+  {
+    Stopwatch w;
+    r.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
+    r.disc = s.discretisation == "graph" ? build_graph(r.network, faces) : build_mesh(r.network, r.element_size);
+    r.transmissivity = element_transmissivity(r.disc, r.apertures.hydraulic, fluid);
+    r.discretise_s = w.seconds();
+  }
+  if (r.disc.method == Method::Mesh && r.disc.elements() > 0 && r.disc.min_angle_deg < 1.0)
+    r.warnings.push_back("the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
+                         " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) +
+                         ", source fracture " +
+                         std::to_string(r.network.fractures[r.disc.min_angle_fracture].source) +
+                         "): traces at grazing angles; CG may need many iterations");
+  if (r.disc.steiner_nodes > 0)
+    r.warnings.push_back(std::to_string(r.disc.steiner_nodes) +
+                         " mesh nodes were added where traces cross at points the trace split did not find; head "
+                         "continuity there holds only on one fracture");
+  Stopwatch w;
+  // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
+  long free_nodes = 0;
+  for (std::uint8_t b : r.disc.node_faces) free_nodes += (b & faces) == 0;
+  r.solver = s.solver == "auto" ? auto_solver(free_nodes) : s.solver;
+  if (!s.boundary.empty()) {
+    r.boundary = face_boundary(r.disc, s.boundary, fluid.rho_g());
+    FlowSystem sys(r.disc, r.boundary.fixed, make_solver(r.solver, s.tolerance, s.max_iterations));
+    sys.set_transmissivity(r.transmissivity);
+    r.faces = sys.solve(r.boundary.head);
+    for (std::size_t i = 0; i < r.disc.nodes(); ++i)
+      if (r.boundary.fixed[i]) r.face_inflow[r.boundary.face[i]] += r.faces->reaction[i];
+    check_percolation(r, s);
+  }
+  if (s.tensor)
+    r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance,
+                                   s.max_iterations);
+  r.solve_s = w.seconds();
+  return r;
+}
+
+}  // namespace talus::flow

@@ -1,0 +1,46 @@
+// Graph (pipe) discretisation: nodes at trace midpoints, a pipe between every pair of nodes of a fracture.
+#include <algorithm>
+
+#include "flow/discretisation.hpp"
+
+namespace talus::flow {
+
+Discretisation build_graph(const Network& net, std::uint8_t bc_faces) {
+  Discretisation d;
+  d.method = Method::Graph;
+  d.nodes_per_element = 2;
+  std::vector<int> node_of(net.traces.size(), -1);
+  for (std::size_t t = 0; t < net.traces.size(); ++t) {
+    const Trace& tr = net.traces[t];
+    if (tr.b < 0 && !(bc_faces >> tr.face & 1)) continue;  // a no-flow face carries no node
+    node_of[t] = int(d.nodes());
+    const Vec3 m = tr.midpoint();
+    d.node_xyz.insert(d.node_xyz.end(), {m.x(), m.y(), m.z()});
+    d.node_faces.push_back(tr.b < 0 ? std::uint8_t(1u << tr.face) : std::uint8_t(0));
+  }
+  for (std::size_t f = 0; f < net.fractures.size(); ++f) {
+    const std::vector<int>& tr = net.fractures[f].traces;
+    for (std::size_t a = 0; a < tr.size(); ++a) {
+      if (node_of[tr[a]] < 0) continue;
+      for (std::size_t b = a + 1; b < tr.size(); ++b) {
+        if (node_of[tr[b]] < 0) continue;
+        const int i = node_of[tr[a]], j = node_of[tr[b]];
+        const double L = (d.node(i) - d.node(j)).norm();
+        const double w = std::min(net.traces[tr[a]].length(), net.traces[tr[b]].length());
+        if (!(L > net.tolerance)) {  // coincident midpoints: the two traces meet the same place
+          ++d.degenerate_elements;
+          continue;
+        }
+        const int e = int(d.elements());
+        d.element_nodes.insert(d.element_nodes.end(), {i, j});
+        d.element_fracture.push_back(int(f));
+        d.element_size.push_back(w);
+        d.ci.push_back(i), d.cj.push_back(j), d.ce.push_back(e), d.cg.push_back(w / L);
+      }
+    }
+  }
+  d.min_angle_deg = 0.0;
+  return d;
+}
+
+}  // namespace talus::flow

@@ -1,0 +1,49 @@
+// CHOLMOD (SuiteSparse) supernodal Cholesky through Eigen's CholmodSupport; the only SuiteSparse user.
+#include <Eigen/CholmodSupport>
+
+#include "core/error.hpp"
+#include "core/timer.hpp"
+#include "flow/solver.hpp"
+
+namespace talus::flow {
+
+namespace {
+
+class CholmodSolver final : public LinearSolver {
+ public:
+  std::string name() const override { return "cholmod"; }
+  void analyse(const SparseMatrix& a) override {
+    Stopwatch w;
+    llt_.analyzePattern(a);
+    analyse_seconds = w.seconds();
+  }
+  void factorise(const SparseMatrix& a) override {
+    Stopwatch w;
+    llt_.factorize(a);
+    if (llt_.info() != Eigen::Success)
+      throw NumericalError("CHOLMOD could not factorise the flow matrix (not positive definite)");
+    factorise_seconds = w.seconds();
+    a_ = &a;
+  }
+  SolveReport solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    Stopwatch w;
+    SolveReport r;
+    r.solver = name();
+    x = llt_.solve(b);
+    if (llt_.info() != Eigen::Success || !x.allFinite()) throw NumericalError("CHOLMOD solve failed");
+    const double nb = b.norm();
+    r.residual = nb > 0 ? (*a_ * x - b).norm() / nb : 0.0;
+    r.analyse_s = analyse_seconds, r.factorise_s = factorise_seconds, r.solve_s = w.seconds();
+    return r;
+  }
+
+ private:
+  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt_;
+  const SparseMatrix* a_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> make_cholmod_solver() { return std::make_unique<CholmodSolver>(); }
+
+}  // namespace talus::flow
