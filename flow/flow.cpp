@@ -82,6 +82,37 @@ std::uint8_t condition_faces(const FlowSettings& s) {
 
 namespace {
 
+/// Elements of clusters that touch none of `faces` carry no flow in a solve with conditions on `faces`:
+/// their transmissivity is set to 0 and their nodes (and nodes of no element) are fixed at head 0, so
+/// they neither float nor count in the balance. Returns the number of such nodes.
+long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces, Boundary& b, std::vector<double>& t) {
+  std::vector<char> active(d.nodes(), 0);
+  for (std::size_t e = 0; e < d.elements(); ++e) {
+    const int c = net.fractures[d.element_fracture[e]].cluster;
+    if (!(net.clusters[c].faces & faces)) {
+      t[e] = 0.0;
+      continue;
+    }
+    for (int k = 0; k < d.nodes_per_element; ++k) active[d.element_nodes[e * d.nodes_per_element + k]] = 1;
+  }
+  long n = 0;
+  for (std::size_t i = 0; i < d.nodes(); ++i)
+    if (!active[i] && !b.fixed[i]) b.fixed[i] = 1, b.head[i] = 0.0, ++n;
+  return n;
+}
+
+/// Inflow, outflow and balance from the net flow through each face (local re-entry at a face nets out).
+void face_totals(FlowRun& r) {
+  double in = 0, out = 0, net = 0;
+  for (double q : r.face_inflow) {
+    if (q > 0) in += q;
+    else out -= q;
+    net += q;
+  }
+  r.faces->inflow = in, r.faces->outflow = out;
+  r.faces->balance_error = in > 0 ? std::abs(net) / in : 0.0;
+}
+
 void check_percolation(FlowRun& r, const FlowSettings& s) {
   // Faces at the highest and the lowest head: does some cluster touch both?
   if (s.boundary.size() < 2 || !r.faces) return;
@@ -128,11 +159,18 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
   r.solver = s.solver == "auto" ? auto_solver(free_nodes) : s.solver;
   if (!s.boundary.empty()) {
     r.boundary = face_boundary(r.disc, s.boundary, fluid.rho_g());
+    std::vector<double> t = r.transmissivity;
+    std::uint8_t bc = 0;
+    for (const FaceCondition& f : s.boundary) bc |= std::uint8_t(1u << int(f.face));
+    r.inactive_nodes = deactivate(r.disc, r.network, bc, r.boundary, t);
     FlowSystem sys(r.disc, r.boundary.fixed, make_solver(r.solver, s.tolerance, s.max_iterations));
-    sys.set_transmissivity(r.transmissivity);
+    sys.set_transmissivity(t);
     r.faces = sys.solve(r.boundary.head);
+    r.unknowns = sys.unknowns();
+    r.system_bytes = sys.memory_bytes();
     for (std::size_t i = 0; i < r.disc.nodes(); ++i)
-      if (r.boundary.fixed[i]) r.face_inflow[r.boundary.face[i]] += r.faces->reaction[i];
+      if (r.boundary.face[i] >= 0) r.face_inflow[r.boundary.face[i]] += r.faces->reaction[i];
+    face_totals(r);
     check_percolation(r, s);
   }
   if (s.tensor)

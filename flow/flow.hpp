@@ -69,7 +69,10 @@ struct FlowRun {
   std::vector<double> transmissivity;  ///< per element [m^2/s]
   Boundary boundary;                   ///< face conditions (empty without [[flow.boundary]])
   std::optional<HeadSolution> faces;   ///< the solve with the face conditions
-  std::array<double, 6> face_inflow{};  ///< flow entering through each face in that solve [m^3/s]
+  std::array<double, 6> face_inflow{};  ///< net flow entering through each face in that solve [m^3/s]
+  long inactive_nodes = 0;  ///< nodes of clusters touching no face with a condition (head 0, no flow)
+  long unknowns = 0;        ///< free heads of the face solve
+  std::size_t system_bytes = 0;  ///< memory of that system (matrix, slots, vectors) [bytes]
   std::optional<PermeabilityTensor> tensor;
   std::string solver;                  ///< solver used ("cg" / "cholmod"; "auto" resolved)
   double element_size = 0.0;           ///< mesh element size used [m]
