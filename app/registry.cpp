@@ -9,6 +9,7 @@ StageFunction find_stage(const std::string& name) {
       {"cut", run_cut},
       {"keyblock", run_keyblock},
       {"mechanics", run_mechanics},
+      {"flow", run_flow},
   };
   if (auto it = stages.find(name); it != stages.end()) return it->second;
   std::string known;

@@ -2,7 +2,7 @@
 /// The stages `talus run` executes and the context they share. A stage reads the case and what earlier
 /// stages left in the context, adds its keys to the summary, writes its results, and times itself.
 /// Stages: "cut" (app/stage_cut.cpp), "keyblock" (app/stage_keyblock.cpp), "mechanics"
-/// (app/stage_mechanics.cpp). Each stage function throws InputError / NumericalError on failure.
+/// (app/stage_mechanics.cpp), "flow" (app/stage_flow.cpp). Each stage function throws InputError / NumericalError on failure.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -73,6 +73,7 @@ StageFunction find_stage(const std::string& name);
 void run_cut(RunContext& ctx);
 void run_keyblock(RunContext& ctx);
 void run_mechanics(RunContext& ctx);
+void run_flow(RunContext& ctx);
 /// The contact settings of the mechanics stage for case `c`: [contact], [joint] and the contact keys of
 /// [mechanics]; for a cut `model` (else nullptr) one joint law per fracture, the joint set's strength
 /// overrides over [joint] (docs/engine.md, "Laws per joint set and rock bridges").

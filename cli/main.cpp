@@ -104,13 +104,15 @@ std::string located(const std::string& what, const std::string& file, const std:
 }
 
 /// The stages a command runs. `run` runs the case's stages; a single-stage command runs that stage,
-/// preceded by "cut" when the case cuts blocks, because every later stage works on the blocks.
+/// preceded by "cut" when the case cuts blocks, because every later stage works on the blocks ("flow" only
+/// when the case lists "cut" among its stages: it needs the fractures, not the blocks).
 std::vector<std::string> stages_for(const std::string& command, const io::Case& c) {
   if (command == "run" || command == "check") return c.stages;
   std::vector<std::string> s;
   const bool cuts =
       std::find(c.stages.begin(), c.stages.end(), "cut") != c.stages.end() || c.resolved.contains("domain");
-  if (command != "cut" && cuts) s.push_back("cut");
+  const bool lists_cut = std::find(c.stages.begin(), c.stages.end(), "cut") != c.stages.end();
+  if (command != "cut" && cuts && (command != "flow" || lists_cut)) s.push_back("cut");
   s.push_back(command);
   return s;
 }
@@ -274,6 +276,7 @@ int main(int argc, char** argv) {
       {"cut", "cut the domain into blocks (stage 'cut')"},
       {"keyblock", "key-block analysis of the cut blocks (stages 'cut', 'keyblock')"},
       {"mechanics", "mechanical DEM simulation (stages 'cut' if the case cuts blocks, 'mechanics')"},
+      {"flow", "steady flow through the fracture network and its permeability tensor (stage 'flow')"},
   };
   for (const auto& c : commands) {
     CLI::App* sub = cli.add_subcommand(c.name, c.help);

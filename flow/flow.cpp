@@ -38,7 +38,9 @@ PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const 
     k.conductivity.col(g) = moment / volume;
     k.balance_error = std::max(k.balance_error, s.balance_error);
     k.reports[g] = s.report;
+    k.heads[g] = s.head;
   }
+  k.unknowns = sys.unknowns();
   k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
   k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
   const double norm = k.permeability.norm();

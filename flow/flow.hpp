@@ -50,6 +50,8 @@ struct PermeabilityTensor {
   std::array<std::array<double, 6>, 3> face_outflow{};
   double balance_error = 0.0;  ///< largest of the three solves [-]
   std::array<SolveReport, 3> reports;
+  std::array<std::vector<double>, 3> heads;  ///< head per node of each gradient [m]
+  long unknowns = 0;                         ///< free heads of the tensor system
 };
 
 /// Runs the three gradients on one system (one factorisation, three right-hand sides).

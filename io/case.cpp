@@ -55,10 +55,13 @@ void read_case_table(CaseTable& root, Case& c) {
     if (!valid_name(c.name)) c.name = "case";
   }
   if (!stages_given) {
-    // Default: the stages whose sections the case has, in their natural order.
-    if (root.has("domain")) stages.push_back("cut");
+    // Default: the stages whose sections the case has, in their natural order. A flow case without
+    // key-block or mechanics sections needs no blocks: the flow stage builds its network from the fractures.
+    const bool flow_only = root.has("flow") && !root.has("keyblock") && !root.has("mechanics");
+    if (root.has("domain") && !flow_only) stages.push_back("cut");
     if (root.has("keyblock")) stages.push_back("keyblock");
     if (root.has("mechanics")) stages.push_back("mechanics");
+    if (root.has("flow")) stages.push_back("flow");
   }
   c.stages = std::move(stages);
 }
@@ -90,6 +93,7 @@ Case load_case(const std::string& path, const std::vector<std::string>& override
     read_model_sections(root, joint_sets, c);
     read_mechanics_sections(root, joint_sets, c);
     read_keyblock_sections(root, joint_sets, c);
+    read_flow_sections(root, c);
     root.finish();
     for (const auto& js : joint_sets) js.finish();
     // After finish(): a misspelt section is reported as unknown rather than as "no stage".

@@ -9,6 +9,7 @@
 #include "blocks/settings.hpp"
 #include "contact/settings.hpp"
 #include "engine/settings.hpp"
+#include "flow/settings.hpp"
 #include "io/case_reader.hpp"
 #include "joints/settings.hpp"
 #include "keyblock/settings.hpp"
@@ -17,7 +18,7 @@ namespace talus::io {
 
 /// Every stage `talus run` knows, in the order it runs them when the case does not list `[case] stages`.
 /// app/registry.cpp maps each name to its function.
-inline constexpr std::array<std::string_view, 3> kStageNames = {"cut", "keyblock", "mechanics"};
+inline constexpr std::array<std::string_view, 4> kStageNames = {"cut", "keyblock", "mechanics", "flow"};
 
 struct Case {
   std::string file;                     ///< path of the case file as given
@@ -30,6 +31,7 @@ struct Case {
   engine::MechanicsSettings mechanics;  ///< [mechanics], [[block]]
   contact::ContactSettings contact;     ///< [contact]
   keyblock::KeyblockSettings keyblock;  ///< [keyblock]
+  flow::FlowSettings flow;              ///< [flow]
   TomlValue resolved;                   ///< the case after --set overrides (echoed into summary.json)
 };
 

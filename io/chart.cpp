@@ -76,10 +76,9 @@ std::optional<std::string> write_chart_png(const Chart& chart, const std::filesy
   if (points == 0) return what + "no data";
 
   const std::filesystem::path target = std::filesystem::absolute(png);
-  std::filesystem::path dat = target, script = target, log = target;
+  std::filesystem::path dat = target, script = target;
   dat.replace_extension(".dat");
   script.replace_extension(".gp");
-  log.replace_extension(".gp.log");
   const std::filesystem::path tmp = temporary_path(target);
 
   std::string data;
@@ -114,6 +113,13 @@ std::optional<std::string> write_chart_png(const Chart& chart, const std::filesy
   gp << "\nset output\n";
   write_file_atomic(script, gp.str());
 
+  return run_gnuplot(script, tmp, target, what);
+}
+
+std::optional<std::string> run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& tmp,
+                                       const std::filesystem::path& target, const std::string& what) {
+  std::filesystem::path log = script;
+  log.replace_extension(".gp.log");
   const char* env = std::getenv("TALUS_GNUPLOT");
   const std::string program = env && *env ? env : "gnuplot";
   posix_spawn_file_actions_t actions;

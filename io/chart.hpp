@@ -40,4 +40,9 @@ struct Chart {
 /// The gnuplot program is `gnuplot` from PATH, or the value of the environment variable TALUS_GNUPLOT.
 std::optional<std::string> write_chart_png(const Chart& chart, const std::filesystem::path& png);
 
+/// Runs gnuplot on `script`, which writes `tmp`; renames `tmp` over `target` when gnuplot succeeded.
+/// Returns std::nullopt on success, else `what` followed by the cause (for a summary warning).
+std::optional<std::string> run_gnuplot(const std::filesystem::path& script, const std::filesystem::path& tmp,
+                                       const std::filesystem::path& target, const std::string& what);
+
 }  // namespace talus::io

@@ -12,5 +12,7 @@ void read_model_sections(CaseTable& root, std::vector<CaseTable>& joint_sets, Ca
 void read_mechanics_sections(CaseTable& root, std::vector<CaseTable>& joint_sets, Case& c);
 /// [keyblock] (io/read_keyblock.cpp).
 void read_keyblock_sections(CaseTable& root, std::vector<CaseTable>& joint_sets, Case& c);
+/// [flow] with its sub-tables (io/read_flow.cpp).
+void read_flow_sections(CaseTable& root, Case& c);
 
 }  // namespace talus::io
