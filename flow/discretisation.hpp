@@ -46,9 +46,18 @@ struct Discretisation {
 /// is continuous across intersections. `size`: target edge length [m].
 Discretisation build_mesh(const Network& net, double size);
 
+/// Pipes of the graph model on each fracture: between neighbours of the 2D Delaunay triangulation of
+/// its nodes (at most 3 k - 6 for k nodes), or between every pair (k (k - 1) / 2, dfnGraph's
+/// intersection graph).
+enum class GraphEdges { Delaunay, Complete };
+
 /// Graph (pipe) model: one node per intersection trace and per boundary trace on a face in `bc_faces`,
-/// located at its midpoint; on each fracture a pipe between every pair of its nodes with
-/// g = min(l_i, l_j) / |x_i - x_j| (l: trace lengths).
-Discretisation build_graph(const Network& net, std::uint8_t bc_faces);
+/// located at its midpoint; on each fracture pipes between its nodes (`edges`) with
+/// g = min(l_i, l_j) / |x_i - x_j| (l: trace lengths). Nodes with coincident midpoints share no pipe.
+Discretisation build_graph(const Network& net, std::uint8_t bc_faces, GraphEdges edges = GraphEdges::Delaunay);
+
+/// Edges (i < j, sorted) of the 2D Delaunay triangulation of `points` (CGAL, flow/mesh_cgal.cpp);
+/// for collinear points the chain of neighbours. Coincident points: one of them takes part.
+std::vector<std::pair<int, int>> delaunay_edges(const std::vector<Eigen::Vector2d>& points);
 
 }  // namespace talus::flow

@@ -140,7 +140,8 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
   {
     Stopwatch w;
     r.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
-    r.disc = s.discretisation == "graph" ? build_graph(r.network, faces) : build_mesh(r.network, r.element_size);
+    const GraphEdges edges = s.graph_edges == "complete" ? GraphEdges::Complete : GraphEdges::Delaunay;
+    r.disc = s.discretisation == "graph" ? build_graph(r.network, faces, edges) : build_mesh(r.network, r.element_size);
     r.transmissivity = element_transmissivity(r.disc, r.apertures.hydraulic, fluid);
     r.discretise_s = w.seconds();
   }
@@ -158,7 +159,7 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
   // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
   long free_nodes = 0;
   for (std::uint8_t b : r.disc.node_faces) free_nodes += (b & faces) == 0;
-  r.solver = s.solver == "auto" ? auto_solver(free_nodes) : s.solver;
+  r.solver = s.solver == "auto" ? auto_solver(r.disc.method == Method::Mesh, free_nodes) : s.solver;
   if (!s.boundary.empty()) {
     r.boundary = face_boundary(r.disc, s.boundary, fluid.rho_g());
     std::vector<double> t = r.transmissivity;

@@ -8,6 +8,7 @@
 //  3. a triangular lattice of spacing h fills the interior, without points closer than h/2 to the rim
 //     or to a trace, and the fracture is triangulated with the rim and its traces as constraints.
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
@@ -311,6 +312,22 @@ struct Mesher {
 };
 
 }  // namespace
+
+std::vector<std::pair<int, int>> delaunay_edges(const std::vector<Eigen::Vector2d>& points) {
+  using Vbi = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Dt = CGAL::Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<Vbi>>;
+  std::vector<std::pair<P2, int>> pts;
+  for (int i = 0; i < int(points.size()); ++i) pts.emplace_back(P2(points[i].x(), points[i].y()), i);
+  Dt dt;
+  dt.insert(pts.begin(), pts.end());
+  std::vector<std::pair<int, int>> out;
+  for (auto e = dt.finite_edges_begin(); e != dt.finite_edges_end(); ++e) {
+    const int a = e->first->vertex(Dt::cw(e->second))->info(), b = e->first->vertex(Dt::ccw(e->second))->info();
+    out.emplace_back(std::min(a, b), std::max(a, b));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 Discretisation build_mesh(const Network& net, double size) {
   if (!(size > 0) || !std::isfinite(size)) throw InputError("element_size must be a finite number > 0");

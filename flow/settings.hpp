@@ -58,6 +58,7 @@ struct ApertureSettings {
 struct FlowSettings {
   bool present = false;                 ///< the case has a [flow] section
   std::string discretisation = "mesh";  ///< "mesh" (conforming triangulation) or "graph"
+  std::string graph_edges = "delaunay";  ///< graph pipes per fracture: "delaunay" (neighbours) or "complete"
   double element_size = 0.0;            ///< target mesh edge length [m]; 0 = domain diagonal / 50
   std::string solver = "auto";          ///< "auto", "cg" (CG + incomplete Cholesky) or "cholmod"
   double tolerance = 1e-12;             ///< CG relative residual [-]

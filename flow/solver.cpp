@@ -58,7 +58,9 @@ class CgSolver final : public LinearSolver {
 
 }  // namespace
 
-std::string auto_solver(long unknowns) { return unknowns <= kAutoDirectMaxUnknowns ? "cholmod" : "cg"; }
+std::string auto_solver(bool mesh, long unknowns) {
+  return mesh && unknowns <= kAutoDirectMaxUnknowns ? "cholmod" : "cg";
+}
 
 std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolerance, int max_iterations) {
   if (name == "cg") return std::make_unique<CgSolver>(tolerance, max_iterations);

@@ -45,9 +45,11 @@ std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolera
 /// The CHOLMOD solver (flow/solver_cholmod.cpp, the only file that includes SuiteSparse).
 std::unique_ptr<LinearSolver> make_cholmod_solver();
 
-/// The solver "auto" stands for: "cholmod" for systems up to `kAutoDirectMaxUnknowns` unknowns, where
-/// it is faster than CG (docs/performance/flow.md), "cg" above.
+/// The solver "auto" stands for (measured in docs/performance/flow.md): "cholmod" for a conforming mesh
+/// (a set of planar meshes joined along traces: little fill, and CG+IC slows down at the slivers of
+/// grazing traces) up to `kAutoDirectMaxUnknowns` unknowns, "cg" above that (memory); "cg" for a graph
+/// (its pipes join far nodes: the Cholesky factor fills in).
 inline constexpr long kAutoDirectMaxUnknowns = 4'000'000;
-std::string auto_solver(long unknowns);
+std::string auto_solver(bool mesh, long unknowns);
 
 }  // namespace talus::flow

@@ -175,14 +175,27 @@ std::optional<std::string> write_network_png(const flow::FlowRun& r, const std::
   std::ostringstream gp;
   gp.precision(9);
   const Vec3 a = r.network.lo, b = r.network.hi;
+  // A picture of more polygons shows no more: draw the kMaxDrawn fractures carrying most flow.
+  constexpr std::size_t kMaxDrawn = 3000;
+  std::vector<std::size_t> order(nf);
+  for (std::size_t f = 0; f < nf; ++f) order[f] = f;
+  if (nf > kMaxDrawn) {
+    auto key = [&](std::size_t f) { return std::isnan(value[f]) ? -1e300 : value[f]; };
+    std::partial_sort(order.begin(), order.begin() + kMaxDrawn, order.end(),
+                      [&](std::size_t x, std::size_t y) { return key(x) > key(y); });
+    order.resize(kMaxDrawn);
+  }
+  const std::string which = nf > kMaxDrawn ? "the " + std::to_string(kMaxDrawn) + " of " + std::to_string(nf) +
+                                                 " fractures with most flow"
+                                           : "fracture network";
   gp << "# Drawn by Talus; redraw with: gnuplot " << script.filename().string() << "\n"
      << "set terminal pngcairo size 1000,800 noenhanced\nset output '" << tmp.string() << "'\n"
-     << "set title 'fracture network coloured by log10 of the mean flux per unit width [m^2/s]; grey: no flow'\n"
+     << "set title '" << which << " coloured by log10 of the mean flux per unit width [m^2/s]; grey: no flow'\n"
      << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]'\nset view 62,32\nset view equal xyz\n"
      << "set xrange [" << a.x() << ":" << b.x() << "]\nset yrange [" << a.y() << ":" << b.y() << "]\n"
      << "set zrange [" << a.z() << ":" << b.z() << "]\nset cbrange [" << lo << ":" << hi << "]\n"
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
-  for (std::size_t f = 0; f < nf; ++f) {
+  for (std::size_t f : order) {
     gp << "set object " << f + 1 << " polygon from ";
     const std::vector<Vec3>& p = r.network.fractures[f].polygon;
     for (std::size_t v = 0; v <= p.size(); ++v)

@@ -122,6 +122,7 @@ void read_flow_sections(CaseTable& root, Case& c) {
   flow::FlowSettings& f = c.flow;
   f.present = true;
   f.discretisation = t->choice("discretisation", "mesh", {"mesh", "graph"});
+  f.graph_edges = t->choice("graph_edges", "delaunay", {"delaunay", "complete"});
   if (t->has("element_size")) f.element_size = t->number("element_size", Range::positive());
   f.solver = t->choice("solver", "auto", {"auto", "cg", "cholmod"});
   f.tolerance = t->number("tolerance", 1e-12, Range{0.0, 1e-3, true, false});
