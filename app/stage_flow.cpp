@@ -8,6 +8,8 @@
 #include "app/stage.hpp"
 #include "blocks/cutter.hpp"
 #include "flow/flow.hpp"
+#include "io/chart.hpp"
+#include "io/csv.hpp"
 #include "io/flow_output.hpp"
 #include "io/summary.hpp"
 
@@ -70,12 +72,100 @@ json tensor_keys(const flow::PermeabilityTensor& k) {
   return j;
 }
 
+/// Directional permeability along axis `a` from a face solve between its two faces: k = Q mu L / (rho g A dh).
+double directional_k(const std::vector<blocks::Fracture>& fr, const io::Case& c, int axis) {
+  flow::FlowSettings s = c.flow;
+  s.tensor = false;
+  s.boundary = {{flow::BoxFace(2 * axis), 1.0, std::nullopt}, {flow::BoxFace(2 * axis + 1), 0.0, std::nullopt}};
+  const Vec3 lo = c.model.domain.min, hi = c.model.domain.max, e = hi - lo;
+  const flow::FlowRun r = flow::run_flow(fr, lo, hi, s, c.seed);
+  if (!r.percolates) return 0.0;
+  return r.faces->inflow * s.viscosity * e[axis] / (s.density * s.gravity * (e.prod() / e[axis]));
+}
+
+/// [flow.study]: k against P32 over seeds; flow_study.csv, flow_study_k.png, flow_study_percolation.png.
+void run_study(RunContext& ctx) {
+  const io::Case& c = ctx.kase;
+  const flow::StudySettings& st = c.flow.study;
+  io::CsvTable t({"p32", "seed", "discs", "percolates_x", "kx_m2", "ky_m2", "kz_m2", "k1_m2", "k2_m2", "k3_m2",
+                  "asymmetry"});
+  std::vector<double> p32s, kmean, kmean_tensor, perc;
+  ctx.progress.begin("flow study", double(st.p32.size() * std::size_t(st.seeds)));
+  int done = 0;
+  for (double p32 : st.p32) {
+    double ksum = 0, ktsum = 0;
+    int percolating = 0;
+    for (int k = 0; k < st.seeds; ++k) {
+      blocks::ModelSettings m = c.model;
+      m.dfn[0].p32 = p32;
+      const std::uint64_t seed = c.seed + std::uint64_t(k);
+      const std::vector<blocks::Fracture> fr = blocks::generate_fractures(m, seed);
+      double kd[3];
+      for (int a = 0; a < 3; ++a) kd[a] = fr.empty() ? 0.0 : directional_k(fr, c, a);
+      flow::FlowSettings s = c.flow;
+      s.tensor = true;
+      s.boundary.clear();
+      Vec3 principal = Vec3::Zero();
+      double asym = 0;
+      if (!fr.empty()) {
+        const flow::FlowRun r = flow::run_flow(fr, c.model.domain.min, c.model.domain.max, s, seed);
+        principal = r.tensor->principal, asym = r.tensor->asymmetry;
+      }
+      t.add_row({p32, double(seed), double(fr.size()), kd[0] > 0 ? 1.0 : 0.0, kd[0], kd[1], kd[2], principal[0],
+                 principal[1], principal[2], asym});
+      percolating += kd[0] > 0;
+      ksum += (kd[0] + kd[1] + kd[2]) / 3;
+      ktsum += principal.sum() / 3;
+      ctx.progress.update(++done);
+    }
+    p32s.push_back(p32);
+    kmean.push_back(ksum / st.seeds);
+    kmean_tensor.push_back(ktsum / st.seeds);
+    perc.push_back(double(percolating) / st.seeds);
+  }
+  ctx.progress.end();
+  t.write(ctx.out_dir / "flow_study.csv");
+  io::Chart k;
+  k.title = "DFN permeability (mean of the three directions) over " + std::to_string(st.seeds) + " seeds";
+  k.x_label = "P32 [m^2/m^3]";
+  k.y_label = "permeability [m^2]";
+  k.log_y = true;
+  std::vector<double> kd = kmean;
+  for (double& x : kd) x = x > 0 ? x : std::nan("");  // log axis: no point where nothing percolates
+  k.series.push_back({"face solves", p32s, kd,
+                      io::ChartSeries::Style::LinesPoints});
+  k.series.push_back({"tensor", p32s, kmean_tensor,
+                      io::ChartSeries::Style::LinesPoints});
+  if (auto w = io::write_chart_png(k, ctx.out_dir / "flow_study_k.png")) io::add_warning(ctx.summary, *w);
+  io::Chart p;
+  p.title = "percolation: share of seeds whose network connects x- to x+";
+  p.x_label = "P32 [m^2/m^3]";
+  p.y_label = "fraction percolating [-]";
+  p.series.push_back({"x- to x+", p32s, perc, io::ChartSeries::Style::LinesPoints});
+  if (auto w = io::write_chart_png(p, ctx.out_dir / "flow_study_percolation.png")) io::add_warning(ctx.summary, *w);
+  json& f = ctx.summary["flow"]["study"];
+  f["p32"] = p32s;
+  f["k_mean"] = kmean;
+  f["k_tensor_mean"] = kmean_tensor;
+  f["percolating_fraction"] = perc;
+  // Threshold: the smallest P32 at which at least half of the seeds percolate (null if none).
+  json threshold = nullptr;
+  for (std::size_t i = 0; i < perc.size(); ++i)
+    if (perc[i] >= 0.5) {
+      threshold = p32s[i];
+      break;
+    }
+  f["percolation_p32"] = threshold;
+  f["csv"] = "flow_study.csv";
+}
+
 }  // namespace
 
 void run_flow(RunContext& ctx) {
   const io::Case& c = ctx.kase;
   const flow::FlowSettings& s = c.flow;
   if (!s.present) throw InputError(c.file, 0, "flow", "stage 'flow' needs a [flow] section");
+  if (s.study.present) return run_study(ctx);
   ctx.progress.begin("flow", 0);
   const std::vector<blocks::Fracture> fractures =
       ctx.model ? ctx.model->fractures : blocks::generate_fractures(c.model, c.seed);
@@ -112,7 +202,7 @@ void run_flow(RunContext& ctx) {
     f["outflow"] = r.faces->outflow;
     f["balance_error"] = r.faces->balance_error;
     f["face_inflow"] = by_face(r.face_inflow);
-    f["percolates"] = r.faces->inflow > 0;
+    f["percolates"] = r.percolates;
     f["inactive_nodes"] = r.inactive_nodes;
     f["iterations"] = r.faces->report.iterations;
     f["residual"] = r.faces->report.residual;

@@ -115,12 +115,20 @@ void face_totals(FlowRun& r) {
   r.faces->balance_error = in > 0 ? std::abs(net) / in : 0.0;
 }
 
-void check_percolation(FlowRun& r, const FlowSettings& s) {
-  // Faces at the highest and the lowest head: does some cluster touch both?
-  if (s.boundary.size() < 2 || !r.faces) return;
-  if (!(r.faces->inflow > 0))
-    r.warnings.push_back("no flow: the network does not connect faces of different head (" +
-                         std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
+/// Does some cluster touch two faces whose heads differ? Face heads: the value, or for a pressure the
+/// range of p / (rho g) + z over the face (a pressure face alone can drive flow through its own cluster).
+bool percolates(const Network& net, const FlowSettings& s) {
+  for (const Cluster& c : net.clusters) {
+    std::vector<double> heads;
+    for (const FaceCondition& f : s.boundary)
+      if (c.faces >> int(f.face) & 1) {
+        if (f.pressure) return true;  // a head varying with z along the face
+        heads.push_back(*f.head);
+      }
+    for (double h : heads)
+      if (h != heads.front()) return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -173,8 +181,15 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
     r.system_bytes = sys.memory_bytes();
     for (std::size_t i = 0; i < r.disc.nodes(); ++i)
       if (r.boundary.face[i] >= 0) r.face_inflow[r.boundary.face[i]] += r.faces->reaction[i];
+    r.percolates = percolates(r.network, s);
+    if (!r.percolates) {  // no path between different heads: the exact answer is no flow
+      std::fill(r.face_inflow.begin(), r.face_inflow.end(), 0.0);
+      std::fill(r.faces->flux.begin(), r.faces->flux.end(), 0.0);
+      std::fill(r.faces->reaction.begin(), r.faces->reaction.end(), 0.0);
+      r.warnings.push_back("no flow: no cluster of the network connects faces of different head (" +
+                           std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
+    }
     face_totals(r);
-    check_percolation(r, s);
   }
   if (s.tensor)
     r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance,

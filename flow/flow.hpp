@@ -72,6 +72,9 @@ struct FlowRun {
   Boundary boundary;                   ///< face conditions (empty without [[flow.boundary]])
   std::optional<HeadSolution> faces;   ///< the solve with the face conditions
   std::array<double, 6> face_inflow{};  ///< net flow entering through each face in that solve [m^3/s]
+  /// Some cluster touches two faces of different head: flow can pass (decided on the network, so a
+  /// non-percolating network reports exactly zero flow, not round-off).
+  bool percolates = false;
   long inactive_nodes = 0;  ///< nodes of clusters touching no face with a condition (head 0, no flow)
   long unknowns = 0;        ///< free heads of the face solve
   std::size_t system_bytes = 0;  ///< memory of that system (matrix, slots, vectors) [bytes]

@@ -55,6 +55,13 @@ struct ApertureSettings {
   std::vector<Row> rows;
 };
 
+/// A DFN study ([flow.study]): the case's [dfn] redrawn at each P32 with `seeds` seeds (case seed, +1, ...).
+struct StudySettings {
+  bool present = false;
+  std::vector<double> p32;  ///< fracture intensities [m^2/m^3]
+  int seeds = 5;            ///< realisations per intensity
+};
+
 struct FlowSettings {
   bool present = false;                 ///< the case has a [flow] section
   std::string discretisation = "mesh";  ///< "mesh" (conforming triangulation) or "graph"
@@ -70,6 +77,7 @@ struct FlowSettings {
   bool tensor = false;                  ///< also compute the permeability tensor (three gradients)
   NetworkSettings network;
   ApertureSettings aperture;
+  StudySettings study;
 };
 
 }  // namespace talus::flow

@@ -191,7 +191,7 @@ std::optional<std::string> write_network_png(const flow::FlowRun& r, const std::
   gp << "# Drawn by Talus; redraw with: gnuplot " << script.filename().string() << "\n"
      << "set terminal pngcairo size 1000,800 noenhanced\nset output '" << tmp.string() << "'\n"
      << "set title '" << which << " coloured by log10 of the mean flux per unit width [m^2/s]; grey: no flow'\n"
-     << "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]'\nset view 62,32\nset view equal xyz\n"
+     << "set xyplane relative 0\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]'\nset view 62,32\nset view equal xyz\n"
      << "set xrange [" << a.x() << ":" << b.x() << "]\nset yrange [" << a.y() << ":" << b.y() << "]\n"
      << "set zrange [" << a.z() << ":" << b.z() << "]\nset cbrange [" << lo << ":" << hi << "]\n"
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";

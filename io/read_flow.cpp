@@ -139,11 +139,19 @@ void read_flow_sections(CaseTable& root, Case& c) {
     n->finish();
   }
   if (auto a = t->table("aperture")) read_aperture(*a, f.aperture);
+  if (auto st = t->table("study")) {
+    f.study.present = true;
+    f.study.p32 = st->numbers("p32", 1, Range::positive());
+    f.study.seeds = int(st->integer("seeds", 5, 1, 1000));
+    if (c.model.dfn.size() != 1)
+      throw st->error("p32", "a flow study redraws one [dfn]; the case has " + std::to_string(c.model.dfn.size()));
+    st->finish();
+  }
   std::vector<CaseTable> bc = t->tables("boundary");
   read_boundary(bc, f);
   if (f.boundary.size() == 1)
     throw bc[0].error("face", "flow needs conditions on at least two faces (one [[flow.boundary]] given)");
-  if (f.boundary.empty() && !f.tensor)
+  if (f.boundary.empty() && !f.tensor && !f.study.present)
     throw t->error("boundary",
                    "no pressure faces: give [[flow.boundary]] tables (face, head or pressure) on at least two faces, "
                    "or tensor = true");
