@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (fuzz/, clang + ASan + UBSan) and runs each for a bounded time on its
 # seed corpus. Exits non-zero when any target finds a crash, a sanitizer report or a broken invariant.
 #
-#   scripts/fuzz.sh                  # 4 targets x 60 s (FUZZ_SECONDS), build in build-fuzz
+#   scripts/fuzz.sh                  # 5 targets x 60 s (FUZZ_SECONDS), build in build-fuzz
 #   FUZZ_SECONDS=600 scripts/fuzz.sh case_parser cutter
 #
 #   FUZZ_BIN=build-asan/fuzz/bin FUZZ_SECONDS=30 scripts/fuzz.sh   # CI: targets already built by the asan preset
@@ -24,7 +24,7 @@ build=${FUZZ_BUILD:-$repo/build-fuzz}
 seconds=${FUZZ_SECONDS:-60}
 jobs=${FUZZ_JOBS:-2}
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(case_parser polyhedron cutter contact)
+[ ${#targets[@]} -eq 0 ] && targets=(case_parser polyhedron cutter contact flow)
 
 if [ -n "${FUZZ_BIN:-}" ]; then
   bin=$(cd "$FUZZ_BIN" && pwd)

@@ -1,6 +1,6 @@
 # Reliability: the bad-input table (runs the built `talus` on hostile cases, unwritable folders and full
 # disks) and regression tests for every fuzzer finding. docs/reliability.md.
-talus_add_test(test_reliability SOURCES test_bad_input.cpp test_fuzz_regressions.cpp LIBS talus_app nlohmann_json::nlohmann_json)
+talus_add_test(test_reliability SOURCES test_bad_input.cpp test_flow_bad_input.cpp test_fuzz_regressions.cpp LIBS talus_app nlohmann_json::nlohmann_json)
 target_compile_definitions(test_reliability PRIVATE TALUS_EXE="$<TARGET_FILE:talus>"
                                                     TALUS_REPO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
 # The fuzz targets are header code (fuzz/*.hpp) so that this test replays exactly what libFuzzer runs.

@@ -15,6 +15,7 @@
 #include "case_parser.hpp"
 #include "contact.hpp"
 #include "cutter.hpp"
+#include "flow.hpp"
 #include "polyhedron.hpp"
 
 namespace fs = std::filesystem;
@@ -79,6 +80,9 @@ TEST(FuzzRegressions, CutterInputsConserveVolumeWithValidBlocks) {
 // Contact: 3 seeds and the inputs of findings 8 and 12 (libccd's EPA looped on both; a hang here ends at
 // the CTest timeout).
 TEST(FuzzRegressions, ContactInputsGiveFiniteManifolds) { EXPECT_GE(replay("contact", talus::fuzz::run_contact), 5u); }
+TEST(FuzzRegressions, FlowInputsGiveTracesOnTheirPlanesAndBalancedFlow) {
+  EXPECT_GE(replay("flow", talus::fuzz::run_flow), 5u);
+}
 
 // The checks themselves must be able to fail: a polyhedron with a face turned inside out is reported.
 TEST(FuzzRegressions, PolyhedronCheckRejectsAnInvalidBlock) {
