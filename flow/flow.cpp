@@ -9,6 +9,23 @@
 
 namespace talus::flow {
 
+namespace {
+
+/// The mass balance measures how well the fixed-node reactions, differences of heads, resolve the flow.
+/// With a strong transmissivity contrast the head drop across the strong fractures falls below the
+/// round-off of the heads (T ratio 1e9: 1e-5 of the flow; 1e12: 2 %): above 1e-7 a warning, above 1e-3
+/// a NumericalError, since the inflow is then wrong by more than 0.1 %.
+void check_balance(double error, const std::string& solver, const std::string& what,
+                   std::vector<std::string>* warnings) {
+  const std::string msg = "mass balance error " + std::to_string(error) + " in " + what + " (solver " + solver +
+                          "): the head drop across the most conductive fractures is below the round-off of the "
+                          "heads (aperture contrast)";
+  if (error > 1e-3) throw NumericalError(msg + "; the inflow cannot be trusted");
+  if (error > 1e-7 && warnings) warnings->push_back(msg);
+}
+
+}  // namespace
+
 std::vector<double> element_transmissivity(const Discretisation& d, std::span<const double> aperture,
                                            const Fluid& fluid) {
   std::vector<double> t(d.elements());
@@ -41,6 +58,7 @@ PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const 
     k.heads[g] = s.head;
   }
   k.unknowns = sys.unknowns();
+  check_balance(k.balance_error, solver, "the tensor solves", nullptr);
   k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
   k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
   const double norm = k.permeability.norm();
@@ -190,6 +208,7 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
                            std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
     }
     face_totals(r);
+    check_balance(r.faces->balance_error, r.solver, "the face solve", &r.warnings);
   }
   if (s.tensor)
     r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance,

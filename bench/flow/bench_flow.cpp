@@ -54,7 +54,7 @@ void BM_MeshDfn(benchmark::State& state) {
   state.counters["mesh_s"] = r.discretise_s;
   state.counters["solve_s"] = r.solve_s;
 }
-BENCHMARK(BM_MeshDfn)->Arg(300)->Arg(150)->Arg(80)->Arg(55)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_MeshDfn)->Arg(300)->Arg(150)->Arg(80)->Arg(50)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
