@@ -38,7 +38,7 @@ class LinearSolver {
 };
 
 /// "cg" (Eigen conjugate gradients, incomplete Cholesky preconditioner, relative residual `tolerance`,
-/// at most `max_iterations`, 0 = 10 n + 1000) or "cholmod" (CHOLMOD supernodal Cholesky, SuiteSparse).
+/// at most `max_iterations`, 0 = 10 n + 1000) or "cholmod" (CHOLMOD simplicial Cholesky, SuiteSparse).
 /// Throws InputError for an unknown name.
 std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolerance, int max_iterations);
 

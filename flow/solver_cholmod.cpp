@@ -1,4 +1,6 @@
-// CHOLMOD (SuiteSparse) supernodal Cholesky through Eigen's CholmodSupport; the only SuiteSparse user.
+// CHOLMOD (SuiteSparse) Cholesky through Eigen's CholmodSupport; the only SuiteSparse user. Simplicial, not
+// supernodal: with the reference BLAS of a default Debian install the supernodal factorisation of flow
+// meshes is slower (143k unknowns 0.90 s against 0.57 s CPU; 435k 3.41 s against 2.82 s; docs/performance/flow.md).
 #include <Eigen/CholmodSupport>
 
 #include "core/error.hpp"
@@ -38,7 +40,7 @@ class CholmodSolver final : public LinearSolver {
   }
 
  private:
-  Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt_;
+  Eigen::CholmodSimplicialLLT<SparseMatrix, Eigen::Lower> llt_;
   const SparseMatrix* a_ = nullptr;
 };
 

@@ -5,7 +5,8 @@
 /// settings and boundary faces, mesh or graph. Invariants: only InputError (bad settings) or
 /// NumericalError (a singular system, named) escapes; every trace lies in both fractures' planes and in
 /// the box (within 100 tolerances); a solution has finite heads inside the range of the boundary heads
-/// for the graph (positive weights: discrete maximum principle) and a mass balance within 1e-8.
+/// for the graph (positive weights: discrete maximum principle), and a mass balance error above 1e-7
+/// only with a warning saying so.
 #include <cmath>
 #include <limits>
 #include <string>
@@ -89,14 +90,20 @@ inline int run_flow(const std::uint8_t* data, std::size_t size) {
       for (double h : r.faces->head)
         if (h > h_hi + 1e-9 * (1 + std::abs(h_hi)) || h < std::min(h_lo, 0.0) - 1e-9 * (1 + std::abs(h_lo)))
           fail("graph head outside the boundary heads", std::to_string(h));
-    if (r.faces->inflow > 0 && r.faces->balance_error > 1e-8)
-      fail("mass balance", std::to_string(r.faces->balance_error));
+    // Balance errors above 1e-7 (apertures differing by 1e3 and more: docs/flow.md, "Stability") must be
+    // reported; above 1e-3 run_flow throws.
+    if (r.faces->inflow > 0 && r.faces->balance_error > 1e-7) {
+      bool warned = false;
+      for (const std::string& w : r.warnings) warned |= w.find("mass balance") != std::string::npos;
+      if (!warned) fail("mass balance error without a warning", std::to_string(r.faces->balance_error));
+    }
     if (r.tensor && !r.tensor->permeability.allFinite()) fail("tensor not finite");
   } catch (const InputError&) {
   } catch (const NumericalError& e) {
-    if (std::string(e.what()).find("singular") == std::string::npos &&
-        std::string(e.what()).find("CHOLMOD") == std::string::npos)
-      fail("unexpected numerical error", e.what());
+    const std::string what = e.what();
+    if (what.find("singular") == std::string::npos && what.find("CHOLMOD") == std::string::npos &&
+        what.find("mass balance") == std::string::npos)
+      fail("unexpected numerical error", what);
   }
   return 0;
 }

@@ -20,6 +20,13 @@ using namespace talus::flow;
 
 namespace {
 
+/// CPU seconds of this process (all threads): the measure that survives a shared machine.
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -43,53 +50,62 @@ void warn(const std::optional<std::string>& w) {
 
 int scaling() {
   const std::vector<blocks::Fracture> fr = bench::dfn(0.3);
-  io::CsvTable t({"element_size_m", "unknowns", "mesh_s", "solve_s", "total_s", "solver", "peak_rss_mb",
-                  "cg_solve_s", "cg_iterations"});
+  io::CsvTable t({"element_size_m", "unknowns", "mesh_s", "solve_s", "total_s", "cpu_s", "peak_rss_mb",
+                  "cg_solve_s", "cg_cpu_s", "cg_iterations"});
   std::vector<double> n, total, cgt, cgn;
   const double base = peak_rss_mb();
-  for (double h : {4.0, 2.8, 2.0, 1.4, 1.0, 0.75, 0.55}) {
+  for (double h : {4.0, 2.8, 2.0, 1.4, 1.0, 0.75, 0.5}) {
     FlowSettings s = bench::x_gradient("mesh", h);
+    double cpu = cpu_seconds();
     const FlowRun r = run_flow(fr, Vec3::Zero(), Vec3::Constant(100.0), s, 1);
+    cpu = cpu_seconds() - cpu;
     const double rss = peak_rss_mb() - base;
-    double cg_s = NAN, cg_it = NAN;
+    double cg_s = NAN, cg_cpu = NAN, cg_it = NAN;
     if (r.unknowns <= 300'000) {  // CG on the same system, for the A/B ratio
       s.solver = "cg";
+      cg_cpu = cpu_seconds();
       const FlowRun c = run_flow(fr, Vec3::Zero(), Vec3::Constant(100.0), s, 1);
+      cg_cpu = cpu_seconds() - cg_cpu - (c.discretise_s + c.network_s) * cpu / (r.discretise_s + r.network_s + r.solve_s);
       cg_s = c.solve_s, cg_it = c.faces->report.iterations;
-      cgn.push_back(double(c.unknowns)), cgt.push_back(c.solve_s);
+      cgn.push_back(double(c.unknowns)), cgt.push_back(cg_cpu);
     }
-    t.add_row({h, double(r.unknowns), r.discretise_s, r.solve_s, r.discretise_s + r.solve_s, 1.0, rss, cg_s, cg_it});
+    t.add_row({h, double(r.unknowns), r.discretise_s, r.solve_s, r.discretise_s + r.solve_s, cpu, rss, cg_s, cg_cpu, cg_it});
     n.push_back(double(r.unknowns));
-    total.push_back(r.discretise_s + r.solve_s);
-    std::printf("mesh h %.2f m: %ld unknowns, mesh %.2f s, solve %.2f s (%s), peak RSS +%.0f MB; CG %.2f s (%g it)\n",
-                h, r.unknowns, r.discretise_s, r.solve_s, r.solver.c_str(), rss, cg_s, cg_it);
+    total.push_back(cpu);
+    std::printf("mesh h %.2f m: %ld unknowns, wall mesh %.2f s solve %.2f s (%s), CPU %.2f s, peak RSS +%.0f MB "
+                "(%.0f B/unknown); CG CPU %.2f s (%g it)\n",
+                h, r.unknowns, r.discretise_s, r.solve_s, r.solver.c_str(), cpu, rss, rss * 1048576.0 / double(r.unknowns),
+                cg_cpu, cg_it);
   }
   t.write("flow_scaling_mesh.csv");
   std::printf("mesh: log-log slope of time against unknowns %.2f\n", loglog_slope(n, total));
-  io::CsvTable g({"p32", "discs", "unknowns", "network_s", "graph_s", "solve_s", "total_s", "cg_iterations"});
+  io::CsvTable g({"p32", "discs", "unknowns", "network_s", "graph_s", "solve_s", "total_s", "cpu_s", "cg_iterations"});
   std::vector<double> gn, gt;
   for (double p32 : {0.2, 0.35, 0.5, 0.7, 1.0}) {
     const std::vector<blocks::Fracture> d = bench::dfn(p32);
+    double cpu = cpu_seconds();
     const FlowRun r = run_flow(d, Vec3::Zero(), Vec3::Constant(100.0), bench::x_gradient("graph"), 1);
+    cpu = cpu_seconds() - cpu;
     const double tot = r.network_s + r.discretise_s + r.solve_s;
-    g.add_row({p32, double(d.size()), double(r.unknowns), r.network_s, r.discretise_s, r.solve_s, tot,
+    g.add_row({p32, double(d.size()), double(r.unknowns), r.network_s, r.discretise_s, r.solve_s, tot, cpu,
                double(r.faces->report.iterations)});
     gn.push_back(double(r.unknowns));
-    gt.push_back(tot);
-    std::printf("graph p32 %.2f: %zu discs, %ld unknowns, network %.2f s, graph %.2f s, solve %.2f s (%d it)\n", p32,
-                d.size(), r.unknowns, r.network_s, r.discretise_s, r.solve_s, r.faces->report.iterations);
+    gt.push_back(cpu);
+    std::printf("graph p32 %.2f: %zu discs, %ld unknowns, wall network %.2f s graph %.2f s solve %.2f s, CPU %.2f s "
+                "(%d it)\n", p32, d.size(), r.unknowns, r.network_s, r.discretise_s, r.solve_s, cpu,
+                r.faces->report.iterations);
   }
   g.write("flow_scaling_graph.csv");
   std::printf("graph: log-log slope of time against unknowns %.2f\n", loglog_slope(gn, gt));
   io::Chart c;
-  c.title = "flow: wall time against unknowns (mesh: meshed + solved; graph: network + graph + solve)";
+  c.title = "flow: CPU time against unknowns (mesh: network + mesh + solve; graph: network + graph + solve)";
   c.x_label = "unknowns";
-  c.y_label = "time [s]";
+  c.y_label = "CPU time [s]";
   c.log_x = c.log_y = true;
   c.series.push_back({"mesh, auto = CHOLMOD (slope " + std::to_string(loglog_slope(n, total)).substr(0, 4) + ")", n,
                       total, io::ChartSeries::Style::LinesPoints});
   if (cgn.size() > 1)
-    c.series.push_back({"mesh, CG solve only", cgn, cgt, io::ChartSeries::Style::LinesPoints});
+    c.series.push_back({"mesh, with CG instead (solve part)", cgn, cgt, io::ChartSeries::Style::LinesPoints});
   c.series.push_back({"graph, auto = CG (slope " + std::to_string(loglog_slope(gn, gt)).substr(0, 4) + ")", gn, gt,
                       io::ChartSeries::Style::LinesPoints});
   warn(io::write_chart_png(c, "flow_scaling.png"));
