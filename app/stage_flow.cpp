@@ -209,7 +209,9 @@ void run_flow(RunContext& ctx) {
     f["memory_bytes"] = r.system_bytes;
   }
   if (r.tensor) f["tensor"] = tensor_keys(*r.tensor);
-  f["timing"] = {{"network_s", r.network_s}, {"discretise_s", r.discretise_s}, {"solve_s", r.solve_s}};
+  f["timing"] = {{"network_s", r.network_s},         {"discretise_s", r.discretise_s},
+                 {"solve_s", r.solve_s},             {"network_cpu_s", r.network_cpu_s},
+                 {"discretise_cpu_s", r.discretise_cpu_s}, {"solve_cpu_s", r.solve_cpu_s}};
   for (const std::string& w : r.warnings) io::add_warning(ctx.summary, "flow: " + w);
 
   const std::string stem = ctx.results ? "flow" : "results";

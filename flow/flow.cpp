@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -42,6 +43,7 @@ PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const 
   Boundary first = linear_boundary(d, Vec3::UnitX(), centre);
   FlowSystem sys(d, first.fixed, make_solver(solver, tolerance, max_iterations));
   sys.set_transmissivity(t);
+  double imbalance[3] = {0, 0, 0}, largest_inflow = 0;
   for (int g = 0; g < 3; ++g) {
     // -grad h = e_g: head falls along axis g.
     const Boundary b = linear_boundary(d, Vec3::Unit(g), centre);
@@ -53,11 +55,15 @@ PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const 
       k.face_outflow[g][b.face[i]] -= s.reaction[i];
     }
     k.conductivity.col(g) = moment / volume;
-    k.balance_error = std::max(k.balance_error, s.balance_error);
+    // The imbalance of each gradient relative to the largest inflow of the three: a direction with
+    // (next to) no flow, e.g. across a single set, has an imbalance of round-off over round-off.
+    imbalance[g] = s.balance_error * s.inflow;
+    largest_inflow = std::max(largest_inflow, s.inflow);
     k.reports[g] = s.report;
     k.heads[g] = s.head;
   }
   k.unknowns = sys.unknowns();
+  for (double x : imbalance) k.balance_error = std::max(k.balance_error, largest_inflow > 0 ? x / largest_inflow : 0.0);
   check_balance(k.balance_error, solver, "the tensor solves", nullptr);
   k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
   k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
@@ -157,19 +163,24 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
   const std::uint8_t faces = condition_faces(s);
   if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
   const Fluid fluid{s.viscosity, s.density, s.gravity};
+  auto cpu = [] { return double(std::clock()) / CLOCKS_PER_SEC; };
   {
     Stopwatch w;
+    const double c = cpu();
     r.network = build_network(fractures, lo, hi, s.network, faces);
     r.apertures = assign_apertures(r.network, fractures, s.aperture, seed);
     r.network_s = w.seconds();
+    r.network_cpu_s = cpu() - c;
   }
   {
     Stopwatch w;
+    const double c = cpu();
     r.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
     const GraphEdges edges = s.graph_edges == "complete" ? GraphEdges::Complete : GraphEdges::Delaunay;
     r.disc = s.discretisation == "graph" ? build_graph(r.network, faces, edges) : build_mesh(r.network, r.element_size);
     r.transmissivity = element_transmissivity(r.disc, r.apertures.hydraulic, fluid);
     r.discretise_s = w.seconds();
+    r.discretise_cpu_s = cpu() - c;
   }
   if (r.disc.method == Method::Mesh && r.disc.elements() > 0 && r.disc.min_angle_deg < 1.0)
     r.warnings.push_back("the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
@@ -182,6 +193,7 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
                          " mesh nodes were added where traces cross at points the trace split did not find; head "
                          "continuity there holds only on one fracture");
   Stopwatch w;
+  const double solve_cpu = cpu();
   // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
   long free_nodes = 0;
   for (std::uint8_t b : r.disc.node_faces) free_nodes += (b & faces) == 0;
@@ -214,6 +226,7 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
     r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance,
                                    s.max_iterations);
   r.solve_s = w.seconds();
+  r.solve_cpu_s = cpu() - solve_cpu;
   return r;
 }
 

@@ -48,7 +48,7 @@ struct PermeabilityTensor {
   Mat3 directions = Mat3::Identity();  ///< unit eigenvectors (columns, same order) [-]
   /// Net flow out through each BoxFace for each gradient [m^3/s] (directional flows).
   std::array<std::array<double, 6>, 3> face_outflow{};
-  double balance_error = 0.0;  ///< largest of the three solves [-]
+  double balance_error = 0.0;  ///< largest imbalance of the three solves / largest of their inflows [-]
   std::array<SolveReport, 3> reports;
   std::array<std::vector<double>, 3> heads;  ///< head per node of each gradient [m]
   long unknowns = 0;                         ///< free heads of the tensor system
@@ -82,6 +82,8 @@ struct FlowRun {
   std::string solver;                  ///< solver used ("cg" / "cholmod"; "auto" resolved)
   double element_size = 0.0;           ///< mesh element size used [m]
   double network_s = 0.0, discretise_s = 0.0, solve_s = 0.0;  ///< wall times [s]
+  /// Process CPU times of the same parts [s] (all threads; on a shared machine the fairer measure).
+  double network_cpu_s = 0.0, discretise_cpu_s = 0.0, solve_cpu_s = 0.0;
   std::vector<std::string> warnings;   ///< results that need a look (non-percolating network, slivers, ...)
 };
 

@@ -50,7 +50,8 @@ void warn(const std::optional<std::string>& w) {
 
 int scaling() {
   const std::vector<blocks::Fracture> fr = bench::dfn(0.3);
-  io::CsvTable t({"element_size_m", "unknowns", "mesh_s", "solve_s", "total_s", "cpu_s", "peak_rss_mb",
+  io::CsvTable t({"element_size_m", "unknowns", "mesh_s", "solve_s", "total_s", "cpu_s", "mesh_cpu_s", "solve_cpu_s",
+                  "peak_rss_mb",
                   "cg_solve_s", "cg_cpu_s", "cg_iterations"});
   std::vector<double> n, total, cgt, cgn;
   const double base = peak_rss_mb();
@@ -63,19 +64,20 @@ int scaling() {
     double cg_s = NAN, cg_cpu = NAN, cg_it = NAN;
     if (r.unknowns <= 300'000) {  // CG on the same system, for the A/B ratio
       s.solver = "cg";
-      cg_cpu = cpu_seconds();
       const FlowRun c = run_flow(fr, Vec3::Zero(), Vec3::Constant(100.0), s, 1);
-      cg_cpu = cpu_seconds() - cg_cpu - (c.discretise_s + c.network_s) * cpu / (r.discretise_s + r.network_s + r.solve_s);
+      cg_cpu = c.solve_cpu_s;
       cg_s = c.solve_s, cg_it = c.faces->report.iterations;
       cgn.push_back(double(c.unknowns)), cgt.push_back(cg_cpu);
     }
-    t.add_row({h, double(r.unknowns), r.discretise_s, r.solve_s, r.discretise_s + r.solve_s, cpu, rss, cg_s, cg_cpu, cg_it});
+    t.add_row({h, double(r.unknowns), r.discretise_s, r.solve_s, r.discretise_s + r.solve_s, cpu, r.discretise_cpu_s,
+               r.solve_cpu_s, rss, cg_s, cg_cpu, cg_it});
     n.push_back(double(r.unknowns));
     total.push_back(cpu);
-    std::printf("mesh h %.2f m: %ld unknowns, wall mesh %.2f s solve %.2f s (%s), CPU %.2f s, peak RSS +%.0f MB "
-                "(%.0f B/unknown); CG CPU %.2f s (%g it)\n",
-                h, r.unknowns, r.discretise_s, r.solve_s, r.solver.c_str(), cpu, rss, rss * 1048576.0 / double(r.unknowns),
-                cg_cpu, cg_it);
+    std::printf("mesh h %.2f m: %ld unknowns, wall mesh %.2f s solve %.2f s (%s), CPU %.2f s (mesh %.2f, solve %.2f), "
+                "peak RSS +%.0f MB (%.0f B/unknown); CG solve CPU %.2f s (%g it)\n",
+                h, r.unknowns, r.discretise_s, r.solve_s, r.solver.c_str(), cpu, r.discretise_cpu_s, r.solve_cpu_s, rss,
+                rss * 1048576.0 / double(r.unknowns), cg_cpu, cg_it);
+    std::fflush(stdout);
   }
   t.write("flow_scaling_mesh.csv");
   std::printf("mesh: log-log slope of time against unknowns %.2f\n", loglog_slope(n, total));
@@ -105,7 +107,7 @@ int scaling() {
   c.series.push_back({"mesh, auto = CHOLMOD (slope " + std::to_string(loglog_slope(n, total)).substr(0, 4) + ")", n,
                       total, io::ChartSeries::Style::LinesPoints});
   if (cgn.size() > 1)
-    c.series.push_back({"mesh, with CG instead (solve part)", cgn, cgt, io::ChartSeries::Style::LinesPoints});
+    c.series.push_back({"mesh, CG instead of CHOLMOD (solve CPU only)", cgn, cgt, io::ChartSeries::Style::LinesPoints});
   c.series.push_back({"graph, auto = CG (slope " + std::to_string(loglog_slope(gn, gt)).substr(0, 4) + ")", gn, gt,
                       io::ChartSeries::Style::LinesPoints});
   warn(io::write_chart_png(c, "flow_scaling.png"));
@@ -119,22 +121,23 @@ int convergence() {
   const FlowRun ref = run_flow(fr, lo, hi, bench::x_gradient("mesh", href), 1);
   const double qref = ref.faces->inflow;
   std::printf("reference: h %.3f m, %ld unknowns, Q %.12e m^3/s\n", href, ref.unknowns, qref);
-  io::CsvTable t({"model", "element_size_m", "unknowns", "q_m3s", "relative_error", "solve_s", "total_s"});
+  // model: 0 mesh, 1 graph (Delaunay pipes), 2 graph (complete); times are process CPU seconds.
+  io::CsvTable t({"model", "element_size_m", "unknowns", "q_m3s", "relative_error", "solve_cpu_s", "total_cpu_s"});
   std::vector<double> n, e, ts;
   for (double h : {1.6, 1.0, 0.6, 0.4, 0.25, 0.16, 0.1, 0.06}) {
     const FlowRun r = run_flow(fr, lo, hi, bench::x_gradient("mesh", h), 1);
     const double err = std::abs(r.faces->inflow / qref - 1.0);
-    t.add_row({0, h, double(r.unknowns), r.faces->inflow, err, r.solve_s, r.discretise_s + r.solve_s});
-    n.push_back(double(r.unknowns)), e.push_back(err), ts.push_back(r.solve_s + r.discretise_s);
-    std::printf("mesh h %.3f: %ld unknowns, error %.3e, mesh+solve %.4f s\n", h, r.unknowns, err,
-                r.solve_s + r.discretise_s);
+    t.add_row({0, h, double(r.unknowns), r.faces->inflow, err, r.solve_cpu_s, r.discretise_cpu_s + r.solve_cpu_s});
+    n.push_back(double(r.unknowns)), e.push_back(err), ts.push_back(r.solve_cpu_s + r.discretise_cpu_s);
+    std::printf("mesh h %.3f: %ld unknowns, error %.3e, mesh+solve %.4f s wall, %.4f s CPU\n", h, r.unknowns, err,
+                r.solve_s + r.discretise_s, r.solve_cpu_s + r.discretise_cpu_s);
   }
   io::Chart c, d;
   c.title = "flow: error of Q against unknowns (9 fractures crossing at angles)";
   c.x_label = "unknowns";
   c.y_label = "|Q / Q_ref - 1|";
-  d.title = "flow: error of Q against time (discretise + solve)";
-  d.x_label = "time [s]";
+  d.title = "flow: error of Q against CPU time (discretise + solve)";
+  d.x_label = "CPU time [s]";
   d.y_label = "|Q / Q_ref - 1|";
   c.log_x = c.log_y = d.log_x = d.log_y = true;
   c.series.push_back({"mesh (slope " + std::to_string(loglog_slope(n, e)).substr(0, 5) + ")", n, e,
@@ -146,13 +149,13 @@ int convergence() {
     s.graph_edges = edges;
     const FlowRun r = run_flow(fr, lo, hi, s, 1);
     const double err = std::abs(r.faces->inflow / qref - 1.0);
-    t.add_row({std::string(edges) == "delaunay" ? 1.0 : 2.0, 0.0, double(r.unknowns), r.faces->inflow, err, r.solve_s,
-               r.discretise_s + r.solve_s});
+    t.add_row({std::string(edges) == "delaunay" ? 1.0 : 2.0, 0.0, double(r.unknowns), r.faces->inflow, err,
+               r.solve_cpu_s, r.discretise_cpu_s + r.solve_cpu_s});
     c.series.push_back({std::string("graph, ") + edges, {double(r.unknowns)}, {err}, io::ChartSeries::Style::Points});
-    d.series.push_back({std::string("graph, ") + edges, {r.solve_s + r.discretise_s}, {err},
+    d.series.push_back({std::string("graph, ") + edges, {r.solve_cpu_s + r.discretise_cpu_s}, {err},
                         io::ChartSeries::Style::Points});
-    std::printf("graph %s: %ld unknowns, error %.3e, graph+solve %.5f s\n", edges, r.unknowns, err,
-                r.solve_s + r.discretise_s);
+    std::printf("graph %s: %ld unknowns, error %.3e, graph+solve %.5f s CPU\n", edges, r.unknowns, err,
+                r.solve_cpu_s + r.discretise_cpu_s);
   }
   t.write("flow_convergence.csv");
   warn(io::write_chart_png(c, "flow_convergence_unknowns.png"));
