@@ -87,8 +87,8 @@ double directional_k(const std::vector<blocks::Fracture>& fr, const io::Case& c,
 void run_study(RunContext& ctx) {
   const io::Case& c = ctx.kase;
   const flow::StudySettings& st = c.flow.study;
-  io::CsvTable t({"p32", "seed", "discs", "percolates_x", "kx_m2", "ky_m2", "kz_m2", "k1_m2", "k2_m2", "k3_m2",
-                  "asymmetry"});
+  io::CsvTable t(
+      {"p32", "seed", "discs", "percolates_x", "kx_m2", "ky_m2", "kz_m2", "k1_m2", "k2_m2", "k3_m2", "asymmetry"});
   std::vector<double> p32s, kmean, kmean_tensor, perc;
   ctx.progress.begin("flow study", double(st.p32.size() * std::size_t(st.seeds)));
   int done = 0;
@@ -132,10 +132,8 @@ void run_study(RunContext& ctx) {
   k.log_y = true;
   std::vector<double> kd = kmean;
   for (double& x : kd) x = x > 0 ? x : std::nan("");  // log axis: no point where nothing percolates
-  k.series.push_back({"face solves", p32s, kd,
-                      io::ChartSeries::Style::LinesPoints});
-  k.series.push_back({"tensor", p32s, kmean_tensor,
-                      io::ChartSeries::Style::LinesPoints});
+  k.series.push_back({"face solves", p32s, kd, io::ChartSeries::Style::LinesPoints});
+  k.series.push_back({"tensor", p32s, kmean_tensor, io::ChartSeries::Style::LinesPoints});
   if (auto w = io::write_chart_png(k, ctx.out_dir / "flow_study_k.png")) io::add_warning(ctx.summary, *w);
   io::Chart p;
   p.title = "percolation: share of seeds whose network connects x- to x+";
@@ -209,9 +207,9 @@ void run_flow(RunContext& ctx) {
     f["memory_bytes"] = r.system_bytes;
   }
   if (r.tensor) f["tensor"] = tensor_keys(*r.tensor);
-  f["timing"] = {{"network_s", r.network_s},         {"discretise_s", r.discretise_s},
-                 {"solve_s", r.solve_s},             {"network_cpu_s", r.network_cpu_s},
-                 {"discretise_cpu_s", r.discretise_cpu_s}, {"solve_cpu_s", r.solve_cpu_s}};
+  f["timing"] = {
+      {"network_s", r.network_s},         {"discretise_s", r.discretise_s},         {"solve_s", r.solve_s},
+      {"network_cpu_s", r.network_cpu_s}, {"discretise_cpu_s", r.discretise_cpu_s}, {"solve_cpu_s", r.solve_cpu_s}};
   for (const std::string& w : r.warnings) io::add_warning(ctx.summary, "flow: " + w);
 
   const std::string stem = ctx.results ? "flow" : "results";

@@ -18,8 +18,8 @@ double hydraulic_aperture(double b, const ApertureSettings& s) {
   return b;
 }
 
-Apertures assign_apertures(const Network& net, const std::vector<blocks::Fracture>& source,
-                           const ApertureSettings& s, std::uint64_t seed) {
+Apertures assign_apertures(const Network& net, const std::vector<blocks::Fracture>& source, const ApertureSettings& s,
+                           std::uint64_t seed) {
   const std::size_t n = net.fractures.size();
   Apertures a;
   a.mechanical.resize(n);

@@ -17,8 +17,8 @@ struct Apertures {
 /// Applies `s` to every fracture of `net`. `source`: the fractures the network was built from (their
 /// `aperture`). Random models draw from `seed` (one value per source fracture, shared by its patches).
 /// Throws InputError for a CSV row naming a fracture the model does not have, or a non-positive value.
-Apertures assign_apertures(const Network& net, const std::vector<blocks::Fracture>& source,
-                           const ApertureSettings& s, std::uint64_t seed);
+Apertures assign_apertures(const Network& net, const std::vector<blocks::Fracture>& source, const ApertureSettings& s,
+                           std::uint64_t seed);
 
 /// Hydraulic aperture from a mechanical one by rule `s.hydraulic` [m]. "barton": Barton, Bandis and
 /// Bakhtar (1985), b_h = b^2 / JRC^2.5 with both in micrometres, never above b.

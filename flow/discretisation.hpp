@@ -19,12 +19,12 @@ enum class Method { Mesh, Graph };
 
 struct Discretisation {
   Method method = Method::Mesh;
-  int nodes_per_element = 3;               ///< 3 (triangles) or 2 (pipes)
-  std::vector<double> node_xyz;            ///< 3 per node [m]
-  std::vector<std::uint8_t> node_faces;    ///< per node: BoxFace bits of the domain faces it lies on
-  std::vector<std::int32_t> element_nodes;  ///< nodes_per_element per element
+  int nodes_per_element = 3;                   ///< 3 (triangles) or 2 (pipes)
+  std::vector<double> node_xyz;                ///< 3 per node [m]
+  std::vector<std::uint8_t> node_faces;        ///< per node: BoxFace bits of the domain faces it lies on
+  std::vector<std::int32_t> element_nodes;     ///< nodes_per_element per element
   std::vector<std::int32_t> element_fracture;  ///< network fracture index per element
-  std::vector<double> element_size;        ///< triangle area [m^2] or pipe width [m]
+  std::vector<double> element_size;            ///< triangle area [m^2] or pipe width [m]
   // couplings
   std::vector<std::int32_t> ci, cj, ce;  ///< node i, node j, element
   std::vector<double> cg;                ///< geometric factor g [-]

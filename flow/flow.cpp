@@ -19,8 +19,8 @@ namespace {
 void check_balance(double error, const std::string& solver, const std::string& what,
                    std::vector<std::string>* warnings) {
   const std::string msg = "mass balance error " + std::to_string(error) + " in " + what + " (solver " + solver +
-                          "): the head drop across the most conductive fractures is below the round-off of the "
-                          "heads (aperture contrast)";
+      "): the head drop across the most conductive fractures is below the round-off of the "
+      "heads (aperture contrast)";
   if (error > 1e-3) throw NumericalError(msg + "; the inflow cannot be trusted");
   if (error > 1e-7 && warnings) warnings->push_back(msg);
 }
@@ -157,8 +157,8 @@ bool percolates(const Network& net, const FlowSettings& s) {
 
 }  // namespace
 
-FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi,
-                 const FlowSettings& s, std::uint64_t seed) {
+FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi, const FlowSettings& s,
+                 std::uint64_t seed) {
   FlowRun r;
   const std::uint8_t faces = condition_faces(s);
   if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
@@ -184,8 +184,7 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
   }
   if (r.disc.method == Method::Mesh && r.disc.elements() > 0 && r.disc.min_angle_deg < 1.0)
     r.warnings.push_back("the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
-                         " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) +
-                         ", source fracture " +
+                         " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) + ", source fracture " +
                          std::to_string(r.network.fractures[r.disc.min_angle_fracture].source) +
                          "): traces at grazing angles; CG may need many iterations");
   if (r.disc.steiner_nodes > 0)
@@ -223,8 +222,7 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
     check_balance(r.faces->balance_error, r.solver, "the face solve", &r.warnings);
   }
   if (s.tensor)
-    r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance,
-                                   s.max_iterations);
+    r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance, s.max_iterations);
   r.solve_s = w.seconds();
   r.solve_cpu_s = cpu() - solve_cpu;
   return r;

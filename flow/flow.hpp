@@ -40,11 +40,11 @@ std::vector<double> element_transmissivity(const Discretisation& d, std::span<co
 /// head on every boundary node; the mean Darcy flux is the first moment of the boundary reactions,
 /// <q> = -(1/V) sum_i x_i r_i (exact for the discrete system, docs/flow.md).
 struct PermeabilityTensor {
-  Mat3 conductivity = Mat3::Zero();  ///< K [m/s]: column k is <q> for -grad h = e_k
-  Mat3 permeability = Mat3::Zero();  ///< k = K mu / (rho g) [m^2]
-  Mat3 symmetric = Mat3::Zero();     ///< (k + k^T) / 2 [m^2]
-  double asymmetry = 0.0;            ///< |k - k^T|_F / |k|_F [-]
-  Vec3 principal = Vec3::Zero();     ///< eigenvalues of `symmetric`, largest first [m^2]
+  Mat3 conductivity = Mat3::Zero();    ///< K [m/s]: column k is <q> for -grad h = e_k
+  Mat3 permeability = Mat3::Zero();    ///< k = K mu / (rho g) [m^2]
+  Mat3 symmetric = Mat3::Zero();       ///< (k + k^T) / 2 [m^2]
+  double asymmetry = 0.0;              ///< |k - k^T|_F / |k|_F [-]
+  Vec3 principal = Vec3::Zero();       ///< eigenvalues of `symmetric`, largest first [m^2]
   Mat3 directions = Mat3::Identity();  ///< unit eigenvectors (columns, same order) [-]
   /// Net flow out through each BoxFace for each gradient [m^3/s] (directional flows).
   std::array<std::array<double, 6>, 3> face_outflow{};
@@ -68,23 +68,23 @@ struct FlowRun {
   Network network;
   Apertures apertures;
   Discretisation disc;
-  std::vector<double> transmissivity;  ///< per element [m^2/s]
-  Boundary boundary;                   ///< face conditions (empty without [[flow.boundary]])
-  std::optional<HeadSolution> faces;   ///< the solve with the face conditions
+  std::vector<double> transmissivity;   ///< per element [m^2/s]
+  Boundary boundary;                    ///< face conditions (empty without [[flow.boundary]])
+  std::optional<HeadSolution> faces;    ///< the solve with the face conditions
   std::array<double, 6> face_inflow{};  ///< net flow entering through each face in that solve [m^3/s]
   /// Some cluster touches two faces of different head: flow can pass (decided on the network, so a
   /// non-percolating network reports exactly zero flow, not round-off).
   bool percolates = false;
-  long inactive_nodes = 0;  ///< nodes of clusters touching no face with a condition (head 0, no flow)
-  long unknowns = 0;        ///< free heads of the face solve
+  long inactive_nodes = 0;       ///< nodes of clusters touching no face with a condition (head 0, no flow)
+  long unknowns = 0;             ///< free heads of the face solve
   std::size_t system_bytes = 0;  ///< memory of that system (matrix, slots, vectors) [bytes]
   std::optional<PermeabilityTensor> tensor;
-  std::string solver;                  ///< solver used ("cg" / "cholmod"; "auto" resolved)
-  double element_size = 0.0;           ///< mesh element size used [m]
+  std::string solver;                                         ///< solver used ("cg" / "cholmod"; "auto" resolved)
+  double element_size = 0.0;                                  ///< mesh element size used [m]
   double network_s = 0.0, discretise_s = 0.0, solve_s = 0.0;  ///< wall times [s]
   /// Process CPU times of the same parts [s] (all threads; on a shared machine the fairer measure).
   double network_cpu_s = 0.0, discretise_cpu_s = 0.0, solve_cpu_s = 0.0;
-  std::vector<std::string> warnings;   ///< results that need a look (non-percolating network, slivers, ...)
+  std::vector<std::string> warnings;  ///< results that need a look (non-percolating network, slivers, ...)
 };
 
 /// The pipeline. Throws InputError for bad settings, NumericalError for a singular system or a solver

@@ -62,7 +62,7 @@ class Nodes {
   std::int64_t cell(double v) const { return std::int64_t(std::floor(v / cell_)); }
   static std::uint64_t key(std::int64_t i, std::int64_t j, std::int64_t k) {
     return std::uint64_t(i) * 0x9E3779B97F4A7C15ull ^ std::uint64_t(j) * 0xC2B2AE3D27D4EB4Full ^
-           std::uint64_t(k) * 0x165667B19E3779F9ull;
+        std::uint64_t(k) * 0x165667B19E3779F9ull;
   }
   double tol_, cell_;
   std::vector<Vec3> pos_;
@@ -224,7 +224,8 @@ struct Mesher {
       hi = hi.cwiseMax(poly.back());
     }
     // Bucket grid of the constraint segments, cell size h.
-    const int nx = std::max(1, int(std::ceil((hi.x() - lo.x()) / h))), ny = std::max(1, int(std::ceil((hi.y() - lo.y()) / h)));
+    const int nx = std::max(1, int(std::ceil((hi.x() - lo.x()) / h))),
+              ny = std::max(1, int(std::ceil((hi.y() - lo.y()) / h)));
     if (double(nx) * ny > 4e8) throw InputError("element_size is too small for the fracture sizes (over 4e8 cells)");
     std::vector<std::vector<int>> bucket(std::size_t(nx) * ny);
     auto cx = [&](double x) { return std::clamp(int((x - lo.x()) / h), 0, nx - 1); };
@@ -244,7 +245,7 @@ struct Mesher {
         bool ok = true;
         for (std::size_t k = 0; k < poly.size() && ok; ++k)  // inside the convex rim, h/2 from it
           ok = cross2(poly[(k + 1) % poly.size()] - poly[k], p - poly[k]) >=
-               clearance * (poly[(k + 1) % poly.size()] - poly[k]).norm();
+              clearance * (poly[(k + 1) % poly.size()] - poly[k]).norm();
         if (!ok) continue;
         for (int s : bucket[std::size_t(cy(y)) * nx + cx(x)])
           if (segment_distance(p, segments[s].first, segments[s].second) < clearance) {

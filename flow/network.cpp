@@ -254,8 +254,7 @@ void find_intersections(Network& net, double tol) {
     for (int jj = ii + 1; jj < n && box[order[jj]].lo[axis] <= box[i].hi[axis] + tol; ++jj) {
       const int j = order[jj];
       bool overlap = true;
-      for (int k = 0; k < 3; ++k)
-        overlap &= box[i].lo[k] <= box[j].hi[k] + tol && box[j].lo[k] <= box[i].hi[k] + tol;
+      for (int k = 0; k < 3; ++k) overlap &= box[i].lo[k] <= box[j].hi[k] + tol && box[j].lo[k] <= box[i].hi[k] + tol;
       if (overlap) pairs.emplace_back(std::min(i, j), std::max(i, j));
     }
   }
@@ -266,8 +265,9 @@ void find_intersections(Network& net, double tol) {
     bool coplanar = false;
     if (removed[i] || removed[j]) continue;
     intersect(net.fractures[i], net.fractures[j], tol, t, coplanar);
-    if (coplanar && blocks::polygon_polygon_overlap(net.fractures[i].polygon, net.fractures[j].polygon,
-                                                    net.fractures[i].normal) > tol * tol) {
+    if (coplanar &&
+        blocks::polygon_polygon_overlap(net.fractures[i].polygon, net.fractures[j].polygon, net.fractures[i].normal) >
+            tol * tol) {
       removed[j] = 1;
       ++net.stats.coplanar_removed;
       net.stats.coplanar_ids.push_back(net.fractures[j].source);

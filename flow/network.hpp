@@ -26,17 +26,17 @@ struct NetworkFracture {
   Vec3 u = Vec3::UnitX(), v = Vec3::UnitY();  ///< in-plane frame: p = origin + x u + y v
   Vec3 origin = Vec3::Zero();                 ///< [m]
   double area = 0.0;                          ///< [m^2]
-  double radius = 0.0;        ///< disc radius of the source, or sqrt(area / pi) for other shapes [m]
-  int cluster = -1;           ///< index into Network::clusters
-  std::vector<int> traces;    ///< traces on this fracture (indices into Network::traces)
-  std::uint8_t faces = 0;     ///< bit f set: the fracture has a boundary trace on BoxFace f
+  double radius = 0.0;                        ///< disc radius of the source, or sqrt(area / pi) for other shapes [m]
+  int cluster = -1;                           ///< index into Network::clusters
+  std::vector<int> traces;                    ///< traces on this fracture (indices into Network::traces)
+  std::uint8_t faces = 0;                     ///< bit f set: the fracture has a boundary trace on BoxFace f
 };
 
 /// A straight trace: where two fractures intersect (b >= 0) or where a fracture meets a domain face
 /// (b = -1, face >= 0).
 struct Trace {
-  int a = -1, b = -1;  ///< network fracture indices
-  int face = -1;       ///< BoxFace of a boundary trace, else -1
+  int a = -1, b = -1;                       ///< network fracture indices
+  int face = -1;                            ///< BoxFace of a boundary trace, else -1
   Vec3 p = Vec3::Zero(), q = Vec3::Zero();  ///< end points [m]
   double length() const { return (q - p).norm(); }
   Vec3 midpoint() const { return 0.5 * (p + q); }
@@ -49,15 +49,15 @@ struct Cluster {
 
 /// What the builder did, for the summary (`flow.network.*`, docs/summary/flow.md).
 struct NetworkStats {
-  int input_fractures = 0;    ///< fractures handed in
-  int pieces = 0;             ///< planar pieces inside the domain before removals
-  int outside = 0;            ///< source fractures with no part inside the domain
-  int on_boundary = 0;        ///< pieces lying in a domain face (dropped)
-  int coplanar_removed = 0;   ///< pieces removed because they overlap a coplanar piece of lower index
-  int short_traces = 0;       ///< intersections shorter than the tolerance (dropped: no connection)
-  int isolated_removed = 0;   ///< pieces in clusters touching no face with a boundary condition
-  int dead_ends_removed = 0;  ///< pieces removed by the dead-end rule
-  int clusters_all = 0;       ///< clusters before removals
+  int input_fractures = 0;               ///< fractures handed in
+  int pieces = 0;                        ///< planar pieces inside the domain before removals
+  int outside = 0;                       ///< source fractures with no part inside the domain
+  int on_boundary = 0;                   ///< pieces lying in a domain face (dropped)
+  int coplanar_removed = 0;              ///< pieces removed because they overlap a coplanar piece of lower index
+  int short_traces = 0;                  ///< intersections shorter than the tolerance (dropped: no connection)
+  int isolated_removed = 0;              ///< pieces in clusters touching no face with a boundary condition
+  int dead_ends_removed = 0;             ///< pieces removed by the dead-end rule
+  int clusters_all = 0;                  ///< clusters before removals
   std::vector<FractureId> coplanar_ids;  ///< source ids of the removed coplanar pieces
 };
 
@@ -68,7 +68,7 @@ struct Network {
   std::vector<Trace> traces;
   std::vector<Cluster> clusters;  ///< clusters of the kept fractures
   NetworkStats stats;
-  int intersections() const;      ///< traces with b >= 0
+  int intersections() const;  ///< traces with b >= 0
 };
 
 /// The polygon standing for fracture `f` in its plane (not clipped): an N-gon of the disc's area for a

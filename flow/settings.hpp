@@ -37,12 +37,12 @@ struct ApertureSettings {
   /// "fracture": the `aperture` key of each joint set / [[fracture]] / [dfn]; "constant": `value`;
   /// "csv": `file` with columns fracture, aperture; "lognormal": `mean`, `sd`; "size": b = a r^m.
   std::string model = "fracture";
-  double value = 1e-4;         ///< constant aperture [m]
-  std::string file;            ///< CSV file of per-fracture apertures (relative to the case file)
-  double mean = 1e-4;          ///< lognormal mean [m]
-  double sd = 5e-5;            ///< lognormal standard deviation [m]
-  double coefficient = 1e-4;   ///< size model a [m^(1-m)]
-  double exponent = 0.5;       ///< size model m [-]
+  double value = 1e-4;                   ///< constant aperture [m]
+  std::string file;                      ///< CSV file of per-fracture apertures (relative to the case file)
+  double mean = 1e-4;                    ///< lognormal mean [m]
+  double sd = 5e-5;                      ///< lognormal standard deviation [m]
+  double coefficient = 1e-4;             ///< size model a [m^(1-m)]
+  double exponent = 0.5;                 ///< size model m [-]
   std::string hydraulic = "mechanical";  ///< "mechanical" (b_h = b), "factor" (b_h = f b), "barton"
   double factor = 1.0;                   ///< hydraulic/mechanical ratio for "factor" [-]
   double jrc = 5.0;                      ///< joint roughness coefficient for "barton" [-]
@@ -63,18 +63,18 @@ struct StudySettings {
 };
 
 struct FlowSettings {
-  bool present = false;                 ///< the case has a [flow] section
-  std::string discretisation = "mesh";  ///< "mesh" (conforming triangulation) or "graph"
+  bool present = false;                  ///< the case has a [flow] section
+  std::string discretisation = "mesh";   ///< "mesh" (conforming triangulation) or "graph"
   std::string graph_edges = "delaunay";  ///< graph pipes per fracture: "delaunay" (neighbours) or "complete"
-  double element_size = 0.0;            ///< target mesh edge length [m]; 0 = domain diagonal / 50
-  std::string solver = "auto";          ///< "auto", "cg" (CG + incomplete Cholesky) or "cholmod"
-  double tolerance = 1e-12;             ///< CG relative residual [-]
-  int max_iterations = 0;               ///< CG iteration cap; 0 = 10 n + 1000
-  double viscosity = 1e-3;              ///< dynamic viscosity mu [Pa s]
-  double density = 1000.0;              ///< fluid density rho [kg/m^3]
-  double gravity = 9.81;                ///< g [m/s^2]
-  std::vector<FaceCondition> boundary;  ///< [[flow.boundary]]: fixed heads on domain faces
-  bool tensor = false;                  ///< also compute the permeability tensor (three gradients)
+  double element_size = 0.0;             ///< target mesh edge length [m]; 0 = domain diagonal / 50
+  std::string solver = "auto";           ///< "auto", "cg" (CG + incomplete Cholesky) or "cholmod"
+  double tolerance = 1e-12;              ///< CG relative residual [-]
+  int max_iterations = 0;                ///< CG iteration cap; 0 = 10 n + 1000
+  double viscosity = 1e-3;               ///< dynamic viscosity mu [Pa s]
+  double density = 1000.0;               ///< fluid density rho [kg/m^3]
+  double gravity = 9.81;                 ///< g [m/s^2]
+  std::vector<FaceCondition> boundary;   ///< [[flow.boundary]]: fixed heads on domain faces
+  bool tensor = false;                   ///< also compute the permeability tensor (three gradients)
   NetworkSettings network;
   ApertureSettings aperture;
   StudySettings study;

@@ -141,8 +141,8 @@ HeadSolution FlowSystem::solve(std::span<const double> head) {
 
 std::size_t FlowSystem::memory_bytes() const {
   return std::size_t(a_.nonZeros()) * (sizeof(double) + sizeof(int)) + std::size_t(a_.cols() + 1) * sizeof(int) +
-         slot_.size() * sizeof(slot_[0]) + (dof_.size() + free_.size()) * sizeof(int) + t_.size() * sizeof(double) +
-         std::size_t(x_.size()) * sizeof(double);
+      slot_.size() * sizeof(slot_[0]) + (dof_.size() + free_.size()) * sizeof(int) + t_.size() * sizeof(double) +
+      std::size_t(x_.size()) * sizeof(double);
 }
 
 Boundary face_boundary(const Discretisation& d, const std::vector<FaceCondition>& faces, double rho_g) {

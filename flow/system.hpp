@@ -48,8 +48,8 @@ class FlowSystem {
   void check_connected() const;
   const Discretisation& d_;
   std::vector<char> fixed_;
-  std::vector<int> dof_;   ///< node -> unknown, -1 for fixed nodes
-  std::vector<int> free_;  ///< unknown -> node
+  std::vector<int> dof_;                  ///< node -> unknown, -1 for fixed nodes
+  std::vector<int> free_;                 ///< unknown -> node
   std::vector<std::array<int, 4>> slot_;  ///< per coupling: value index of (ii, jj, ij, ji), -1 if absent
   std::vector<double> t_;                 ///< transmissivity per element
   SparseMatrix a_;
@@ -60,9 +60,9 @@ class FlowSystem {
 
 /// Fixed-node masks and head values for boundary conditions on box faces.
 struct Boundary {
-  std::vector<char> fixed;    ///< per node
-  std::vector<double> head;   ///< per node [m] (fixed nodes only meaningful)
-  std::vector<int> face;      ///< per node: the BoxFace whose condition it takes, -1 if free
+  std::vector<char> fixed;   ///< per node
+  std::vector<double> head;  ///< per node [m] (fixed nodes only meaningful)
+  std::vector<int> face;     ///< per node: the BoxFace whose condition it takes, -1 if free
 };
 
 /// Heads on the faces that have one (first listed wins at shared edges); `rho_g` = density x gravity

@@ -12,6 +12,10 @@
 
 namespace talus::io {
 
+/// The comma-separated cells of one line of an input CSV, each stripped of blanks and '\r' at both ends
+/// (no quoting: the input tables Talus reads hold numbers and simple labels).
+std::vector<std::string> split_csv_cells(const std::string& line);
+
 /// A table of numbers with named columns. Written as RFC 4180 CSV: one header line with the column
 /// names (quoted when they contain a comma, quote or line break), then one line per row; numbers in
 /// the shortest form that reads back to the same double; NaN as "nan", infinities as "inf" / "-inf".

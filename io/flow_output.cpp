@@ -116,8 +116,7 @@ void write_flow_results(const std::filesystem::path& dir, const std::string& ste
     << "\" GridType=\"Uniform\">\n";
   if (d.method == flow::Method::Mesh)
     x << "      <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << m << "\">\n";
-  else
-    x << "      <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << m << "\">\n";
+  else x << "      <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << m << "\">\n";
   item(std::to_string(m) + " " + std::to_string(k), true, "/flow/elements");
   x << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
   item(std::to_string(n) + " 3", false, "/flow/nodes");
@@ -141,8 +140,8 @@ std::optional<std::string> write_network_png(const flow::FlowRun& r, const std::
   for (std::size_t e = 0; e < d.elements(); ++e) {
     const int f = d.element_fracture[e];
     const double mag = d.method == flow::Method::Mesh
-                           ? std::sqrt(q[3 * e] * q[3 * e] + q[3 * e + 1] * q[3 * e + 1] + q[3 * e + 2] * q[3 * e + 2])
-                           : std::abs(q[e]);
+        ? std::sqrt(q[3 * e] * q[3 * e] + q[3 * e + 1] * q[3 * e + 1] + q[3 * e + 2] * q[3 * e + 2])
+        : std::abs(q[e]);
     num[f] += mag * (d.method == flow::Method::Mesh ? d.element_size[e] : 1.0);
     den[f] += d.element_size[e];
   }
@@ -185,13 +184,14 @@ std::optional<std::string> write_network_png(const flow::FlowRun& r, const std::
                       [&](std::size_t x, std::size_t y) { return key(x) > key(y); });
     order.resize(kMaxDrawn);
   }
-  const std::string which = nf > kMaxDrawn ? "the " + std::to_string(kMaxDrawn) + " of " + std::to_string(nf) +
-                                                 " fractures with most flow"
-                                           : "fracture network";
+  const std::string which = nf > kMaxDrawn
+      ? "the " + std::to_string(kMaxDrawn) + " of " + std::to_string(nf) + " fractures with most flow"
+      : "fracture network";
   gp << "# Drawn by Talus; redraw with: gnuplot " << script.filename().string() << "\n"
      << "set terminal pngcairo size 1000,800 noenhanced\nset output '" << tmp.string() << "'\n"
      << "set title '" << which << " coloured by log10 of the mean flux per unit width [m^2/s]; grey: no flow'\n"
-     << "set xyplane relative 0\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]'\nset view 62,32\nset view equal xyz\n"
+     << "set xyplane relative 0\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset zlabel 'z [m]'\nset view 62,32\nset view "
+        "equal xyz\n"
      << "set xrange [" << a.x() << ":" << b.x() << "]\nset yrange [" << a.y() << ":" << b.y() << "]\n"
      << "set zrange [" << a.z() << ":" << b.z() << "]\nset cbrange [" << lo << ":" << hi << "]\n"
      << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n";
@@ -203,7 +203,8 @@ std::optional<std::string> write_network_png(const flow::FlowRun& r, const std::
     gp << " fc rgb '" << (std::isnan(value[f]) ? std::string("#b0b0b0") : colour(value[f]))
        << "' fs solid 0.85 border lc rgb '#303030' lw 0.5\n";
   }
-  gp << "$cb << EOD\n" << a.x() << " " << a.y() << " " << a.z() << " " << lo << "\n"
+  gp << "$cb << EOD\n"
+     << a.x() << " " << a.y() << " " << a.z() << " " << lo << "\n"
      << a.x() << " " << a.y() << " " << a.z() << " " << hi << "\nEOD\n"
      << "splot $cb using 1:2:3:4 with points pt 0 lc palette notitle\nset output\n";
   write_file_atomic(script, gp.str());

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "io/csv.hpp"
 #include "io/read_sections.hpp"
 
 namespace talus::io {
@@ -102,16 +103,6 @@ void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aper
   std::string line;
   int line_no = 0;
   std::vector<std::string> header;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> cells;
-    std::stringstream ss(s);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-      cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-    }
-    return cells;
-  };
   const std::vector<std::string> disc_cols = {"cx", "cy", "cz", "radius", "dip", "dip_direction"};
   const std::vector<std::string> polygon_cols = {"polygon", "x", "y", "z"};
   std::vector<std::string> required;
@@ -122,7 +113,7 @@ void read_fracture_csv(CaseTable& t, const std::string& csv, double default_aper
   while (std::getline(in, line)) {
     ++line_no;
     if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t\r")] == '#') continue;
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = split_csv_cells(line);
     if (col.empty()) {
       for (std::size_t i = 0; i < cells.size(); ++i) col[cells[i]] = i;
       polygons = col.count("polygon") != 0;

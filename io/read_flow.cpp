@@ -4,22 +4,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/csv.hpp"
 #include "io/read_sections.hpp"
 
 namespace talus::io {
 
 namespace {
-
-std::vector<std::string> split_csv(const std::string& s) {
-  std::vector<std::string> cells;
-  std::stringstream ss(s);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
-    cells.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
-  }
-  return cells;
-}
 
 /// Per-fracture apertures: a header naming the columns `fracture` and `aperture` (any order, other
 /// columns ignored), then one row per fracture; '#' lines and blank lines are skipped.
@@ -37,7 +27,7 @@ void read_aperture_csv(CaseTable& t, flow::ApertureSettings& a) {
     ++line_no;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    const std::vector<std::string> cells = split_csv(line);
+    const std::vector<std::string> cells = split_csv_cells(line);
     if (col_f < 0) {
       for (std::size_t i = 0; i < cells.size(); ++i) {
         if (cells[i] == "fracture") col_f = int(i);
@@ -49,9 +39,9 @@ void read_aperture_csv(CaseTable& t, flow::ApertureSettings& a) {
       continue;
     }
     if (cells.size() != columns)
-      throw InputError(name, line_no, "",
-                       "expected " + std::to_string(columns) + " cells as in the header, got " +
-                           std::to_string(cells.size()));
+      throw InputError(
+          name, line_no, "",
+          "expected " + std::to_string(columns) + " cells as in the header, got " + std::to_string(cells.size()));
     flow::ApertureSettings::Row r;
     r.line = line_no;
     try {
@@ -73,7 +63,8 @@ void read_aperture_csv(CaseTable& t, flow::ApertureSettings& a) {
       throw InputError(name, line_no, "aperture", "expected an aperture > 0 [m], got " + cells[col_b]);
     a.rows.push_back(r);
   }
-  if (col_f < 0) throw InputError(name, line_no, "", "the aperture file is empty (expected a header fracture, aperture)");
+  if (col_f < 0)
+    throw InputError(name, line_no, "", "the aperture file is empty (expected a header fracture, aperture)");
 }
 
 void read_aperture(CaseTable& t, flow::ApertureSettings& a) {
@@ -156,8 +147,8 @@ void read_flow_sections(CaseTable& root, Case& c) {
                    "no pressure faces: give [[flow.boundary]] tables (face, head or pressure) on at least two faces, "
                    "or tensor = true");
   if (c.model.domain.type != "box")
-    throw t->error("discretisation", "flow needs a [domain] of type \"box\" (the case has \"" + c.model.domain.type +
-                                         "\")");
+    throw t->error("discretisation",
+                   "flow needs a [domain] of type \"box\" (the case has \"" + c.model.domain.type + "\")");
   t->finish();
 }
 

@@ -51,8 +51,7 @@ void warn(const std::optional<std::string>& w) {
 int scaling() {
   const std::vector<blocks::Fracture> fr = bench::dfn(0.3);
   io::CsvTable t({"element_size_m", "unknowns", "mesh_s", "solve_s", "total_s", "cpu_s", "mesh_cpu_s", "solve_cpu_s",
-                  "peak_rss_mb",
-                  "cg_solve_s", "cg_cpu_s", "cg_iterations"});
+                  "peak_rss_mb", "cg_solve_s", "cg_cpu_s", "cg_iterations"});
   std::vector<double> n, total, cgt, cgn;
   const double base = peak_rss_mb();
   for (double h : {4.0, 2.8, 2.0, 1.4, 1.0, 0.75, 0.5}) {
@@ -73,10 +72,11 @@ int scaling() {
                r.solve_cpu_s, rss, cg_s, cg_cpu, cg_it});
     n.push_back(double(r.unknowns));
     total.push_back(cpu);
-    std::printf("mesh h %.2f m: %ld unknowns, wall mesh %.2f s solve %.2f s (%s), CPU %.2f s (mesh %.2f, solve %.2f), "
-                "peak RSS +%.0f MB (%.0f B/unknown); CG solve CPU %.2f s (%g it)\n",
-                h, r.unknowns, r.discretise_s, r.solve_s, r.solver.c_str(), cpu, r.discretise_cpu_s, r.solve_cpu_s, rss,
-                rss * 1048576.0 / double(r.unknowns), cg_cpu, cg_it);
+    std::printf(
+        "mesh h %.2f m: %ld unknowns, wall mesh %.2f s solve %.2f s (%s), CPU %.2f s (mesh %.2f, solve %.2f), "
+        "peak RSS +%.0f MB (%.0f B/unknown); CG solve CPU %.2f s (%g it)\n",
+        h, r.unknowns, r.discretise_s, r.solve_s, r.solver.c_str(), cpu, r.discretise_cpu_s, r.solve_cpu_s, rss,
+        rss * 1048576.0 / double(r.unknowns), cg_cpu, cg_it);
     std::fflush(stdout);
   }
   t.write("flow_scaling_mesh.csv");
@@ -93,9 +93,10 @@ int scaling() {
                double(r.faces->report.iterations)});
     gn.push_back(double(r.unknowns));
     gt.push_back(cpu);
-    std::printf("graph p32 %.2f: %zu discs, %ld unknowns, wall network %.2f s graph %.2f s solve %.2f s, CPU %.2f s "
-                "(%d it)\n", p32, d.size(), r.unknowns, r.network_s, r.discretise_s, r.solve_s, cpu,
-                r.faces->report.iterations);
+    std::printf(
+        "graph p32 %.2f: %zu discs, %ld unknowns, wall network %.2f s graph %.2f s solve %.2f s, CPU %.2f s "
+        "(%d it)\n",
+        p32, d.size(), r.unknowns, r.network_s, r.discretise_s, r.solve_s, cpu, r.faces->report.iterations);
   }
   g.write("flow_scaling_graph.csv");
   std::printf("graph: log-log slope of time against unknowns %.2f\n", loglog_slope(gn, gt));
@@ -152,8 +153,8 @@ int convergence() {
     t.add_row({std::string(edges) == "delaunay" ? 1.0 : 2.0, 0.0, double(r.unknowns), r.faces->inflow, err,
                r.solve_cpu_s, r.discretise_cpu_s + r.solve_cpu_s});
     c.series.push_back({std::string("graph, ") + edges, {double(r.unknowns)}, {err}, io::ChartSeries::Style::Points});
-    d.series.push_back({std::string("graph, ") + edges, {r.solve_cpu_s + r.discretise_cpu_s}, {err},
-                        io::ChartSeries::Style::Points});
+    d.series.push_back(
+        {std::string("graph, ") + edges, {r.solve_cpu_s + r.discretise_cpu_s}, {err}, io::ChartSeries::Style::Points});
     std::printf("graph %s: %ld unknowns, error %.3e, graph+solve %.5f s CPU\n", edges, r.unknowns, err,
                 r.solve_cpu_s + r.discretise_cpu_s);
   }

@@ -47,7 +47,7 @@ inline std::vector<blocks::Fracture> angled_network() {
     fr.push_back(f);
   };
   const double inf = std::numeric_limits<double>::infinity();
-  add({5, 5, 5}, inf, 65, 90, 1e-4);      // strikes N-S, dips east
+  add({5, 5, 5}, inf, 65, 90, 1e-4);  // strikes N-S, dips east
   add({5, 5, 5}, inf, 80, 20, 8e-5);
   add({5, 5, 3}, inf, 25, 200, 1.2e-4);
   add({2.5, 3, 6}, 3.0, 55, 130, 1.5e-4);

@@ -21,7 +21,7 @@ nlohmann::json run(const std::string& command, const std::string& file, const fs
                    const std::string& extra = "") {
   fs::remove_all(out);
   const std::string cmd = std::string(TALUS_BINARY_DIR) + "/bin/talus " + command + " " + TALUS_SOURCE_DIR +
-                          "/cases/flow/" + file + " --quiet --out " + out.string() + " " + extra + " > /dev/null";
+      "/cases/flow/" + file + " --quiet --out " + out.string() + " " + extra + " > /dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");
   nlohmann::json j;

@@ -67,7 +67,8 @@ TEST(FlowStability, GrazingTracesAreReported) {
     const double a = deg2rad(angle_deg);
     for (int k = 0; k < 8; ++k) {  // vertical planes through (x_k, 5) at angles +-a to the x axis
       const double x0 = 1.0 + k, s = (k % 2 ? 1 : -1) * std::tan(a) * 4.0;
-      fr.push_back(polygon_fracture({{x0 - 4, 5 - s, 0}, {x0 + 4, 5 + s, 0}, {x0 + 4, 5 + s, 10}, {x0 - 4, 5 - s, 10}}));
+      fr.push_back(
+          polygon_fracture({{x0 - 4, 5 - s, 0}, {x0 + 4, 5 + s, 0}, {x0 + 4, 5 + s, 10}, {x0 - 4, 5 - s, 10}}));
     }
     return with_ids(fr);
   };

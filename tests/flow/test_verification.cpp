@@ -24,7 +24,8 @@ std::vector<blocks::Fracture> persistent_sets(const std::vector<Set>& sets, cons
   const double R = (hi - lo).norm();
   for (const Set& s : sets) {
     const Vec3 n = s.normal.normalized();
-    for (double d = -R + 0.5 * s.spacing; d < R; d += s.spacing) fr.push_back(test::plane(c + (d + 0.013) * n, n, s.aperture));
+    for (double d = -R + 0.5 * s.spacing; d < R; d += s.spacing)
+      fr.push_back(test::plane(c + (d + 0.013) * n, n, s.aperture));
   }
   return with_ids(fr);
 }
