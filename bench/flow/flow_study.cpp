@@ -101,15 +101,15 @@ int scaling() {
   g.write("flow_scaling_graph.csv");
   std::printf("graph: log-log slope of time against unknowns %.2f\n", loglog_slope(gn, gt));
   io::Chart c;
-  c.title = "flow: CPU time against unknowns (mesh: network + mesh + solve; graph: network + graph + solve)";
+  c.title = "flow: CPU time of network + discretisation + solve";
   c.x_label = "unknowns";
   c.y_label = "CPU time [s]";
   c.log_x = c.log_y = true;
-  c.series.push_back({"mesh, auto = CHOLMOD (slope " + std::to_string(loglog_slope(n, total)).substr(0, 4) + ")", n,
+  c.series.push_back({"mesh, CHOLMOD (slope " + std::to_string(loglog_slope(n, total)).substr(0, 4) + ")", n,
                       total, io::ChartSeries::Style::LinesPoints});
   if (cgn.size() > 1)
-    c.series.push_back({"mesh, CG instead of CHOLMOD (solve CPU only)", cgn, cgt, io::ChartSeries::Style::LinesPoints});
-  c.series.push_back({"graph, auto = CG (slope " + std::to_string(loglog_slope(gn, gt)).substr(0, 4) + ")", gn, gt,
+    c.series.push_back({"mesh, CG (solve only)", cgn, cgt, io::ChartSeries::Style::LinesPoints});
+  c.series.push_back({"graph, CG (slope " + std::to_string(loglog_slope(gn, gt)).substr(0, 4) + ")", gn, gt,
                       io::ChartSeries::Style::LinesPoints});
   warn(io::write_chart_png(c, "flow_scaling.png"));
   return 0;
@@ -134,10 +134,10 @@ int convergence() {
                 r.solve_s + r.discretise_s, r.solve_cpu_s + r.discretise_cpu_s);
   }
   io::Chart c, d;
-  c.title = "flow: error of Q against unknowns (9 fractures crossing at angles)";
+  c.title = "flow: error of Q, 9 fractures at angles";
   c.x_label = "unknowns";
   c.y_label = "|Q / Q_ref - 1|";
-  d.title = "flow: error of Q against CPU time (discretise + solve)";
+  d.title = "flow: error of Q against CPU time";
   d.x_label = "CPU time [s]";
   d.y_label = "|Q / Q_ref - 1|";
   c.log_x = c.log_y = d.log_x = d.log_y = true;
