@@ -97,3 +97,17 @@ TEST(FlowCases, DfnStudyShowsThePercolationThreshold) {
   EXPECT_TRUE(fs::exists(out / "flow_study_percolation.png"));
   EXPECT_LT(j["timing"]["total_s"].get<double>(), 120.0);
 }
+
+// Snow's tensor through the CLI: the diagonal of the case's comment, off-diagonals zero, to 1e-9.
+TEST(FlowCases, SnowThreeOrthogonalSets) {
+  const fs::path out = fs::temp_directory_path() / "talus_flow_case_snow";
+  const nlohmann::json j = run("run", "snow_three_sets.toml", out);
+  ASSERT_TRUE(j.contains("flow")) << j.dump();
+  const auto k = j["flow"]["tensor"]["permeability"];
+  const double exact[3] = {8e-12 / 24 + 3.375e-12 / 18, 1e-12 / 12 + 3.375e-12 / 18, 1e-12 / 12 + 8e-12 / 24};
+  for (int i = 0; i < 3; ++i)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(k[i][c].get<double>() / exact[i], i == c ? 1.0 : 0.0, 1e-9) << i << " " << c;
+  EXPECT_LT(j["flow"]["tensor"]["asymmetry"].get<double>(), 1e-10);
+  EXPECT_EQ(j["flow"]["network"]["fractures"].get<int>(), 6 + 3 + 4);
+}
