@@ -194,10 +194,11 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
   r.solver = s.solver == "auto" ? auto_solver(r.disc.method == Method::Mesh, free_nodes) : s.solver;
   // Slivers slow CG (not CHOLMOD): a warning when CG is to solve them; the angle is in the summary anyway.
   if (r.solver == "cg" && r.disc.method == Method::Mesh && r.disc.elements() > 0 && r.disc.min_angle_deg < 1.0)
-    r.warnings.push_back("the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
-                         " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) + ", source fracture " +
-                         std::to_string(r.network.fractures[r.disc.min_angle_fracture].source) +
-                         "): traces at grazing angles; CG may need many iterations (solver = \"cholmod\" is not affected)");
+    r.warnings.push_back(
+        "the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
+        " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) + ", source fracture " +
+        std::to_string(r.network.fractures[r.disc.min_angle_fracture].source) +
+        "): traces at grazing angles; CG may need many iterations (solver = \"cholmod\" is not affected)");
   if (!s.boundary.empty()) {
     r.boundary = face_boundary(r.disc, s.boundary, fluid.rho_g());
     std::vector<double> t = r.transmissivity;

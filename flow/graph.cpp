@@ -10,6 +10,7 @@ Discretisation build_graph(const Network& net, std::uint8_t bc_faces, GraphEdges
   d.method = Method::Graph;
   d.nodes_per_element = 2;
   d.min_angle_deg = 0.0;
+  for (const NetworkFracture& f : net.fractures) d.fracture_source.push_back(f.source);
   std::vector<int> node_of(net.traces.size(), -1);
   for (std::size_t t = 0; t < net.traces.size(); ++t) {
     const Trace& tr = net.traces[t];

@@ -335,6 +335,7 @@ Discretisation build_mesh(const Network& net, double size) {
   Mesher m{net, size, Nodes(net.tolerance), {}, {}, {}};
   m.d.method = Method::Mesh;
   m.d.target_size = size;
+  for (const NetworkFracture& f : net.fractures) m.d.fracture_source.push_back(f.source);
   std::vector<std::vector<std::pair<double, int>>> bp = trace_break_points(net, m.nodes);
   m.trace_nodes.resize(net.traces.size());
   for (std::size_t t = 0; t < net.traces.size(); ++t)

@@ -63,15 +63,15 @@ void FlowSystem::check_connected() const {
   std::vector<char> anchored(n, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (fixed_[i]) anchored[find(int(i))] = 1;
-  std::vector<char> floating_fracture;
   int floating_nodes = 0;
   for (int i : free_)
     if (!anchored[find(i)]) ++floating_nodes;
   if (floating_nodes == 0) return;
-  std::vector<int> ids;
+  std::vector<int> ids;  // source fracture ids (network pieces when the discretisation does not say)
   for (std::size_t e = 0; e < d_.elements(); ++e) {
     const int node = d_.element_nodes[e * d_.nodes_per_element];
-    if (!anchored[find(node)]) ids.push_back(d_.element_fracture[e]);
+    const int f = d_.element_fracture[e];
+    if (!anchored[find(node)]) ids.push_back(std::size_t(f) < d_.fracture_source.size() ? d_.fracture_source[f] : f);
   }
   // Nodes with no conductive element at all (every element zero transmissivity).
   std::sort(ids.begin(), ids.end());
@@ -80,7 +80,7 @@ void FlowSystem::check_connected() const {
   for (std::size_t k = 0; k < ids.size() && k < 20; ++k) list += (k ? ", " : "") + std::to_string(ids[k]);
   if (ids.size() > 20) list += ", ... (" + std::to_string(ids.size()) + " in all)";
   throw NumericalError("the flow system is singular: " + std::to_string(floating_nodes) +
-                       " head unknowns have no conductive path to a fixed-head face (network fractures " +
+                       " head unknowns have no conductive path to a fixed-head face (fractures " +
                        (list.empty() ? std::string("none: zero transmissivity everywhere") : list) +
                        "); a cluster floats or its apertures are zero");
 }
