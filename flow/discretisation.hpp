@@ -25,6 +25,7 @@ struct Discretisation {
   std::vector<std::int32_t> element_nodes;     ///< nodes_per_element per element
   std::vector<std::int32_t> element_fracture;  ///< network fracture index per element
   std::vector<double> element_size;            ///< triangle area [m^2] or pipe width [m]
+  std::vector<FractureId> fracture_source;     ///< per network fracture: its source fracture id (for messages)
   // couplings
   std::vector<std::int32_t> ci, cj, ce;  ///< node i, node j, element
   std::vector<double> cg;                ///< geometric factor g [-]
