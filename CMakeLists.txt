@@ -85,6 +85,7 @@ add_subdirectory(flow)
 add_subdirectory(io)
 add_subdirectory(app)
 add_subdirectory(cli)
+include(cmake/TalusPython.cmake)  # python/: the module talus (TALUS_PYTHON), and TALUS_PARAVIEW_TESTS
 
 # Umbrella target.
 add_library(talus_talus INTERFACE)

@@ -32,11 +32,21 @@ void Progress::begin(const std::string& label, double total) {
   active_ = true;
   // First plain line only after one interval: short tasks print nothing.
   last_print_ = terminal_ ? -1e30 : start_;
+  last_listened_ = start_;
+  if (listener_) listener_(label_, 0.0, total_, false);
 }
 
 void Progress::update(double done) {
   done_ = done;
-  if (quiet_ || !active_) return;
+  if (!active_) return;
+  if (listener_) {
+    const double t = now_s();
+    if (t - last_listened_ >= kTerminalInterval) {
+      last_listened_ = t;
+      listener_(label_, done_, total_, false);
+    }
+  }
+  if (quiet_) return;
   const double t = now_s();
   if (t - last_print_ < (terminal_ ? kTerminalInterval : kLineInterval)) return;
   print(t, false);
@@ -46,6 +56,7 @@ void Progress::end() {
   if (!active_) return;
   if (!quiet_ && (terminal_ || last_print_ > start_)) print(now_s(), true);
   active_ = false;
+  if (listener_) listener_(label_, done_, total_, true);
 }
 
 void Progress::print(double now, bool final) {

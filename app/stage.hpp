@@ -15,6 +15,7 @@
 #include "blocks/model.hpp"
 #include "core/timer.hpp"
 #include "engine/contacts.hpp"
+#include "engine/run.hpp"
 #include "io/case.hpp"
 #include "io/results.hpp"
 
@@ -35,6 +36,10 @@ class Progress {
   /// Reports `done` units so far (cheap to call every step; it rate-limits itself).
   void update(double done);
   void end();
+  /// Also reports to `listener(label, done, total, final)` (the Python bindings' callback): at begin(), at
+  /// most 10 times a second from update(), and at end() with final = true; called also when quiet.
+  using Listener = std::function<void(const std::string& label, double done, double total, bool final)>;
+  void set_listener(Listener listener) { listener_ = std::move(listener); }
 
  private:
   void print(double now, bool final);
@@ -43,6 +48,8 @@ class Progress {
   double total_ = 0, last_print_ = -1e30, start_ = 0;
   double done_ = 0;      ///< units done so far
   bool active_ = false;  ///< between begin() and end()
+  Listener listener_;
+  double last_listened_ = -1e30;  ///< wall time of the last listener call [s]
 };
 
 struct RunContext {
@@ -62,6 +69,9 @@ struct RunContext {
   std::filesystem::path restart_from{};     ///< checkpoint to continue from; empty = start afresh
   const std::atomic<bool>* stop = nullptr;  ///< raised by SIGINT / SIGTERM: checkpoint and stop
   bool interrupted = false;                 ///< set by a stage that stopped on `stop`
+  // ---- what the mechanics stage leaves for callers that read it after the stage (Python bindings) ----
+  std::optional<engine::World> world{};                 ///< the world at the end of the run, contacts installed
+  std::optional<engine::RunReport> mechanics_report{};  ///< its run report (history records)
 };
 
 using StageFunction = std::function<void(RunContext&)>;

@@ -301,6 +301,8 @@ void run_mechanics(RunContext& ctx) {
     s["bodies"] = bodies;
   }
   write_history(ctx, rep);
+  ctx.mechanics_report = std::move(rep);
+  ctx.world = std::move(world);  // the contact model moves with it (owned through a unique_ptr)
 }
 
 }  // namespace talus::app

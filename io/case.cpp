@@ -26,7 +26,9 @@ std::string stage_list() {
 
 // Reads [case] (name, stages, description) and fills c.name and c.stages.
 void read_case_table(CaseTable& root, Case& c) {
-  const std::string stem = std::filesystem::path(c.file).stem().string();
+  // The default name: the file stem, or "case" when the stem is no valid name (e.g. "<dict>").
+  std::string stem = std::filesystem::path(c.file).stem().string();
+  if (!valid_name(stem)) stem = "case";
   std::optional<CaseTable> t = root.table("case");
   std::vector<std::string> stages;
   bool stages_given = false;
@@ -52,7 +54,6 @@ void read_case_table(CaseTable& root, Case& c) {
     t->finish();
   } else {
     c.name = stem;
-    if (!valid_name(c.name)) c.name = "case";
   }
   if (!stages_given) {
     // Default: the stages whose sections the case has, in their natural order.
@@ -77,12 +78,16 @@ bool is_override_key(const std::string& key, const std::vector<std::string>& ove
 }  // namespace
 
 Case load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_case_document(parse_toml_file(path), path, overrides);
+}
+
+Case load_case_document(TomlValue document, const std::string& file, const std::vector<std::string>& overrides) {
   Case c;
-  c.file = path;
-  c.resolved = parse_toml_file(path);
+  c.file = file;
+  c.resolved = std::move(document);
   for (const auto& o : overrides) apply_override(c.resolved, o);
   try {
-    CaseTable root = CaseTable::root(c.resolved, path);
+    CaseTable root = CaseTable::root(c.resolved, file);
     const std::int64_t seed = root.integer("seed", 1, 0, std::numeric_limits<std::int64_t>::max());
     c.seed = static_cast<std::uint64_t>(seed);
     read_case_table(root, c);

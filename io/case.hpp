@@ -38,4 +38,8 @@ struct Case {
 /// InputError naming file, line and key (file "--set" for a bad override).
 Case load_case(const std::string& path, const std::vector<std::string>& overrides = {});
 
+/// load_case of a document already in memory (the Python bindings' dict), named `file` in messages; the
+/// default case name is its stem, or "case". Values without a line in a file are reported with line 0.
+Case load_case_document(TomlValue document, const std::string& file, const std::vector<std::string>& overrides = {});
+
 }  // namespace talus::io

@@ -247,7 +247,7 @@ ResultsWriter::ResultsWriter(std::filesystem::path dir, const blocks::Model& mod
 }
 
 void ResultsWriter::add_snapshot(double time, std::span<const double> centroids, std::span<const double> rotations,
-                                 const std::vector<BlockField>& fields) {
+                                 const std::vector<BlockField>& given) {
   if (!centroids.empty() && centroids.size() != 3 * blocks_)
     throw std::invalid_argument("add_snapshot: " + std::to_string(centroids.size()) + " centroid values for " +
                                 std::to_string(blocks_) + " blocks (3 per block expected)");
@@ -255,6 +255,15 @@ void ResultsWriter::add_snapshot(double time, std::span<const double> centroids,
     throw std::invalid_argument("add_snapshot: " + std::to_string(rotations.size()) + " rotation values for " +
                                 std::to_string(blocks_) + " blocks (4 per block expected)");
   if (!std::isfinite(time)) throw std::invalid_argument("add_snapshot: time is not finite");
+  // With centroids, every snapshot also holds the blocks' displacements c - c0 (ParaView colours by it).
+  std::vector<BlockField> fields = given;
+  const bool has_displacement =
+      std::any_of(given.begin(), given.end(), [](const BlockField& f) { return f.name == "displacement"; });
+  if (!centroids.empty() && !has_displacement) {
+    BlockField d{"displacement", "m", 3, std::vector<double>(3 * blocks_)};
+    for (std::size_t i = 0; i < 3 * blocks_; ++i) d.values[i] = centroids[i] - ref_centroids_[i];
+    fields.push_back(std::move(d));
+  }
   SnapshotInfo info;
   for (const BlockField& fd : fields) {
     if (!valid_field_name(fd.name))

@@ -36,8 +36,9 @@ class ResultsWriter {
   /// (3 per block) [m]; `rotations`: rotation of every block from its cut orientation as unit
   /// quaternions (w, x, y, z per block) [-]. The moved vertices are c + R (v - c0), c0 being the
   /// centroid in the cut model. Either span may be empty (= unchanged / identity). Rewrites results.h5
-  /// and results.xdmf atomically. Throws std::invalid_argument for arrays of the wrong size or bad
-  /// field names.
+  /// and results.xdmf atomically. When `centroids` are given, the snapshot also holds the field
+  /// "displacement" [m] = c - c0 of every block (unless `fields` has one). Throws std::invalid_argument for
+  /// arrays of the wrong size or bad field names.
   void add_snapshot(double time, std::span<const double> centroids, std::span<const double> rotations,
                     const std::vector<BlockField>& fields);
 

@@ -16,7 +16,7 @@ function(talus_add_test name)
   # with OMP_WAIT_POLICY=active 2.3 s (docs/performance/engine.md, "Several runs on the same cores").
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=active")
 endfunction()
-foreach(d core blocks joints contact engine keyblock flow io app cli reliability)
+foreach(d core blocks joints contact engine keyblock flow io app cli reliability python paraview)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${d}/CMakeLists.txt)
     add_subdirectory(${d})
   endif()

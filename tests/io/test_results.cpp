@@ -276,6 +276,11 @@ TEST(Results, SnapshotsMoveBlocksRigidlyAndExpandFieldsToFaces) {
   EXPECT_EQ(f.dims("snapshots/000001/face/velocity"), (h5::Dims{12, 3}));
   EXPECT_EQ(f.read_doubles("snapshots/000001/block/speed"), (std::vector<double>{2.0, 3.0}));
   EXPECT_EQ(f.attribute_string("unit", "snapshots/000001/block/velocity"), "m/s");
+  // With centroids given, the displacement c - c0 of every block is added: block 0 rose 1 m, block 1 turned
+  // in place; snapshot 0 (no centroids) has none.
+  EXPECT_EQ(f.read_doubles("snapshots/000001/block/displacement"), (std::vector<double>{0, 0, 1, 0, 0, 0}));
+  EXPECT_EQ(f.attribute_string("unit", "snapshots/000001/face/displacement"), "m");
+  EXPECT_FALSE(f.exists("snapshots/000000/block/displacement"));
   f.close();
 
   // XDMF: a temporal collection of the two snapshots; all references resolve.
@@ -284,8 +289,9 @@ TEST(Results, SnapshotsMoveBlocksRigidlyAndExpandFieldsToFaces) {
   EXPECT_NE(xml.find(R"(<Time Value="0"/>)"), std::string::npos);
   EXPECT_NE(xml.find(R"(<Time Value="0.25"/>)"), std::string::npos);
   EXPECT_NE(xml.find(R"(<Attribute Name="velocity" AttributeType="Vector" Center="Cell">)"), std::string::npos);
-  // 2 snapshot grids x (topology + geometry + 6 static attributes) + 2 fields in the second + fractures 5.
-  EXPECT_EQ(check_xdmf_against_h5(dir), 2u * 8u + 2u + 5u);
+  // 2 snapshot grids x (topology + geometry + 6 static attributes) + 3 fields in the second (speed,
+  // velocity, displacement) + fractures 5.
+  EXPECT_EQ(check_xdmf_against_h5(dir), 2u * 8u + 3u + 5u);
   fs::remove_all(dir);
 }
 
