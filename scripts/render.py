@@ -1,0 +1,132 @@
+#!/usr/bin/env pvpython
+"""Renders a Talus results file (results.xdmf) to a PNG with ParaView, for a person who just wants to look.
+
+    xvfb-run -a pvbatch scripts/render.py out/default/results.xdmf -o default.png --color joint_set
+    xvfb-run -a pvbatch scripts/render.py out/slope_planar/results.xdmf --color displacement --camera south
+
+Options: --color block | joint_set | fracture | origin | block_volume | displacement | velocity | head
+(or any other cell array of the file; vectors are coloured by magnitude), --camera iso | top | north |
+south | east | west (the side the camera looks from; iso: from the south-east, above), --time (default: the
+last snapshot), --size WxH, --fractures (draw the fracture outlines too). pvbatch needs a display:
+xvfb-run gives it one on a machine without a screen. "head" is the hydraulic head of the flow results
+(issue 24); a file without it gets an error naming the arrays it has. docs/io.md, "ParaView".
+"""
+
+import argparse
+import sys
+
+from paraview import simple as pv
+
+CAMERAS = {  # direction from the focal point to the camera, view-up
+    "iso": ((1.0, -1.0, 0.8), (0.0, 0.0, 1.0)),
+    "top": ((0.0, 0.0, 1.0), (0.0, 1.0, 0.0)),
+    "north": ((0.0, 1.0, 0.0), (0.0, 0.0, 1.0)),
+    "south": ((0.0, -1.0, 0.0), (0.0, 0.0, 1.0)),
+    "east": ((1.0, 0.0, 0.0), (0.0, 0.0, 1.0)),
+    "west": ((-1.0, 0.0, 0.0), (0.0, 0.0, 1.0)),
+}
+CATEGORICAL = {"block", "joint_set", "fracture", "origin"}  # integer tags: one colour per value
+
+
+def open_results(path):
+    """The reader of results.xdmf (ParaView's XDMF reader), its information updated."""
+    reader = pv.XDMFReader(FileNames=[path])
+    reader.UpdatePipelineInformation()
+    return reader
+
+
+def snapshot_times(reader):
+    """Times of the file's snapshots [s] (empty for a file of the cut only)."""
+    return [float(t) for t in reader.TimestepValues]
+
+
+def grid(reader, name):
+    """The block of the reader's output named `name` ("blocks" or "fractures"), as a filter."""
+    return pv.ExtractBlock(Input=reader, Selectors=["/Root/" + name])
+
+
+def cell_arrays(source):
+    """Names of the cell arrays of a filter's output."""
+    return [source.CellData[i].Name for i in range(len(source.CellData))]
+
+
+def render(path, png, color="joint_set", camera="iso", time=None, size=(1200, 900), fractures=False):
+    """Renders the blocks of results file `path` coloured by cell array `color` from camera preset
+    `camera` at `time` [s] (None: the last snapshot) into `png`. Raises ValueError for an unknown camera
+    or an array the file does not have."""
+    if camera not in CAMERAS:
+        raise ValueError(f"unknown camera '{camera}'; expected one of {', '.join(CAMERAS)}")
+    reader = open_results(path)
+    times = snapshot_times(reader)
+    t = time if time is not None else (times[-1] if times else 0.0)
+    blocks = grid(reader, "blocks")
+    blocks.UpdatePipeline(t)
+    arrays = cell_arrays(blocks)
+    if color not in arrays:
+        raise ValueError(f"{path} has no cell array '{color}' at t = {t:g} s; it has: {', '.join(arrays)}")
+    view = pv.CreateView("RenderView")
+    view.ViewSize = list(size)
+    view.ViewTime = t
+    view.OrientationAxesVisibility = 1
+    view.Background = [1.0, 1.0, 1.0]
+    try:  # ParaView >= 5.10 uses a palette unless told not to
+        view.UseColorPaletteForBackground = 0
+    except AttributeError:
+        pass
+    shown = pv.Show(blocks, view)
+    shown.Representation = "Surface With Edges"
+    shown.EdgeColor = [0.15, 0.15, 0.15]
+    pv.ColorBy(shown, ("CELLS", color, "Magnitude") if blocks.CellData[color].GetNumberOfComponents() == 3
+               else ("CELLS", color))
+    lut = pv.GetColorTransferFunction(color)
+    if color in CATEGORICAL:
+        lut.ApplyPreset("Blue Orange (divergent)" if color == "origin" else "Rainbow Uniform", True)
+    else:
+        lut.ApplyPreset("Viridis (matplotlib)", True)
+    shown.RescaleTransferFunctionToDataRange(True, False)
+    bar = pv.GetScalarBar(lut, view)
+    bar.Title = color + (" [m]" if color == "displacement" else " [m/s]" if color == "velocity" else "")
+    bar.ComponentTitle = ""
+    bar.TitleColor = bar.LabelColor = [0.1, 0.1, 0.1]
+    shown.SetScalarBarVisibility(view, True)
+    if fractures:
+        outline = pv.Show(grid(reader, "fractures"), view)
+        outline.Representation = "Wireframe"
+        outline.AmbientColor = outline.DiffuseColor = [0.6, 0.1, 0.1]
+    direction, up = CAMERAS[camera]
+    view.ResetCamera()
+    cam = view.GetActiveCamera()
+    focal = cam.GetFocalPoint()
+    cam.SetPosition(*[f + d for f, d in zip(focal, direction)])
+    cam.SetViewUp(*up)
+    view.ResetCamera()
+    cam.Dolly(1.15)
+    pv.Render(view)
+    pv.SaveScreenshot(png, view, ImageResolution=list(size))
+    pv.Delete(view)
+    return t
+
+
+def main(argv=None):
+    """Command line: see the module doc."""
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("results", help="results.xdmf of a run")
+    p.add_argument("-o", "--output", default="results.png", help="PNG to write (default results.png)")
+    p.add_argument("--color", default="joint_set", help="cell array to colour by (default joint_set)")
+    p.add_argument("--camera", default="iso", choices=sorted(CAMERAS), help="camera preset (default iso)")
+    p.add_argument("--time", type=float, default=None, help="snapshot time [s] (default: the last)")
+    p.add_argument("--size", default="1200x900", help="image size WxH in pixels (default 1200x900)")
+    p.add_argument("--fractures", action="store_true", help="draw the fracture outlines too")
+    a = p.parse_args(argv)
+    try:
+        w, h = (int(x) for x in a.size.lower().split("x"))
+        t = render(a.results, a.output, a.color, a.camera, a.time, (w, h), a.fractures)
+    except ValueError as e:
+        print(f"render.py: {e}", file=sys.stderr)
+        return 2
+    print(f"{a.output}: {a.results} at t = {t:g} s, coloured by {a.color}, camera {a.camera}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
