@@ -7,7 +7,8 @@
 #
 # TALUS_PYTHON (default: ON where pybind11 and such an interpreter are found, OFF in sanitizer builds,
 # where the module would need the sanitizer runtime preloaded into Python).
-# TALUS_PARAVIEW_TESTS (default: ON where pvbatch and xvfb-run are found).
+# TALUS_PARAVIEW_TESTS (default: ON where pvbatch and Xvfb are found; they run under
+# scripts/with-display.sh).
 
 if(NOT Python3_EXECUTABLE)
   find_program(_talus_path_python python3 NO_CACHE)
@@ -41,12 +42,12 @@ if(TALUS_PYTHON AND NOT pybind11_FOUND)
 endif()
 
 find_program(TALUS_PVBATCH pvbatch)
-find_program(TALUS_XVFB_RUN xvfb-run)
+find_program(TALUS_XVFB Xvfb)
 set(_talus_paraview_default OFF)
-if(TALUS_PVBATCH AND TALUS_XVFB_RUN AND NOT TALUS_SANITIZE)
+if(TALUS_PVBATCH AND TALUS_XVFB AND NOT TALUS_SANITIZE)
   set(_talus_paraview_default ON)
 endif()
-option(TALUS_PARAVIEW_TESTS "Test results.xdmf in ParaView (pvbatch under xvfb-run)" ${_talus_paraview_default})
+option(TALUS_PARAVIEW_TESTS "Test results.xdmf in ParaView (pvbatch on an Xvfb display)" ${_talus_paraview_default})
 
 if(TALUS_PYTHON)
   message(STATUS "Talus: Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, pybind11 ${pybind11_VERSION})")

@@ -9,6 +9,9 @@ PACKAGES=(
   libtoml11-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev # tests and benchmarks
   gnuplot-nox                                # PNG charts
+  pybind11-dev python3-pybind11 python3-dev  # the Python module talus (python/)
+  python3-numpy python3-pytest python3-h5py python3-matplotlib  # its tests and examples/python/
+  paraview python3-paraview xvfb xauth       # ParaView checks of results.xdmf (tests/paraview/, scripts/render.py)
   clang-14 libclang-rt-14-dev libomp-14-dev  # sanitizer build with the libFuzzer targets (asan preset)
 )
 

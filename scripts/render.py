@@ -1,14 +1,16 @@
 #!/usr/bin/env pvpython
 """Renders a Talus results file (results.xdmf) to a PNG with ParaView, for a person who just wants to look.
 
-    xvfb-run -a pvbatch scripts/render.py out/default/results.xdmf -o default.png --color joint_set
-    xvfb-run -a pvbatch scripts/render.py out/slope_planar/results.xdmf --color displacement --camera south
+    pvbatch scripts/render.py out/default/results.xdmf -o default.png --color joint_set
+    scripts/with-display.sh pvbatch scripts/render.py out/slope_planar/results.xdmf --color displacement
 
 Options: --color block | joint_set | fracture | origin | block_volume | displacement | velocity | head
 (or any other cell array of the file; vectors are coloured by magnitude), --camera iso | top | north |
 south | east | west (the side the camera looks from; iso: from the south-east, above), --time (default: the
-last snapshot), --size WxH, --fractures (draw the fracture outlines too). pvbatch needs a display:
-xvfb-run gives it one on a machine without a screen. "head" is the hydraulic head of the flow results
+last snapshot), --size WxH, --fractures (draw the fracture outlines too), --outer (coloured by joint_set
+or fracture only the fracture faces are drawn, so that the joints inside are seen; this draws the outer
+faces too). pvbatch needs a display:
+on a machine without a screen scripts/with-display.sh (or xvfb-run) gives it a virtual one. "head" is the hydraulic head of the flow results
 (issue 24); a file without it gets an error naming the arrays it has. docs/io.md, "ParaView".
 """
 
@@ -50,10 +52,11 @@ def cell_arrays(source):
     return [source.CellData[i].Name for i in range(len(source.CellData))]
 
 
-def render(path, png, color="joint_set", camera="iso", time=None, size=(1200, 900), fractures=False):
+def render(path, png, color="joint_set", camera="iso", time=None, size=(1200, 900), fractures=False, outer=False):
     """Renders the blocks of results file `path` coloured by cell array `color` from camera preset
-    `camera` at `time` [s] (None: the last snapshot) into `png`. Raises ValueError for an unknown camera
-    or an array the file does not have."""
+    `camera` at `time` [s] (None: the last snapshot) into `png`. Coloured by joint_set or fracture, only
+    the fracture faces are drawn unless `outer`. Raises ValueError for an unknown camera or an array the
+    file does not have. Returns the time drawn [s]."""
     if camera not in CAMERAS:
         raise ValueError(f"unknown camera '{camera}'; expected one of {', '.join(CAMERAS)}")
     reader = open_results(path)
@@ -73,17 +76,30 @@ def render(path, png, color="joint_set", camera="iso", time=None, size=(1200, 90
         view.UseColorPaletteForBackground = 0
     except AttributeError:
         pass
-    shown = pv.Show(blocks, view)
+    source = blocks
+    if color in ("joint_set", "fracture") and not outer:
+        # The outer faces carry no joint set (-1) and would hide the joints: show the fracture faces only.
+        source = pv.Threshold(Input=blocks)
+        # Set after creation: given to the constructor, ParaView's defaults for an input that already has
+        # data (the first array, its range) replace them.
+        source.Scalars = ["CELLS", color]
+        source.LowerThreshold, source.UpperThreshold = 0, 1e9
+        source.UpdatePipeline(t)
+    shown = pv.Show(source, view)
     shown.Representation = "Surface With Edges"
     shown.EdgeColor = [0.15, 0.15, 0.15]
     pv.ColorBy(shown, ("CELLS", color, "Magnitude") if blocks.CellData[color].GetNumberOfComponents() == 3
                else ("CELLS", color))
     lut = pv.GetColorTransferFunction(color)
-    if color in CATEGORICAL:
-        lut.ApplyPreset("Blue Orange (divergent)" if color == "origin" else "Rainbow Uniform", True)
+    if color in CATEGORICAL:  # one colour per integer value
+        lo, hi = source.CellData[color].GetRange()
+        lut.ApplyPreset("Rainbow Uniform", True)
+        lut.Discretize = 1
+        lut.NumberOfTableValues = int(hi - lo) + 1
+        lut.RescaleTransferFunction(lo - 0.5, hi + 0.5)
     else:
         lut.ApplyPreset("Viridis (matplotlib)", True)
-    shown.RescaleTransferFunctionToDataRange(True, False)
+        shown.RescaleTransferFunctionToDataRange(True, False)
     bar = pv.GetScalarBar(lut, view)
     bar.Title = color + (" [m]" if color == "displacement" else " [m/s]" if color == "velocity" else "")
     bar.ComponentTitle = ""
@@ -117,10 +133,11 @@ def main(argv=None):
     p.add_argument("--time", type=float, default=None, help="snapshot time [s] (default: the last)")
     p.add_argument("--size", default="1200x900", help="image size WxH in pixels (default 1200x900)")
     p.add_argument("--fractures", action="store_true", help="draw the fracture outlines too")
+    p.add_argument("--outer", action="store_true", help="with --color joint_set or fracture: draw the outer faces too")
     a = p.parse_args(argv)
     try:
         w, h = (int(x) for x in a.size.lower().split("x"))
-        t = render(a.results, a.output, a.color, a.camera, a.time, (w, h), a.fractures)
+        t = render(a.results, a.output, a.color, a.camera, a.time, (w, h), a.fractures, a.outer)
     except ValueError as e:
         print(f"render.py: {e}", file=sys.stderr)
         return 2

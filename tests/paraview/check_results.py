@@ -1,7 +1,7 @@
-"""Opens a results.xdmf in ParaView (pvbatch, under xvfb-run), checks the cell and point counts and every
+"""Opens a results.xdmf in ParaView (pvbatch, on a virtual display), checks the cell and point counts and every
 array against the run's summary.json, and renders a PNG of it with scripts/render.py.
 
-    xvfb-run -a pvbatch tests/paraview/check_results.py OUT_DIR PNG [--color ARRAY] [--camera PRESET]
+    scripts/with-display.sh pvbatch tests/paraview/check_results.py OUT_DIR PNG [--color ARRAY] [--camera PRESET]
 
 OUT_DIR holds results.xdmf, results.h5 and summary.json of one `talus run`. Every cell array of the file
 must have a check here (an array without one fails the test), so a new field (the flow results of issue

@@ -19,3 +19,11 @@ foreach(t ${_talus_py_tests})
   set_tests_properties(python.${name} PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${TALUS_PYTHON_DIR};TALUS_SOURCE_DIR=${PROJECT_SOURCE_DIR};TALUS_EXE=$<TARGET_FILE:talus>;OMP_WAIT_POLICY=active")
 endforeach()
+# The Python examples double as tests (each asserts what it shows), in their quick form.
+foreach(example friction_sweep dfn_seed_sweep)
+  add_test(NAME python.example.${example}
+    COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/${example}.py --quick
+            --out ${CMAKE_CURRENT_BINARY_DIR}/example_${example})
+  set_tests_properties(python.example.${example} PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${TALUS_PYTHON_DIR};OMP_WAIT_POLICY=active")
+endforeach()
