@@ -2,7 +2,8 @@
 # Quick start 2/2 (and CI, through .ci/run): installs the packages, builds the release preset into
 # build/ and runs every test; builds the asan preset (AddressSanitizer + UBSan, no benchmarks) and runs
 # every test again; runs each libFuzzer target for 10,000 inputs (seed 1, reproducible) from its committed
-# seeds; installs Talus to a temporary prefix and builds and runs examples/ against it.
+# seeds; installs Talus to a temporary prefix and builds and runs examples/ against it, and imports the
+# installed Python package.
 #   TALUS_SKIP_ASAN=1  skip the sanitizer build and the fuzzers (local use; CI runs everything)
 #   TALUS_FUZZ_STRICT=1  new fuzzing findings fail the run (default: reported, inputs kept)
 #   TALUS_FUZZ_RUNS=N, TALUS_FUZZ_SEED=S, TALUS_FUZZ_SECONDS=T  fuzz inputs per target (10000), libFuzzer
@@ -49,5 +50,11 @@ cmake --install build --prefix "$prefix/usr"
 cmake -S examples -B "$prefix/build-example" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix/usr"
 cmake --build "$prefix/build-example" -j "$jobs"
 "$prefix/build-example/box_mass_properties"
+# The installed Python package imports and runs a case (when the build made it: TALUS_PYTHON).
+module=$(find "$prefix/usr" -name '_talus*.so' -print -quit)
+if [ -n "$module" ]; then
+  PYTHONPATH="$(dirname "$(dirname "$module")")" /usr/bin/python3 -c \
+    "import talus; r = talus.run('cases/keyblock/slope_screen.toml', out='$prefix/py', threads=1, progress=False); print('installed talus', talus.__version__, r.summary['status'])"
+fi
 
 step "all tests passed"
