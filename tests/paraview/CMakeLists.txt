@@ -32,6 +32,3 @@ add_test(NAME paraview.render_unknown_array
           -o ${_out}/none.png --color head)
 set_tests_properties(paraview.render_unknown_array PROPERTIES FIXTURES_REQUIRED paraview_cut TIMEOUT 300
   PASS_REGULAR_EXPRESSION "has no cell array 'head' at t = 0 s; it has: block, block_volume, fracture")
-# One ParaView test at a time: X servers started together on a loaded machine refuse connections now and
-# then (scripts/with-display.sh retries those).
-set_tests_properties(paraview.cut paraview.mechanics paraview.render_unknown_array PROPERTIES RESOURCE_LOCK xvfb)
