@@ -120,7 +120,9 @@ class Run {
       throw;
     }
     done_.push_back(name);
-    finish("ok", "");
+    const std::string callback_error = bridge.error();
+    finish(callback_error.empty() ? "ok" : "error",
+           callback_error.empty() ? "" : "the progress callback raised " + callback_error);
     warn_new();
     bridge.rethrow();
   }
@@ -212,7 +214,7 @@ Ctrl-C.)doc")
             return r.summary();
           },
           R"doc(
-Runs the case's stages that have not run yet, in order (as `talus run`). Returns self's summary.)doc")
+Runs the case's stages that have not run yet, in order (as `talus run`); returns the summary dict.)doc")
       .def_property_readonly("summary", &Run::summary, R"doc(
 The summary so far as a dict (docs/summary.md): the keys summary.json has, command 'python'.)doc")
       .def_property_readonly("stages_done", &Run::stages_done, "Stages run so far, in order.")

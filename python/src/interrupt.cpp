@@ -81,6 +81,8 @@ void ProgressBridge::rethrow() {
   throw e;
 }
 
+std::string ProgressBridge::error() const { return error_ ? std::string(error_->what()) : std::string(); }
+
 void raise_keyboard_interrupt(const std::string& message) {
   PyErr_SetString(PyExc_KeyboardInterrupt, message.c_str());
   throw py::error_already_set();

@@ -56,6 +56,8 @@ class ProgressBridge {
   ProgressBridge(const ProgressBridge&) = delete;
   ProgressBridge& operator=(const ProgressBridge&) = delete;
   void rethrow();
+  /// The error the callback raised, as text ("" if none).
+  std::string error() const;
 
  private:
   app::Progress& progress_;

@@ -17,7 +17,7 @@ foreach(t ${_talus_py_tests})
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   # OMP_WAIT_POLICY=active: see tests/CMakeLists.txt (two OpenMP runs at once on two cores).
   set_tests_properties(python.${name} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${TALUS_PYTHON_DIR};TALUS_SOURCE_DIR=${PROJECT_SOURCE_DIR};TALUS_EXE=$<TARGET_FILE:talus>;OMP_WAIT_POLICY=active")
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${TALUS_PYTHON_DIR};TALUS_SOURCE_DIR=${PROJECT_SOURCE_DIR};TALUS_EXE=$<TARGET_FILE:talus>;OMP_WAIT_POLICY=active")
 endforeach()
 # The Python examples double as tests (each asserts what it shows), in their quick form.
 foreach(example friction_sweep dfn_seed_sweep)
@@ -25,5 +25,5 @@ foreach(example friction_sweep dfn_seed_sweep)
     COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/${example}.py --quick
             --out ${CMAKE_CURRENT_BINARY_DIR}/example_${example})
   set_tests_properties(python.example.${example} PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${TALUS_PYTHON_DIR};OMP_WAIT_POLICY=active")
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${TALUS_PYTHON_DIR};OMP_WAIT_POLICY=active")
 endforeach()

@@ -72,6 +72,7 @@ def test_callback_exception_stops_the_run_and_propagates(tmp_path):
         run.run()
     assert run.summary["mechanics"]["stop_reason"] == "interrupted"
     assert run.summary["mechanics"]["steps"] < 2000
+    assert run.summary["status"] == "error" and "enough" in run.summary["error"]
 
 
 def test_gil_is_released_while_a_stage_runs(tmp_path):
