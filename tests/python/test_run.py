@@ -159,7 +159,7 @@ def test_keyblock_stage_matches_the_cli(tmp_path):
 def test_bad_stage_and_rerun_are_input_errors(tmp_path):
     run = talus.Run(talus.load_case(SCREEN), out=tmp_path, threads=1, progress=False)
     with pytest.raises(talus.InputError) as err:
-        run.run_stage("flow")
+        run.run_stage("no_such_stage")
     assert err.value.key == "case.stages" and err.value.file == SCREEN
     run.run_stage("cut")
     with pytest.raises(talus.InputError, match="already ran"):
