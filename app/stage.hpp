@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -18,6 +19,11 @@
 #include "engine/run.hpp"
 #include "io/case.hpp"
 #include "io/results.hpp"
+
+namespace talus::flow {
+struct FlowRun;
+struct FlowSettings;
+}  // namespace talus::flow
 
 namespace talus::app {
 
@@ -72,6 +78,9 @@ struct RunContext {
   // ---- what the mechanics stage leaves for callers that read it after the stage (Python bindings) ----
   std::optional<engine::World> world{};                 ///< the world at the end of the run, contacts installed
   std::optional<engine::RunReport> mechanics_report{};  ///< its run report (history records)
+  /// What the flow stage leaves (not with [flow.study]): network, discretisation and solution on the
+  /// case's apertures.
+  std::shared_ptr<const flow::FlowRun> flow{};
 };
 
 using StageFunction = std::function<void(RunContext&)>;
@@ -84,6 +93,8 @@ void run_cut(RunContext& ctx);
 void run_keyblock(RunContext& ctx);
 void run_mechanics(RunContext& ctx);
 void run_flow(RunContext& ctx);
+/// The `flow` summary keys (docs/summary/flow.md) of run `r` under settings `s`, timings included.
+nlohmann::json flow_summary(const flow::FlowRun& r, const flow::FlowSettings& s);
 /// The contact settings of the mechanics stage for case `c`: [contact], [joint] and the contact keys of
 /// [mechanics]; for a cut `model` (else nullptr) one joint law per fracture, the joint set's strength
 /// overrides over [joint] (docs/engine.md, "Laws per joint set and rock bridges").

@@ -4,6 +4,7 @@
 /// (flow.h5 / flow.xdmf when the cut stage wrote the block results), flow_network.png, and the `flow`
 /// summary keys (docs/summary/flow.md). Wall time: timing.flow_s.
 #include <algorithm>
+#include <memory>
 
 #include "app/stage.hpp"
 #include "blocks/cutter.hpp"
@@ -159,19 +160,8 @@ void run_study(RunContext& ctx) {
 
 }  // namespace
 
-void run_flow(RunContext& ctx) {
-  const io::Case& c = ctx.kase;
-  const flow::FlowSettings& s = c.flow;
-  if (!s.present) throw InputError(c.file, 0, "flow", "stage 'flow' needs a [flow] section");
-  if (s.study.present) return run_study(ctx);
-  ctx.progress.begin("flow", 0);
-  const std::vector<blocks::Fracture> fractures =
-      ctx.model ? ctx.model->fractures : blocks::generate_fractures(c.model, c.seed);
-  flow::FlowRun r = flow::run_flow(fractures, c.model.domain.min, c.model.domain.max, s, c.seed);
-  ctx.progress.end();
-  const flow::Fluid fluid{s.viscosity, s.density, s.gravity};
-
-  json& f = ctx.summary["flow"];
+json flow_summary(const flow::FlowRun& r, const flow::FlowSettings& s) {
+  json f;
   f["discretisation"] = s.discretisation;
   f["solver"] = r.solver;
   f["network"] = network_keys(r.network);
@@ -210,14 +200,33 @@ void run_flow(RunContext& ctx) {
   f["timing"] = {
       {"network_s", r.network_s},         {"discretise_s", r.discretise_s},         {"solve_s", r.solve_s},
       {"network_cpu_s", r.network_cpu_s}, {"discretise_cpu_s", r.discretise_cpu_s}, {"solve_cpu_s", r.solve_cpu_s}};
-  for (const std::string& w : r.warnings) io::add_warning(ctx.summary, "flow: " + w);
+  return f;
+}
+
+void run_flow(RunContext& ctx) {
+  const io::Case& c = ctx.kase;
+  const flow::FlowSettings& s = c.flow;
+  if (!s.present) throw InputError(c.file, 0, "flow", "stage 'flow' needs a [flow] section");
+  if (s.study.present) return run_study(ctx);
+  ctx.progress.begin("flow", 0);
+  const std::vector<blocks::Fracture> fractures =
+      ctx.model ? ctx.model->fractures : blocks::generate_fractures(c.model, c.seed);
+  auto r =
+      std::make_shared<flow::FlowRun>(flow::run_flow(fractures, c.model.domain.min, c.model.domain.max, s, c.seed));
+  ctx.progress.end();
+  const flow::Fluid fluid{s.viscosity, s.density, s.gravity};
+
+  json& f = ctx.summary["flow"];
+  f = flow_summary(*r, s);
+  for (const std::string& w : r->warnings) io::add_warning(ctx.summary, "flow: " + w);
 
   const std::string stem = ctx.results ? "flow" : "results";
   Stopwatch write;
-  io::write_flow_results(ctx.out_dir, stem, r, fluid, c.name);
+  io::write_flow_results(ctx.out_dir, stem, *r, fluid, c.name);
   f["results"] = stem + ".xdmf";
-  if (auto w = io::write_network_png(r, ctx.out_dir / "flow_network.png")) io::add_warning(ctx.summary, *w);
+  if (auto w = io::write_network_png(*r, ctx.out_dir / "flow_network.png")) io::add_warning(ctx.summary, *w);
   ctx.times.add("flow_write", write.seconds());
+  ctx.flow = std::move(r);
 }
 
 }  // namespace talus::app

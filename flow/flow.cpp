@@ -37,12 +37,20 @@ std::vector<double> element_transmissivity(const Discretisation& d, std::span<co
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
                                        const Fluid& fluid, const std::string& solver, double tolerance,
                                        int max_iterations) {
+  FlowSystem sys(d, tensor_boundary(d, net).fixed, make_solver(solver, tolerance, max_iterations));
+  sys.set_transmissivity(t);
+  return permeability_tensor(sys, d, net, fluid);
+}
+
+Boundary tensor_boundary(const Discretisation& d, const Network& net) {
+  return linear_boundary(d, Vec3::UnitX(), 0.5 * (net.lo + net.hi));
+}
+
+PermeabilityTensor permeability_tensor(FlowSystem& sys, const Discretisation& d, const Network& net,
+                                       const Fluid& fluid) {
   PermeabilityTensor k;
   const Vec3 centre = 0.5 * (net.lo + net.hi);
   const double volume = (net.hi - net.lo).prod();
-  Boundary first = linear_boundary(d, Vec3::UnitX(), centre);
-  FlowSystem sys(d, first.fixed, make_solver(solver, tolerance, max_iterations));
-  sys.set_transmissivity(t);
   double imbalance[3] = {0, 0, 0}, largest_inflow = 0;
   for (int g = 0; g < 3; ++g) {
     // -grad h = e_g: head falls along axis g.
@@ -64,7 +72,7 @@ PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const 
   }
   k.unknowns = sys.unknowns();
   for (double x : imbalance) k.balance_error = std::max(k.balance_error, largest_inflow > 0 ? x / largest_inflow : 0.0);
-  check_balance(k.balance_error, solver, "the tensor solves", nullptr);
+  check_balance(k.balance_error, sys.solver().name(), "the tensor solves", nullptr);
   k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
   k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
   const double norm = k.permeability.norm();
@@ -100,6 +108,30 @@ std::vector<double> element_flux(const Discretisation& d, std::span<const double
   return out;
 }
 
+HeadSolution solve_faces(FlowSystem& sys, const Boundary& b, bool percolates, std::array<double, 6>& face_inflow,
+                         std::vector<std::string>& warnings) {
+  HeadSolution h = sys.solve(b.head);
+  face_inflow.fill(0.0);
+  if (percolates) {
+    for (std::size_t i = 0; i < b.face.size(); ++i)
+      if (b.face[i] >= 0) face_inflow[b.face[i]] += h.reaction[i];
+  } else {  // no path between different heads: the exact answer is no flow
+    std::fill(h.flux.begin(), h.flux.end(), 0.0);
+    std::fill(h.reaction.begin(), h.reaction.end(), 0.0);
+  }
+  // Inflow, outflow and balance from the net flow through each face (local re-entry at a face nets out).
+  double in = 0, out = 0, net = 0;
+  for (double q : face_inflow) {
+    if (q > 0) in += q;
+    else out -= q;
+    net += q;
+  }
+  h.inflow = in, h.outflow = out;
+  h.balance_error = in > 0 ? std::abs(net) / in : 0.0;
+  check_balance(h.balance_error, sys.solver().name(), "the face solve", &warnings);
+  return h;
+}
+
 std::uint8_t condition_faces(const FlowSettings& s) {
   std::uint8_t bits = s.tensor ? 0x3F : 0;
   for (const FaceCondition& f : s.boundary) bits |= std::uint8_t(1u << int(f.face));
@@ -125,18 +157,6 @@ long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces,
   for (std::size_t i = 0; i < d.nodes(); ++i)
     if (!active[i] && !b.fixed[i]) b.fixed[i] = 1, b.head[i] = 0.0, ++n;
   return n;
-}
-
-/// Inflow, outflow and balance from the net flow through each face (local re-entry at a face nets out).
-void face_totals(FlowRun& r) {
-  double in = 0, out = 0, net = 0;
-  for (double q : r.face_inflow) {
-    if (q > 0) in += q;
-    else out -= q;
-    net += q;
-  }
-  r.faces->inflow = in, r.faces->outflow = out;
-  r.faces->balance_error = in > 0 ? std::abs(net) / in : 0.0;
 }
 
 /// Does some cluster touch two faces whose heads differ? Face heads: the value, or for a pressure the
@@ -207,21 +227,13 @@ FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo,
     r.inactive_nodes = deactivate(r.disc, r.network, bc, r.boundary, t);
     FlowSystem sys(r.disc, r.boundary.fixed, make_solver(r.solver, s.tolerance, s.max_iterations));
     sys.set_transmissivity(t);
-    r.faces = sys.solve(r.boundary.head);
+    r.percolates = percolates(r.network, s);
+    r.faces = solve_faces(sys, r.boundary, r.percolates, r.face_inflow, r.warnings);
     r.unknowns = sys.unknowns();
     r.system_bytes = sys.memory_bytes();
-    for (std::size_t i = 0; i < r.disc.nodes(); ++i)
-      if (r.boundary.face[i] >= 0) r.face_inflow[r.boundary.face[i]] += r.faces->reaction[i];
-    r.percolates = percolates(r.network, s);
-    if (!r.percolates) {  // no path between different heads: the exact answer is no flow
-      std::fill(r.face_inflow.begin(), r.face_inflow.end(), 0.0);
-      std::fill(r.faces->flux.begin(), r.faces->flux.end(), 0.0);
-      std::fill(r.faces->reaction.begin(), r.faces->reaction.end(), 0.0);
+    if (!r.percolates)
       r.warnings.push_back("no flow: no cluster of the network connects faces of different head (" +
                            std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
-    }
-    face_totals(r);
-    check_balance(r.faces->balance_error, r.solver, "the face solve", &r.warnings);
   }
   if (s.tensor)
     r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance, s.max_iterations);

@@ -58,6 +58,19 @@ struct PermeabilityTensor {
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
                                        const Fluid& fluid, const std::string& solver, double tolerance,
                                        int max_iterations);
+/// The fixed nodes of the tensor solves (every node on a box face); build the FlowSystem of the tensor on
+/// its `fixed`.
+Boundary tensor_boundary(const Discretisation& d, const Network& net);
+/// The three gradients on `sys`, built on tensor_boundary(d, net).fixed with its transmissivity set: a
+/// re-solve with new apertures is sys.set_transmissivity(t) and this call (no new analysis).
+PermeabilityTensor permeability_tensor(FlowSystem& sys, const Discretisation& d, const Network& net,
+                                       const Fluid& fluid);
+
+/// The face solve on `sys` (built on b.fixed, transmissivity set) with the heads of `b`: heads, reactions,
+/// the net flow entering through each face (`face_inflow`), inflow, outflow and balance error (a warning
+/// into `warnings` above 1e-7, NumericalError above 1e-3). `percolates` false: the exact answer, no flow.
+HeadSolution solve_faces(FlowSystem& sys, const Boundary& b, bool percolates, std::array<double, 6>& face_inflow,
+                         std::vector<std::string>& warnings);
 
 /// Per element: Darcy flux per unit width -T grad h in 3D [m^2/s] for triangles (3 values); flow rate
 /// along the pipe [m^3/s] for pipes (1 value).

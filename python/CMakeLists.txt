@@ -8,7 +8,7 @@ set(TALUS_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "build-tree PYT
 # Talus libraries) and no stripping.
 pybind11_add_module(talus_python MODULE NO_EXTRAS
   src/module.cpp src/convert.cpp src/interrupt.cpp src/bind_io.cpp src/bind_blocks.cpp src/bind_engine.cpp
-  src/bind_app.cpp)
+  src/bind_flow.cpp src/bind_app.cpp)
 target_link_libraries(talus_python PRIVATE talus_app talus_options)
 set_target_properties(talus_python PROPERTIES OUTPUT_NAME _talus LIBRARY_OUTPUT_DIRECTORY ${TALUS_PYTHON_DIR}/talus)
 

@@ -85,6 +85,12 @@ class Run {
   const app::RunContext& context() const { return *ctx_; }
   const fs::path& summary_path() const { return summary_path_; }
   bool was_interrupted() const { return ctx_->interrupted || status_ == "interrupted"; }
+  /// FlowResults of the flow stage, made once (its re-solves share one set of systems), else None.
+  py::object flow() {
+    if (!ctx_->flow) return py::none();
+    if (flow_.is_none()) flow_ = flow_results(ctx_->flow, kase_->flow);
+    return flow_;
+  }
 
  private:
   static std::string join(const std::vector<std::string>& v) {
@@ -177,6 +183,7 @@ class Run {
   std::string status_ = "ok";
   Stopwatch total_;
   std::size_t warnings_seen_ = 0;
+  py::object flow_ = py::none();
 };
 
 }  // namespace
@@ -186,7 +193,8 @@ void bind_app(py::module_& m) {
 The stages of `talus run` on one case, in this process: each stage adds its keys to the summary, writes
 its results into `out` (results.h5/.xdmf, CSV, charts, summary.json after every stage, as the CLI
 writes them) and leaves its data for Python: Run.model after 'cut', Run.world and Run.report after
-'mechanics', Run.keyblock after 'keyblock'. The GIL is released while a stage runs.
+'mechanics', Run.keyblock after 'keyblock', Run.flow after 'flow'. The GIL is released while a stage
+runs.
 
 Ctrl-C during 'mechanics' stops the run after a checkpoint (`checkpoint`, default out/checkpoint.h5)
 and raises KeyboardInterrupt naming it; Run(case, restart=that file) continues it. A second Ctrl-C ends
@@ -204,8 +212,8 @@ steps between checkpoints (0: only on Ctrl-C); checkpoint: its file; restart: a 
 from. write_summary: write out/summary.json after every stage. Raises InputError for restart or
 checkpoint_every without a 'mechanics' stage.)doc")
       .def("run_stage", &Run::run_stage, py::arg("name"), R"doc(
-Runs one stage ('cut', 'keyblock' or 'mechanics'), whether or not the case lists it; each stage runs at
-most once per Run. Raises InputError (with file, line, key), NumericalError, or KeyboardInterrupt after
+Runs one stage ('cut', 'keyblock', 'mechanics' or 'flow'), whether or not the case lists it; each stage
+runs at most once per Run ('flow' after 'cut' uses the cut model's fractures). Raises InputError (with file, line, key), NumericalError, or KeyboardInterrupt after
 Ctrl-C.)doc")
       .def(
           "run",
@@ -254,6 +262,9 @@ The summary so far as a dict (docs/summary.md): the keys summary.json has, comma
             return report_dict(*r.context().mechanics_report);
           },
           "The mechanics run report (World.run's dict with the history arrays) after 'mechanics', else None.")
+      .def_property_readonly("flow", &Run::flow, R"doc(
+The FlowResults of the 'flow' stage (network, mesh or graph, heads, fluxes, tensor; views of the stage's
+arrays, no copy), else None (also after a [flow.study], whose table is out/flow_study.csv).)doc")
       .def("__repr__", [](const Run& r) {
         std::string s;
         for (const auto& x : r.stages_done()) s += (s.empty() ? "" : ", ") + x;

@@ -10,5 +10,6 @@ PYBIND11_MODULE(_talus, m) {
   bind_io(m);
   bind_blocks(m);
   bind_engine(m);
+  bind_flow(m);
   bind_app(m);
 }

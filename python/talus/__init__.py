@@ -6,6 +6,7 @@
     summary = run.run()                      # the stages of `talus run`, in this process
     run.model[0].vertices                    # numpy view of block 0's vertices [m]
     run.world.displacements                  # (B, 3) [m]
+    talus.flow(talus.load_case("cases/flow/snow_three_sets.toml")).tensor.principal   # [m^2]
 
 Reference: docs/python.md. The C++ core is the extension talus._talus; this package re-exports it and
 adds what is easier in Python (key-block tables, loading from a path or a dict).
@@ -17,12 +18,16 @@ import os
 from typing import Any, Mapping, Optional, Sequence, Union
 
 from ._talus import (  # noqa: F401  (re-exported)
+    BOX_FACES,
     CONTACT_TYPES,
     Body,
     Case,
+    FlowNetwork,
+    FlowResults,
     InputError,
     Model,
     NumericalError,
+    PermeabilityTensor,
     Polyhedron,
     Run,
     SubContacts,
@@ -31,15 +36,16 @@ from ._talus import (  # noqa: F401  (re-exported)
     World,
     __version__,
     cut,
+    flow,
 )
 from ._keyblock import KeyblockResults
 
 Overrides = Union[None, Sequence[str], Mapping[str, Any]]
 
 __all__ = [
-    "CONTACT_TYPES", "Body", "Case", "InputError", "KeyblockResults", "Model", "NumericalError",
-    "Polyhedron", "Run", "SubContacts", "TalusError", "TalusWarning", "World", "__version__", "cut",
-    "keyblock_results", "load_case", "run",
+    "BOX_FACES", "CONTACT_TYPES", "Body", "Case", "FlowNetwork", "FlowResults", "InputError", "KeyblockResults",
+    "Model", "NumericalError", "PermeabilityTensor", "Polyhedron", "Run", "SubContacts", "TalusError",
+    "TalusWarning", "World", "__version__", "cut", "flow", "keyblock_results", "load_case", "run",
 ]
 
 

@@ -10,6 +10,7 @@ import numpy.typing as npt
 
 __version__: str
 CONTACT_TYPES: Tuple[str, ...]
+BOX_FACES: Tuple[str, ...]  # 'x-', 'x+', 'y-', 'y+', 'z-', 'z+': index f = bit f of the face masks
 
 Overrides = Union[None, Sequence[str], Mapping[str, Any]]
 PathLike = Union[str, "os.PathLike[str]"]
@@ -184,6 +185,129 @@ class World:
     def local_shape(self, body: int) -> Polyhedron: ...
     def state_hash(self) -> int: ...
 
+# ---- flow (docs/python.md, "Flow results"): N nodes, M elements, F network fractures, C couplings ----
+class FlowNetwork:
+    def __len__(self) -> int: ...
+    @property
+    def fractures(self) -> Dict[str, Any]: ...  # source, patch, joint_set, cluster, faces, area [m^2], radius [m], normal, origin [m], u, v, polygon
+    @property
+    def traces(self) -> Dict[str, Array]: ...  # a, b, face, p (T, 3) [m], q (T, 3) [m], length [m]
+    @property
+    def clusters(self) -> List[npt.NDArray[np.int32]]: ...
+    @property
+    def cluster_faces(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def counts(self) -> Dict[str, Any]: ...  # the summary's flow.network keys
+    @property
+    def intersections(self) -> int: ...
+    @property
+    def lo(self) -> npt.NDArray[np.float64]: ...  # (3,) [m]
+    @property
+    def hi(self) -> npt.NDArray[np.float64]: ...  # (3,) [m]
+    @property
+    def tolerance(self) -> float: ...  # [m]
+
+class PermeabilityTensor:
+    @property
+    def permeability(self) -> npt.NDArray[np.float64]: ...  # (3, 3) [m^2]
+    @property
+    def symmetric(self) -> npt.NDArray[np.float64]: ...  # (3, 3) [m^2]
+    @property
+    def conductivity(self) -> npt.NDArray[np.float64]: ...  # (3, 3) [m/s]
+    @property
+    def asymmetry(self) -> float: ...  # [-]
+    @property
+    def principal(self) -> npt.NDArray[np.float64]: ...  # (3,) [m^2], largest first
+    @property
+    def directions(self) -> npt.NDArray[np.float64]: ...  # (3, 3) unit eigenvectors as columns
+    @property
+    def face_outflow(self) -> npt.NDArray[np.float64]: ...  # (3, 6) [m^3/s]
+    @property
+    def balance_error(self) -> float: ...  # [-]
+    @property
+    def unknowns(self) -> int: ...
+    @property
+    def reports(self) -> List[Dict[str, Any]]: ...
+    @property
+    def heads(self) -> List[npt.NDArray[np.float64]]: ...  # three (N,) [m]
+
+class FlowResults:
+    @property
+    def discretisation(self) -> str: ...  # 'mesh' or 'graph'
+    @property
+    def network(self) -> FlowNetwork: ...
+    @property
+    def nodes(self) -> npt.NDArray[np.float64]: ...  # (N, 3) [m]
+    @property
+    def node_faces(self) -> npt.NDArray[np.uint8]: ...  # (N,) face bits
+    @property
+    def elements(self) -> npt.NDArray[np.int32]: ...  # (M, 3) triangles or (M, 2) pipes
+    @property
+    def element_fracture(self) -> npt.NDArray[np.int32]: ...  # (M,) network fracture
+    @property
+    def element_source(self) -> npt.NDArray[np.int32]: ...  # (M,) source fracture id
+    @property
+    def element_size(self) -> npt.NDArray[np.float64]: ...  # (M,) area [m^2] or pipe width [m]
+    @property
+    def couplings(self) -> Dict[str, Array]: ...  # i, j, element (C,) int32; g (C,) [-]
+    @property
+    def mesh_quality(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def fixed(self) -> Optional[npt.NDArray[np.bool_]]: ...  # (N,)
+    @property
+    def boundary_face(self) -> Optional[npt.NDArray[np.int32]]: ...  # (N,), -1 free
+    @property
+    def head(self) -> Optional[npt.NDArray[np.float64]]: ...  # (N,) [m]
+    @property
+    def reaction(self) -> Optional[npt.NDArray[np.float64]]: ...  # (N,) [m^3/s]
+    @property
+    def coupling_flux(self) -> Optional[npt.NDArray[np.float64]]: ...  # (C,) [m^3/s]
+    @property
+    def pressure(self) -> Optional[npt.NDArray[np.float64]]: ...  # (N,) [Pa]
+    @property
+    def flux(self) -> Optional[npt.NDArray[np.float64]]: ...  # (M, 3) [m^2/s] or (M,) [m^3/s]
+    @property
+    def velocity(self) -> Optional[npt.NDArray[np.float64]]: ...  # (M, 3) or (M,) [m/s]
+    def flux_for(self, head: ArrayLike) -> npt.NDArray[np.float64]: ...
+    def velocity_for(self, head: ArrayLike) -> npt.NDArray[np.float64]: ...
+    @property
+    def hydraulic_aperture(self) -> npt.NDArray[np.float64]: ...  # (F,) [m]
+    @property
+    def mechanical_aperture(self) -> npt.NDArray[np.float64]: ...  # (F,) [m]
+    @property
+    def aperture(self) -> npt.NDArray[np.float64]: ...  # (M,) [m]
+    @property
+    def transmissivity(self) -> npt.NDArray[np.float64]: ...  # (M,) [m^2/s]
+    @property
+    def inflow(self) -> Optional[float]: ...  # [m^3/s]
+    @property
+    def outflow(self) -> Optional[float]: ...  # [m^3/s]
+    @property
+    def balance_error(self) -> Optional[float]: ...  # [-]
+    @property
+    def face_inflow(self) -> Optional[Dict[str, float]]: ...  # [m^3/s]
+    @property
+    def percolates(self) -> bool: ...
+    @property
+    def inactive_nodes(self) -> int: ...
+    @property
+    def unknowns(self) -> int: ...
+    @property
+    def memory_bytes(self) -> int: ...
+    @property
+    def solver(self) -> Dict[str, Any]: ...
+    @property
+    def tensor(self) -> Optional[PermeabilityTensor]: ...
+    @property
+    def timing(self) -> Dict[str, float]: ...  # [s]
+    @property
+    def warnings(self) -> List[str]: ...
+    @property
+    def fluid(self) -> Dict[str, float]: ...  # viscosity [Pa s], density [kg/m^3], gravity [m/s^2]
+    def resolve(self, aperture: Union[float, ArrayLike], tensor: Optional[bool] = None) -> FlowResults: ...
+
+def flow(case: Case, model: Optional[Model] = None) -> FlowResults: ...
+
 class KeyblockResults:
     mode: str
     planes: Dict[str, Array]
@@ -220,6 +344,8 @@ class Run:
     def report(self) -> Optional[Dict[str, Any]]: ...
     @property
     def keyblock(self) -> Optional[KeyblockResults]: ...
+    @property
+    def flow(self) -> Optional[FlowResults]: ...
 
 def load_case(source: Union[PathLike, Mapping[str, Any]], overrides: Overrides = None) -> Case: ...
 def run(source: Union[Case, PathLike, Mapping[str, Any]], overrides: Overrides = None, **options: Any) -> Run: ...
