@@ -3,7 +3,7 @@
 /// engine/contacts.hpp): an allocation of kHugePageThreshold bytes or more is aligned to 2 MiB and advised
 /// as transparent huge pages before its first touch (Linux madvise(MADV_HUGEPAGE)), so that the law pass
 /// walks a few hundred pages instead of tens of thousands of 4 KiB pages and their TLB misses
-/// (docs/performance/engine.md, "Session 10"). Where the kernel's THP setting is "never", or elsewhere than
+/// (docs/engine.md, "Sub-contact storage"). Where the kernel's THP setting is "never", or elsewhere than
 /// Linux, it is a plain aligned allocation. Smaller allocations go to std::allocator.
 #include <cstddef>
 #include <cstdlib>

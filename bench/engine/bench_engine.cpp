@@ -135,8 +135,8 @@ BENCHMARK(CubeBed)->Args({20, 20, 25, 27, 0, 300})->Unit(benchmark::kMillisecond
 // 100 timed steps.
 BENCHMARK(RockMass)->Args({22, 0, 10})->Args({22, 1000, 10})->Unit(benchmark::kMillisecond)->Iterations(100);
 
-// The host in the output's context: the VM's host has changed between sessions (a Zen 3 ran 2.6-2.9x slower
-// than a Zen 5, docs/performance.md), so a figure names its CPU and the kernel widths it ran.
+// The host in the output's context: the same code runs 2.6-2.9x faster on a Zen 5 than on a Zen 3
+// (docs/performance/engine.md), so a figure names its CPU and the kernel widths it ran.
 void add_host_context() {
   std::ifstream cpuinfo("/proc/cpuinfo");
   std::string line, name, family, model;

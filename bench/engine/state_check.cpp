@@ -1,5 +1,5 @@
 // Bitwise fingerprint of a few engine runs, for A/B checks of changes that must not change results
-// (docs/performance/engine.md, "Session 3"). Each scene runs a fixed number of steps and prints the world
+// (docs/performance/engine.md, "Commands"). Each scene runs a fixed number of steps and prints the world
 // state hash (World::state_hash), a hash of the complete exported contact state (ContactModel::export_state:
 // every sub-contact array with its joint history, keep/fresh flags, previous normals, detection poses) and
 // the energy ledger in hexadecimal floating point. Two builds give the same results iff the lines match.
@@ -54,8 +54,7 @@ std::uint64_t contact_hash(const ContactModelState& s) {
   const SubContactArrays& c = s.current;
   h.vec(c.a), h.vec(c.b), h.vec(c.feature), h.vec(c.type), h.vec(c.point), h.vec(c.normal), h.vec(c.area);
   h.vec(c.overlap);
-  // The history field by field in the order of its first layout (session 3), so fingerprints do not depend on
-  // the record's layout.
+  // The history field by field in a fixed order, so that fingerprints do not depend on the record's layout.
   const std::size_t nh = c.history.size();
   h.value(nh);
   for (const joints::ContactHistory& r : c.history) {

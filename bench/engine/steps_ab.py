@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""A/B of builds by per-step minima (docs/performance/engine.md, session 3).
+"""A/B of builds by per-step minima (docs/performance/engine.md, "Commands").
 
     bench/engine/steps_ab.py ROUNDS N D_UM BIN_A BIN_B ...
 

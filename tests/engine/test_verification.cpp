@@ -160,8 +160,8 @@ TEST(PointContact, AreaVanishesWithACoplanarStripAndPointContactsKeepTheEquivale
   // (w >= 10 delta, so that z stays the axis of least penetration); (c) turned 45 deg about y, a ridge
   // pressed into the face (EdgeFace, two ends); (d) a corner pressed into it (VertexFace). A contact of two
   // coplanar faces carries its polygon's area, w, and nothing once it is a segment: the limit of the strip.
-  // Until session 8 the slivers and the segment got the point-contact area A_eq = 0.1 V^(2/3) = 0.1 m^2 at
-  // each vertex, a stiffness jump of 11 orders of magnitude at the threshold. The ridge and the corner are
+  // The point-contact area A_eq = 0.1 V^(2/3) = 0.1 m^2 at each vertex of the slivers and the segment would
+  // be a stiffness jump of 11 orders of magnitude at the threshold. The ridge and the corner are
   // point-like by nature and keep A_eq per sub-contact, so a corner cannot pass through a face.
   // Tolerances: areas 1e-12 relative (sums of 2-4 weights) plus 2e-11 m^2 (the strip's width is 1 - (1 - w)
   // in doubles, 1e-16 m, and polygons below the area threshold or within the common plane's tie tolerance

@@ -41,8 +41,8 @@ namespace {
 /// A 6 m cube cut into 27 blocks by three slightly inclined joint sets; the blocks on the bottom and the
 /// sides are fixed, the top-centre and the centre block are free, so the top block settles with friction
 /// and slip on inclined joints. `steps` relaxation steps, snapshots every 50. The ratios 1e-11 are a few
-/// times the round-off floor of this mass (3e-12): it converges after about 800 steps (session 7; with
-/// 1e-12 it had converged at step 880 by luck, and ran to the step limit once the floor moved).
+/// times the round-off floor of this mass (3e-12): it converges after about 800 steps (at 1e-12 convergence
+/// would depend on where that floor lies, and the run could reach the step limit).
 std::string small_case(int steps) {
   return "seed = 7\n"
          "[case]\nname = \"ckpt\"\nstages = [\"cut\", \"mechanics\"]\n"
