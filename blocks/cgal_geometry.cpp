@@ -2,11 +2,13 @@
 #include <map>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/version.h>
 #include <CGAL/Exact_rational.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 
 #include "blocks/detail.hpp"
+#include "blocks/library_versions.hpp"
 
 namespace talus::blocks {
 
@@ -57,5 +59,7 @@ std::vector<std::array<int, 3>> hull_triangles(const std::vector<Vec3>& points) 
   }
   return out;
 }
+
+std::vector<LibraryVersion> library_versions() { return {{"CGAL", CGAL_VERSION_STR}}; }
 
 }  // namespace talus::blocks

@@ -5,12 +5,8 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <CGAL/version.h>
 #include <CLI/CLI.hpp>
-#include <Eigen/Core>
-#include <fcl/config.h>
 #include <nlohmann/json.hpp>
-#include <toml.hpp>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -26,8 +22,11 @@
 #include <vector>
 
 #include "app/stage.hpp"
+#include "blocks/library_versions.hpp"
+#include "contact/library_versions.hpp"
+#include "core/library_version.hpp"
 #include "core/version.hpp"
-#include "io/hdf5.hpp"
+#include "io/library_versions.hpp"
 #include "io/summary.hpp"
 
 namespace fs = std::filesystem;
@@ -72,24 +71,19 @@ void install_stop_handlers() {
 }
 
 std::string version_text() {
-  std::ostringstream s;
-  s << "Talus " << kVersion << "\n"
-    << "  Eigen         " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << "\n"
-    << "  CGAL          " << CGAL_VERSION_STR << "\n"
-    << "  FCL           " << FCL_VERSION << "\n"
-    << "  libccd        " << TALUS_CCD_VERSION << "\n"
-    << "  HDF5          " << io::hdf5_version() << "\n"
-    << "  toml11        " << TOML11_VERSION_MAJOR << "." << TOML11_VERSION_MINOR << "." << TOML11_VERSION_PATCH << "\n"
-    << "  CLI11         " << CLI11_VERSION << "\n"
-    << "  nlohmann_json " << NLOHMANN_JSON_VERSION_MAJOR << "." << NLOHMANN_JSON_VERSION_MINOR << "."
-    << NLOHMANN_JSON_VERSION_PATCH << "\n"
+  std::vector<LibraryVersion> libraries = core_library_versions();
+  for (const auto& layer : {blocks::library_versions(), contact::library_versions(), io::library_versions()})
+    libraries.insert(libraries.end(), layer.begin(), layer.end());
+  libraries.push_back({"CLI11", CLI11_VERSION});
 #ifdef _OPENMP
-    << "  OpenMP        " << _OPENMP << "\n"
+  libraries.push_back({"OpenMP", std::to_string(_OPENMP)});
 #endif
-      ;
-  std::string t = s.str();
-  t.pop_back();  // CLI11 adds the final newline
-  return t;
+  std::ostringstream s;
+  s << "Talus " << kVersion;
+  for (const LibraryVersion& l : libraries) {
+    s << "\n  " << l.name << std::string(l.name.size() < 14 ? 14 - l.name.size() : 1, ' ') << l.version;
+  }
+  return s.str();  // CLI11 adds the final newline
 }
 
 std::string join(const std::vector<std::string>& v) {

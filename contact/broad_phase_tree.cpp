@@ -2,12 +2,14 @@
 // each FCL object is an axis-aligned Box equal to the body's stored (inflated) box, and the overlap is
 // confirmed on the stored boxes so that FCL's own rounding cannot change the pair set.
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/config.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision_object.h>
 
 #include <algorithm>
 
 #include "contact/broad_phase.hpp"
+#include "contact/library_versions.hpp"
 
 namespace talus::contact {
 
@@ -65,5 +67,7 @@ class AabbTree final : public BroadPhase {
 }  // namespace
 
 std::unique_ptr<BroadPhase> make_aabb_tree(BroadPhaseSettings s) { return std::make_unique<AabbTree>(s); }
+
+std::string detail::fcl_version() { return FCL_VERSION; }
 
 }  // namespace talus::contact

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <limits>
 
+#include "contact/library_versions.hpp"
 #include "contact/narrow_phase.hpp"
 
 namespace talus::contact {
@@ -155,5 +156,8 @@ int polyhedron_polyhedron_gjk(const ConvexPolyhedron& a, const ConvexPolyhedron&
   build_manifold(a, b, n, gap, s, out);
   return 1;
 }
+
+// libccd has no version macro: TALUS_CCD_VERSION comes from pkg-config (contact/CMakeLists.txt).
+std::string detail::ccd_version() { return TALUS_CCD_VERSION; }
 
 }  // namespace talus::contact
