@@ -29,15 +29,12 @@ struct InvariantViolation {
 
 using Target = int (*)(const std::uint8_t*, std::size_t);
 
-/// Inputs of `target`: its seeds and the fuzzer failures that were fixed (fuzz_inputs/<target>/), or
-/// with `open`, the failures whose fix is pending (fuzz_inputs/open/<target>/).
-std::vector<fs::path> inputs(const std::string& target, bool open = false) {
+/// Inputs of `target`: its seeds (fuzz/corpus/<target>/) and the inputs of every finding, all fixed
+/// (fuzz_inputs/<target>/; docs/reliability.md, "Findings").
+std::vector<fs::path> inputs(const std::string& target) {
   std::vector<fs::path> files;
-  const std::vector<fs::path> dirs = open
-      ? std::vector<fs::path>{fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs/open") / target}
-      : std::vector<fs::path>{fs::path(TALUS_REPO_DIR "/fuzz/corpus") / target,
-                              fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs") / target};
-  for (const fs::path& dir : dirs) {
+  for (const fs::path& dir : {fs::path(TALUS_REPO_DIR "/fuzz/corpus") / target,
+                              fs::path(TALUS_REPO_DIR "/tests/reliability/fuzz_inputs") / target}) {
     if (!fs::exists(dir)) continue;
     for (const auto& e : fs::directory_iterator(dir))
       if (e.is_regular_file()) files.push_back(e.path());
@@ -47,10 +44,10 @@ std::vector<fs::path> inputs(const std::string& target, bool open = false) {
 }
 
 /// Runs every input through `run`; returns how many ran. Fails the test on any broken invariant.
-std::size_t replay(const std::string& target, Target run, bool open = false) {
+std::size_t replay(const std::string& target, Target run) {
   talus::fuzz::failure_handler = throw_violation;
   std::size_t n = 0;
-  for (const auto& f : inputs(target, open)) {
+  for (const auto& f : inputs(target)) {
     std::ifstream in(f, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     try {
@@ -66,19 +63,21 @@ std::size_t replay(const std::string& target, Target run, bool open = false) {
 
 }  // namespace
 
-// The seed counts are those committed in fuzz/corpus/ (at least); an empty replay would test nothing.
+// The counts are the committed seeds plus the inputs of the findings (at least): an empty replay, or one
+// that lost a finding's input, would test less than it claims.
 TEST(FuzzRegressions, CaseParserInputsOnlyEverThrowInputError) {
-  EXPECT_GE(replay("case_parser", talus::fuzz::run_case_parser), 15u);
+  EXPECT_GE(replay("case_parser", talus::fuzz::run_case_parser), 16u);
 }
+// Polyhedron: 9 seeds and the inputs of findings 1-3 and 11.
 TEST(FuzzRegressions, PolyhedronInputsGiveInputErrorOrValidBlocks) {
-  EXPECT_GE(replay("polyhedron", talus::fuzz::run_polyhedron), 9u);
+  EXPECT_GE(replay("polyhedron", talus::fuzz::run_polyhedron), 15u);
 }
 TEST(FuzzRegressions, CutterInputsConserveVolumeWithValidBlocks) {
-  EXPECT_GE(replay("cutter", talus::fuzz::run_cutter), 4u);
+  EXPECT_GE(replay("cutter", talus::fuzz::run_cutter), 8u);
 }
-// Contact: 3 seeds and the inputs of findings 8 and 12 (libccd's EPA looped on both; a hang here ends at
-// the CTest timeout).
-TEST(FuzzRegressions, ContactInputsGiveFiniteManifolds) { EXPECT_GE(replay("contact", talus::fuzz::run_contact), 5u); }
+// Contact: 3 seeds and the inputs of findings 8, 12 and 16 (libccd's EPA looped on the first two; a hang
+// here ends at the CTest timeout).
+TEST(FuzzRegressions, ContactInputsGiveFiniteManifolds) { EXPECT_GE(replay("contact", talus::fuzz::run_contact), 6u); }
 
 // The checks themselves must be able to fail: a polyhedron with a face turned inside out is reported.
 TEST(FuzzRegressions, PolyhedronCheckRejectsAnInvalidBlock) {
@@ -88,18 +87,6 @@ TEST(FuzzRegressions, PolyhedronCheckRejectsAnInvalidBlock) {
   box.faces()[0].plane.offset = -box.faces()[0].plane.offset;
   EXPECT_THROW(talus::fuzz::polyhedron_detail::check(box, 1e-9, "test"), InvariantViolation);
   talus::fuzz::failure_handler = nullptr;
-}
-
-// Open findings: inputs on which a fuzzer found a broken invariant in code outside tests/reliability,
-// reported to its owner (docs/reliability.md, "Findings"). Enable once fixed, then move the inputs
-// from fuzz_inputs/open/<target>/ to fuzz_inputs/<target>/.
-TEST(FuzzRegressions, OpenFindingsHold) {
-  std::size_t n = 0;
-  n += replay("case_parser", talus::fuzz::run_case_parser, true);
-  n += replay("polyhedron", talus::fuzz::run_polyhedron, true);
-  n += replay("cutter", talus::fuzz::run_cutter, true);
-  n += replay("contact", talus::fuzz::run_contact, true);
-  EXPECT_GT(n, 0u);
 }
 
 // Finding 1, fixed (blocks/polyhedron.cpp, Polyhedron::from_points): points spread over 1e300 m. The hull
