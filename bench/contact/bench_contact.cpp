@@ -2,7 +2,7 @@
 // broad phase rebuild, narrow phase) over dense 10^3..10^5-block assemblies.
 #include <benchmark/benchmark.h>
 
-#include "assembly.hpp"
+#include "support/dense_grid.hpp"
 #include "contact/broad_phase.hpp"
 #include "contact/narrow_phase.hpp"
 
@@ -69,7 +69,7 @@ BENCHMARK(BM_NarrowPair)->Apply(NarrowArgs);
 void BM_DetectionPass(benchmark::State& state) {
   const int side = int(state.range(0));
   const auto kind = BroadPhaseKind(state.range(1));
-  const bench::Assembly as = bench::dense_grid(side);
+  const scenes::Assembly as = scenes::dense_grid(side);
   const std::size_t n = as.local.size();
   std::vector<Shape> world(n, Shape(ConvexPolyhedron{}));
   std::vector<blocks::Aabb> bounds(n);
@@ -121,7 +121,7 @@ BENCHMARK(BM_DetectionPass)
 /// Broad phase alone (rebuild) on the same assemblies.
 void BM_BroadPhaseRebuild(benchmark::State& state) {
   const int side = int(state.range(0));
-  const bench::Assembly as = bench::dense_grid(side);
+  const scenes::Assembly as = scenes::dense_grid(side);
   std::vector<blocks::Aabb> bounds;
   for (std::size_t i = 0; i < as.local.size(); ++i) bounds.push_back(as.local[i].posed(as.poses[i]).bounds());
   BroadPhaseSettings bs;

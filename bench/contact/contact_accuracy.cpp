@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "../../tests/contact/shapes.hpp"
+#include "support/contact_shapes.hpp"
 #include "contact/exact_reference.hpp"
 #include "contact/narrow_phase.hpp"
 

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <string>
 
-#include "../../tests/engine/scenes.hpp"
+#include "support/engine_scenes.hpp"
 #include "core/error.hpp"
 #include "io/chart.hpp"
 #include "io/csv.hpp"

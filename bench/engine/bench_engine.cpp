@@ -1,13 +1,13 @@
 // Block-steps per second of the explicit engine (docs/performance/engine.md, "Throughput").
 //
-// CubeBed: the YADE peer scene (scene_cubes.hpp): a bed of perturbed unit cubes relaxing under gravity in
+// CubeBed: the YADE peer scene (tests/support/cube_bed.hpp): a bed of perturbed unit cubes relaxing under gravity in
 // a walled box, local damping 0.3, dt = 1.5e-3 s, kn = 5e7 Pa/m (YADE's volumetric kn = young/2 =
 // 5e7 N/m^3 times the overlap area gives the same force per unit area and closure), ks = 1.25e7 Pa/m.
 // Arguments: blocks along x, y, z; friction angle [deg]; geometry update distance [um] (0 = narrow phase
 // every step, as YADE's verletDist = 0); untimed settling steps from the lattice (the bed falls and packs)
 // before the timed steps of the packed, still-moving bed.
 //
-// RockMass: the dense 10,000-block jointed rock mass of issue #5 (scene_rock_mass.hpp), see RockMass().
+// RockMass: the dense 10,000-block jointed rock mass of the throughput target (tests/support/rock_mass.hpp), see RockMass().
 //
 //   bench_engine --benchmark_filter='CubeBed|RockMass'
 #include <algorithm>
@@ -21,8 +21,8 @@
 #include "engine/coulomb_kernel.hpp"
 #include "engine/free_body_kernel.hpp"
 #include "engine/run.hpp"
-#include "scene_cubes.hpp"
-#include "scene_rock_mass.hpp"
+#include "support/cube_bed.hpp"
+#include "support/rock_mass.hpp"
 
 using namespace talus;
 using namespace talus::engine;
@@ -30,12 +30,12 @@ using namespace talus::engine;
 namespace {
 
 struct Bed {
-  bench::CubeScene scene;
+  scenes::CubeScene scene;
   ContactModel* contacts = nullptr;
 };
 
 Bed make_bed(int nx, int ny, int nz, double phi_deg, double update_distance, int settle) {
-  Bed b{bench::cube_scene(nx, ny, nz)};
+  Bed b{scenes::cube_scene(nx, ny, nz)};
   ContactModelSettings cs;
   cs.joint.normal_stiffness = 5e7;
   cs.joint.shear_stiffness = 1.25e7;
@@ -92,15 +92,15 @@ void CubeBed(benchmark::State& state) {
   report(state, w, *b.contacts, b.scene.blocks, before, det0, reb0, lanes0);
 }
 
-/// The jointed rock mass of scene_rock_mass.hpp relaxing from the unloaded state: LinearCoulomb joints
+/// The jointed rock mass of tests/support/rock_mass.hpp relaxing from the unloaded state: LinearCoulomb joints
 /// (kn = 1e10 Pa/m, ks = 1e9 Pa/m, friction 30 deg, no cohesion), local damping 0.8, dt = 0.5 x the
 /// automatic critical estimate (the defaults of a relax run). Arguments: blocks per edge n, geometry update
 /// distance [um], untimed warm-up steps. The timed window is the `Iterations` steps after the warm-up.
 void RockMass(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  bench::RockMassScene scene = bench::rock_mass_scene(n);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
-  ContactModel* contacts = install_contacts(w, bench::rock_mass_contacts(1e-6 * static_cast<double>(state.range(1))));
+  ContactModel* contacts = install_contacts(w, scenes::rock_mass_contacts(1e-6 * static_cast<double>(state.range(1))));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);

@@ -1,9 +1,9 @@
 // Accuracy against cost of the normal-margin tolerance (ContactModelSettings::normal_margin_tolerance) on
-// freshly cut rock masses of n^3 unit cubes (bench/engine/scene_rock_mass.hpp: bottom layer fixed, joints
+// freshly cut rock masses of n^3 unit cubes (tests/support/rock_mass.hpp: bottom layer fixed, joints
 // kn = 1e10 Pa/m, phi 30 deg) relaxing under gravity with the geometry update distance d = 1 mm to the
 // unbalanced-force ratios 2e-5 / 2e-6. Closed form (as in tests/engine/test_geometry_update.cpp): each
 // horizontal joint with j free blocks above carries F = j m g on 1 m^2 and stores F^2 / (2 kn); vertical
-// joints and the edge and corner contacts carry nothing (bench::rock_mass_closed_form_energy). Writes margin_tolerance.csv and .png to the folder
+// joints and the edge and corner contacts carry nothing (scenes::rock_mass_closed_form_energy). Writes margin_tolerance.csv and .png to the folder
 // given as the first argument (default "accuracy_out").
 //   engine_margin_sweep [out_dir] [largest n] [tolerance [d]]   (a tolerance: only that one, only the largest
 //                                                             mass; d the update distance [m], default 1e-3)
@@ -20,7 +20,7 @@
 #include "engine/run.hpp"
 #include "io/chart.hpp"
 #include "io/csv.hpp"
-#include "scene_rock_mass.hpp"
+#include "support/rock_mass.hpp"
 
 using namespace talus;
 using namespace talus::engine;
@@ -38,21 +38,21 @@ struct MarginResult {
 };
 
 MarginResult relax(int n, double tolerance, double update_distance) {
-  bench::RockMassScene scene = bench::rock_mass_scene(n, kDensity);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n, kDensity);
   World& w = scene.world;
-  ContactModelSettings cs = bench::rock_mass_contacts(update_distance);
+  ContactModelSettings cs = scenes::rock_mass_contacts(update_distance);
   cs.normal_margin_tolerance = tolerance;
   ContactModel* c = install_contacts(w, cs);
   const auto t0 = std::chrono::steady_clock::now();
-  const RunReport rep = run(w, bench::rock_mass_relaxation(100000));
+  const RunReport rep = run(w, scenes::rock_mass_relaxation(100000));
   MarginResult r;
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.steps = double(rep.steps);
   r.converged = rep.converged;
   r.pair_tests_per_step = double(c->counters().pairs_tested) / std::max(1.0, r.steps);
-  const double closed = bench::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
+  const double closed = scenes::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
   r.energy_error = std::abs(c->elastic_energy() - closed) / closed;
-  const auto joint_force = bench::lowest_joint_forces(c->sub_contacts());
+  const auto joint_force = scenes::lowest_joint_forces(c->sub_contacts());
   const double expected = (n - 1) * kDensity * 9.81;
   r.joint_error = joint_force.size() == std::size_t(n * n) ? 0.0 : 1.0;  // a missing joint is a 100 % error
   for (const auto& [pair, f] : joint_force) r.joint_error = std::max(r.joint_error, std::abs(f - expected) / expected);

@@ -20,8 +20,8 @@
 
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
-#include "scene_cubes.hpp"
-#include "scene_rock_mass.hpp"
+#include "support/cube_bed.hpp"
+#include "support/rock_mass.hpp"
 
 using namespace talus;
 using namespace talus::engine;
@@ -99,9 +99,9 @@ void print(const char* name, int steps, const World& w, const ContactModel& c, b
 }
 
 void rock_mass(const char* name, int n, double update_distance, int steps, bool bonded, bool stats) {
-  bench::RockMassScene scene = bench::rock_mass_scene(n);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
-  ContactModelSettings cs = bench::rock_mass_contacts(update_distance);
+  ContactModelSettings cs = scenes::rock_mass_contacts(update_distance);
   if (bonded) {  // peak and residual strength, dilation, contact dashpots
     cs.joint.cohesion = 2e4;
     cs.joint.tensile_strength = 1e4;
@@ -118,7 +118,7 @@ void rock_mass(const char* name, int n, double update_distance, int steps, bool 
 }
 
 void cube_bed(const char* name, int n, double update_distance, int steps, bool stats) {
-  bench::CubeScene scene = bench::cube_scene(n, n, n);
+  scenes::CubeScene scene = scenes::cube_scene(n, n, n);
   World& w = scene.world;
   ContactModelSettings cs;
   cs.joint.normal_stiffness = 5e7;
@@ -137,9 +137,9 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
 /// of the step time and of each stage. The minimum is the cost of an undisturbed step: on a shared machine
 /// it scatters far less than a mean.
 void time_rock_mass(int n, double update_distance, int steps) {
-  bench::RockMassScene scene = bench::rock_mass_scene(n);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
-  ContactModel* contacts = install_contacts(w, bench::rock_mass_contacts(update_distance));
+  ContactModel* contacts = install_contacts(w, scenes::rock_mass_contacts(update_distance));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);

@@ -7,7 +7,7 @@
 
 #include "contact/exact_reference.hpp"
 #include "contact/narrow_phase.hpp"
-#include "shapes.hpp"
+#include "support/contact_shapes.hpp"
 
 namespace talus::contact {
 namespace {

@@ -10,7 +10,7 @@
 #include "contact/narrow_phase.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
-#include "shapes.hpp"
+#include "support/contact_shapes.hpp"
 
 namespace talus::contact {
 namespace {

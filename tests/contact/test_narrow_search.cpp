@@ -6,10 +6,10 @@
 
 #include <cstdio>
 
-#include "../../bench/contact/assembly.hpp"
+#include "support/dense_grid.hpp"
 #include "contact/broad_phase.hpp"
 #include "contact/narrow_phase.hpp"
-#include "shapes.hpp"
+#include "support/contact_shapes.hpp"
 
 namespace talus::contact {
 namespace {
@@ -97,7 +97,7 @@ struct DenseGrid {
   std::vector<BodyPair> pairs;
 };
 DenseGrid dense_grid_pairs(int side) {
-  const bench::Assembly as = bench::dense_grid(side);
+  const scenes::Assembly as = scenes::dense_grid(side);
   DenseGrid g;
   std::vector<blocks::Aabb> boxes;
   for (std::size_t i = 0; i < as.local.size(); ++i) {

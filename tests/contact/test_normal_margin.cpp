@@ -10,7 +10,7 @@
 #include "blocks/polyhedron.hpp"
 #include "contact/narrow_phase.hpp"
 #include "core/rng.hpp"
-#include "shapes.hpp"
+#include "support/contact_shapes.hpp"
 
 namespace talus::contact {
 namespace {
@@ -72,7 +72,7 @@ TEST(NormalMargin, StackedFacesLeadByTheLateralOverlap) {
 TEST(NormalMargin, NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave) {
   // Corner neighbours of a settling cut mass, where the blocks are turned only by rounding: b is a's
   // diagonal neighbour at (+1, +1, +1), sunk 10 um into a's top plane, both at coordinates of about 10 m
-  // (as in the 15^3 mass of bench/engine/scene_rock_mass.hpp) and turned by up to 5e-12 rad, b shifted
+  // (as in the 15^3 mass of tests/support/rock_mass.hpp) and turned by up to 5e-12 rad, b shifted
   // by up to 1e-11 m sideways. The true separations are about 0 along x and y and -10 um along z, so the
   // margin is 10 um at most. Parallel edges of the two cubes then differ in direction by about 1e-12,
   // just above the parallel cut-off of the edge axes, and their cross product points anywhere in the
@@ -100,7 +100,7 @@ TEST(NormalMargin, NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave) {
 }
 
 TEST(NormalMargin, NearlyParallelEdgesDoNotSeparateASlidingBlockFromItsPlate) {
-  // A pose of the engine's inclined-plane scene (tests/engine/scenes.hpp, slope_scene: a 1 m cube on an
+  // A pose of the engine's inclined-plane scene (tests/support/engine_scenes.hpp, slope_scene: a 1 m cube on an
   // 8 x 3 x 1 m plate, both turned by 30 deg about y), taken from a run where the cube had slid 0.17 m and
   // its orientation had drifted by about 1e-11 rad; the vertices are the posed ones, bit for bit. The
   // cube's bottom edges are parallel to the plate's top edges within rounding, their cross product is an

@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "io/case.hpp"
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

@@ -8,7 +8,7 @@
 #include <optional>
 
 #include "core/error.hpp"
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 namespace talus::engine {
 namespace {

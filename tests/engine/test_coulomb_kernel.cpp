@@ -13,7 +13,7 @@
 #include <cstring>
 #include <string>
 
-#include "bench/engine/scene_rock_mass.hpp"
+#include "support/rock_mass.hpp"
 #include "core/error.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
@@ -34,9 +34,9 @@ constexpr int kScalar = -1;
 
 /// simd_lanes: kScalar, else ContactModelSettings::simd_lanes (0: the widest kernel, and the run form beside it).
 Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
-  bench::RockMassScene scene = bench::rock_mass_scene(4, 2600.0);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(4, 2600.0);
   World& w = scene.world;
-  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  ContactModelSettings cs = scenes::rock_mass_contacts(1e-3);
   cs.joint = joint;
   cs.simd = simd_lanes != kScalar;
   cs.simd_lanes = simd_lanes == kScalar ? 0 : simd_lanes;
@@ -83,7 +83,7 @@ void expect_identical(const Outcome& v, const Outcome& s) {
 }
 
 /// The rock mass's joints (LinearCoulomb kn 1e10, ks 1e9 Pa/m, phi 30 deg, no cohesion).
-joints::JointSettings coulomb() { return bench::rock_mass_contacts(1e-3).joint; }
+joints::JointSettings coulomb() { return scenes::rock_mass_contacts(1e-3).joint; }
 
 // The steps of the runs: 60 steps of a 4^3 mass (48 free blocks, about 1,100 sub-contacts).
 constexpr int kSteps = 60;
@@ -142,8 +142,8 @@ TEST(CoulombKernel, PeakToResidualAndDilationAreBitwiseTheScalarPath) {
 }
 
 TEST(CoulombKernel, LaneWidthOtherThanZeroFourOrEightIsRejected) {
-  bench::RockMassScene scene = bench::rock_mass_scene(2, 2600.0);
-  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(2, 2600.0);
+  ContactModelSettings cs = scenes::rock_mass_contacts(1e-3);
   cs.simd_lanes = 2;
   try {
     ContactModel model(scene.world, cs);

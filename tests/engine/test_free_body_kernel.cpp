@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <string>
 
-#include "bench/engine/scene_cubes.hpp"
+#include "support/cube_bed.hpp"
 #include "core/error.hpp"
 #include "engine/contacts.hpp"
 #include "engine/free_body_kernel.hpp"
@@ -36,7 +36,7 @@ constexpr double kDt = 1.5e-3;  // [s]
 
 /// The scene stepped kSteps times with `lanes` (World::set_integrate_simd_lanes) and damping `kind`.
 Outcome tumble(int lanes, DampingKind kind) {
-  bench::CubeScene scene = bench::cube_scene(3, 3, 3);  // 5 fixed walls, then 27 cubes
+  scenes::CubeScene scene = scenes::cube_scene(3, 3, 3);  // 5 fixed walls, then 27 cubes
   World& w = scene.world;
   const auto box = [](const Vec3& size, const Vec3& centre) {
     BodyDefinition d;

@@ -1,4 +1,4 @@
-// Geometry update distance d > 0 on a freshly cut, regular rock mass (bench/engine/scene_rock_mass.hpp):
+// Geometry update distance d > 0 on a freshly cut, regular rock mass (tests/support/rock_mass.hpp):
 // the unit cubes start exactly touching, so the contacts of diagonal neighbours (along an edge or at a
 // corner) have a tie of axes at gap 0. The ContactModel re-detects a pair as soon as its blocks may have
 // moved by half its normal margin (0 for a tie), so with d = 1 mm such a contact must not be frozen with
@@ -16,10 +16,10 @@
 #include <tuple>
 #include <utility>
 
-#include "bench/engine/scene_rock_mass.hpp"
+#include "support/rock_mass.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 namespace talus::engine {
 namespace {
@@ -38,7 +38,7 @@ constexpr double kDensity = 2600.0;        // [kg/m^3]
 constexpr double kNormalStiffness = 1e10;  // [Pa/m]
 
 Relaxed relax(double update_distance) {
-  bench::RockMassScene scene = bench::rock_mass_scene(kEdge, kDensity);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(kEdge, kDensity);
   World& w = scene.world;
   ContactModelSettings cs;
   cs.joint.normal_stiffness = kNormalStiffness;
@@ -46,7 +46,7 @@ Relaxed relax(double update_distance) {
   cs.joint.friction_angle = 30.0;
   cs.geometry_update_distance = update_distance;
   ContactModel* contacts = install_contacts(w, cs);
-  const RunReport rep = run(w, bench::rock_mass_relaxation(20000));
+  const RunReport rep = run(w, scenes::rock_mass_relaxation(20000));
   Relaxed out;
   out.elastic = contacts->elastic_energy();
   out.pairs_tested = contacts->counters().pairs_tested;
@@ -55,7 +55,7 @@ Relaxed relax(double update_distance) {
   // Horizontal joints above the fixed layer (face-face, normal along z, at z = 1): the vertical force of
   // each, summed over its sub-contacts. Edge and corner contacts taking load would show as a shortfall
   // (the total across z = 1 is the weight above whatever carries it, so only the face-face part tells).
-  const auto joint_force = bench::lowest_joint_forces(contacts->sub_contacts());
+  const auto joint_force = scenes::lowest_joint_forces(contacts->sub_contacts());
   out.lowest_joints = joint_force.size();
   const double expected = (kEdge - 1) * kDensity * 9.81;
   for (const auto& [pair, f] : joint_force)
@@ -67,7 +67,7 @@ TEST(RockMass, UpdateDistanceGivesTheClosedFormJointStressesWithFewerPairTests) 
   // Closed form: each column of kEdge cubes (mass rho a^3 = 2600 kg) on a fixed cube. The horizontal
   // joint with j free blocks above carries F_j = j m g on A = 1 m^2 and stores F_j^2 / (2 kn A); vertical
   // joints and the edge and corner contacts carry nothing (the columns do not push sideways).
-  const double closed_form = bench::rock_mass_closed_form_energy(kEdge, kDensity, kNormalStiffness);
+  const double closed_form = scenes::rock_mass_closed_form_energy(kEdge, kDensity, kNormalStiffness);
 
   const Relaxed exact = relax(0.0);
   const Relaxed incremental = relax(1e-3);
@@ -105,16 +105,16 @@ TEST(RockMass, UpdateDistanceGivesTheClosedFormJointStressesWithFewerPairTests) 
 /// energy balance.
 void six_cubed_mass_matches_the_closed_form(double tolerance, double bound) {
   constexpr int n = 6;
-  bench::RockMassScene scene = bench::rock_mass_scene(n, kDensity);
-  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n, kDensity);
+  ContactModelSettings cs = scenes::rock_mass_contacts(1e-3);
   cs.normal_margin_tolerance = tolerance;
   ContactModel* contacts = install_contacts(scene.world, cs);
-  const RunReport rep = run(scene.world, bench::rock_mass_relaxation(20000));
+  const RunReport rep = run(scene.world, scenes::rock_mass_relaxation(20000));
   EXPECT_TRUE(rep.converged);
   const double mg = kDensity * 9.81;
-  const double closed_form = bench::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
+  const double closed_form = scenes::rock_mass_closed_form_energy(n, kDensity, cs.joint.normal_stiffness);
   EXPECT_NEAR(contacts->elastic_energy(), closed_form, bound * closed_form);
-  const auto joint_force = bench::lowest_joint_forces(contacts->sub_contacts());
+  const auto joint_force = scenes::lowest_joint_forces(contacts->sub_contacts());
   EXPECT_EQ(joint_force.size(), std::size_t(n * n));
   for (const auto& [pair, f] : joint_force) EXPECT_NEAR(f, (n - 1) * mg, bound * (n - 1) * mg);
   // Energy balance. Measured: -2.6e-5 at the default tolerance and -1.1e-6 at 1e-9 (the kept sub-contacts'
@@ -126,7 +126,7 @@ TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheDefaultMarginTolerance) {
   // Measured with bench/engine/margin_sweep.cpp (docs/performance/engine.md, "Normal-margin tolerance"):
   // worst lowest joint 1.7e-5 at the default 1e-7, 0.61 when the ties are never revisited (1e-4). Bound
   // 1e-3: 60x the measured error.
-  ASSERT_EQ(bench::rock_mass_contacts(1e-3).normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
+  ASSERT_EQ(scenes::rock_mass_contacts(1e-3).normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
   six_cubed_mass_matches_the_closed_form(ContactModelSettings{}.normal_margin_tolerance, 1e-3);
 }
 
@@ -140,10 +140,10 @@ TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheSmallestMarginTolerance) {
 
 /// The 3^3 mass with d = 1 mm, stepped by hand (no run loop) with the relax defaults.
 struct SteppedMass {
-  bench::RockMassScene scene;
+  scenes::RockMassScene scene;
   ContactModel* contacts = nullptr;
   double dt = 0.0;
-  explicit SteppedMass(bool split_layout = true, int edge = kEdge) : scene(bench::rock_mass_scene(edge, kDensity)) {
+  explicit SteppedMass(bool split_layout = true, int edge = kEdge) : scene(scenes::rock_mass_scene(edge, kDensity)) {
     ContactModelSettings cs;
     cs.split_layout = split_layout;
     cs.joint.normal_stiffness = kNormalStiffness;

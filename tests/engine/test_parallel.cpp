@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "core/rng.hpp"
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

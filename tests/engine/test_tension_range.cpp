@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

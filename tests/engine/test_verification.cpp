@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "core/orientation.hpp"
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/version.hpp"
-#include "engine/scenes.hpp"
+#include "support/engine_scenes.hpp"
 #include "io/checkpoint.hpp"
 #include "io/hdf5.hpp"
 #include "support/run_talus.hpp"

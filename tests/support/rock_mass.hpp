@@ -1,5 +1,6 @@
 #pragma once
-// The throughput scene of issue #5: a dense jointed rock mass relaxing under gravity. A box of
+// The throughput scene (docs/performance/engine.md, "The scenes"), shared by the tests and the benchmarks:
+// a dense jointed rock mass relaxing under gravity. A box of
 // (n x n x n) m cut by three persistent joint sets of 1 m spacing into about n^3 blocks; the blocks of the
 // bottom layer (those with a domain face looking down) are fixed, all others are free, the sides are free
 // surfaces. The blocks start exactly touching (the cut leaves no gaps and no overlaps) and unloaded; gravity
@@ -7,8 +8,8 @@
 // 54 um of closure at kn = 1e10 Pa/m) and local damping 0.8 takes the mass to equilibrium.
 //
 // The three joint sets are orthogonal (dip 0; dip 90 towards 0 and 90 deg), so the blocks are unit cubes.
-// (Oblique sets were tried: the wedges they leave along the domain faces cut the automatic time step by
-// 12x even with sliver control, which would make the scene measure the wedges rather than the step.)
+// Oblique sets would leave wedges along the domain faces that cut the automatic time step by 12x even with
+// sliver control, so the scene would measure the wedges rather than the step.
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -19,7 +20,7 @@
 #include "engine/run.hpp"
 #include "engine/world.hpp"
 
-namespace talus::engine::bench {
+namespace talus::engine::scenes {
 
 struct RockMassScene {
   World world;
@@ -99,4 +100,4 @@ inline std::map<std::pair<BodyId, BodyId>, double> lowest_joint_forces(const Sub
   return force;
 }
 
-}  // namespace talus::engine::bench
+}  // namespace talus::engine::scenes

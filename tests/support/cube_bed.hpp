@@ -15,7 +15,7 @@
 #include "core/rng.hpp"
 #include "engine/world.hpp"
 
-namespace talus::engine::bench {
+namespace talus::engine::scenes {
 
 struct CubeScene {
   World world;
@@ -85,4 +85,4 @@ inline CubeScene cube_scene(int nx, int ny, int nz, std::uint64_t seed = 12345) 
   return out;
 }
 
-}  // namespace talus::engine::bench
+}  // namespace talus::engine::scenes

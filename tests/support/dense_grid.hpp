@@ -1,5 +1,5 @@
 #pragma once
-// Dense test assembly for contact benchmarks: a cubic grid of unit blocks touching face to face, each
+// Dense assembly for the contact tests and benchmarks: a cubic grid of unit blocks touching face to face, each
 // slightly enlarged (overlap 5e-4 m), rotated by up to 1e-3 rad and shifted by up to 1e-4 m (a cut block
 // model after a little settling).
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "contact/shape.hpp"
 #include "core/rng.hpp"
 
-namespace talus::contact::bench {
+namespace talus::contact::scenes {
 
 struct Assembly {
   std::vector<ConvexPolyhedron> local;  ///< body-local shapes
@@ -33,4 +33,4 @@ inline Assembly dense_grid(int side) {
   return a;
 }
 
-}  // namespace talus::contact::bench
+}  // namespace talus::contact::scenes
