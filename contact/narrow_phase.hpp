@@ -1,5 +1,9 @@
 #pragma once
-/// Narrow phase: one dispatch table by shape pair, method selection for polyhedron pairs, counters.
+/// Narrow phase: one dispatch table by shape pair, method selection for polyhedron pairs, counters
+/// (contact/narrow_phase.cpp). The routines of the table live by method: the common-plane search
+/// (common_plane.cpp, its AVX2 kernels in common_plane_avx2.cpp), the manifold and sub-contact builder
+/// (manifold_builder.cpp), the GJK/EPA method with its fallback (gjk.cpp), the exact reference
+/// (exact_reference.cpp) and the rows with a sphere (sphere_rows.cpp).
 ///
 ///   NarrowPhase np(settings.narrow);
 ///   Manifold m;
