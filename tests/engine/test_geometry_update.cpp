@@ -124,17 +124,16 @@ void six_cubed_mass_matches_the_closed_form(double tolerance, double bound) {
 
 TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheDefaultMarginTolerance) {
   // Measured with bench/engine/margin_sweep.cpp (docs/performance/engine.md, "Normal-margin tolerance"):
-  // worst lowest joint 1.7e-5 at the default 1e-7, 0.61 when the ties are never revisited (1e-4). Bound
-  // 1e-3: 60x the measured error.
+  // worst lowest joint 4.5e-6 at every tolerance from 1e-9 to 1e-3. Bound 1e-3: 200x the measured error.
   ASSERT_EQ(scenes::rock_mass_contacts(1e-3).normal_margin_tolerance, ContactModelSettings{}.normal_margin_tolerance);
   six_cubed_mass_matches_the_closed_form(ContactModelSettings{}.normal_margin_tolerance, 1e-3);
 }
 
 TEST(RockMass, SixCubedMassRelaxesToTheClosedFormAtTheSmallestMarginTolerance) {
-  // At t = 1e-9 every tie is re-detected at every step while the mass settles. The worst lowest joint was
-  // 3.0e-2 off (2,040 steps) while the common-plane search could take a rounding-tilted edge axis of two
-  // nearly parallel edges (NormalMargin.NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave); with the
-  // supports checking it, 1.1e-5 in 840 steps. Bound 1e-3 as above.
+  // At t = 1e-9 every tie is re-detected at every step while the mass settles, so every detection must
+  // keep the common-plane search from taking a rounding-tilted edge axis of two nearly parallel edges
+  // (NormalMargin.NearlyParallelEdgesDoNotBringASeparationTheyDoNotHave): such an axis leaves a lowest joint
+  // percent-level off. Bound 1e-3 as above.
   six_cubed_mass_matches_the_closed_form(1e-9, 1e-3);
 }
 
