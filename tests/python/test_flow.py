@@ -303,10 +303,13 @@ def test_resolve_equals_a_fresh_run_with_those_apertures():
     # A second re-solve reuses the systems and gives the same numbers again.
     h = base.resolve(fresh.hydraulic_aperture)
     assert h.inflow == pytest.approx(g.inflow, rel=1e-14)
-    assert h.timing["network_s"] == 0 and h.timing["solve_s"] > 0
+    # A re-solve builds no network or mesh: those times are exactly 0. How long its solve takes depends on
+    # the machine, so only that it is a time is checked.
+    assert h.timing["network_s"] == 0 and h.timing["discretise_s"] == 0
+    assert np.isfinite(h.timing["solve_s"]) and h.timing["solve_s"] >= 0
 
 
-def test_resolves_from_two_threads_agree():
+def test_resolves_from_four_threads_agree():
     f = talus.flow(talus.load_case(DFN))
     apertures = [f.hydraulic_aperture * s for s in (0.5, 1.0, 2.0, 3.0)]
     results = {}
