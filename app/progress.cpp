@@ -41,7 +41,7 @@ void Progress::update(double done) {
   if (!active_) return;
   if (listener_) {
     const double t = now_s();
-    if (t - last_listened_ >= kTerminalInterval) {
+    if (t - last_listened_ >= listener_interval_) {
       last_listened_ = t;
       listener_(label_, done_, total_, false);
     }

@@ -36,10 +36,14 @@ class Progress {
   /// Reports `done` units so far (cheap to call every step; it rate-limits itself).
   void update(double done);
   void end();
-  /// Also reports to `listener(label, done, total, final)` (the Python bindings' callback): at begin(), at
-  /// most 10 times a second from update(), and at end() with final = true; called also when quiet.
+  /// Also reports to `listener(label, done, total, final)` (the Python bindings' callback): at begin(), from
+  /// update() at most once per `interval_s` of wall time (0: every update), and at end() with final = true;
+  /// called also when quiet.
   using Listener = std::function<void(const std::string& label, double done, double total, bool final)>;
-  void set_listener(Listener listener) { listener_ = std::move(listener); }
+  void set_listener(Listener listener, double interval_s = 0.1) {
+    listener_ = std::move(listener);
+    listener_interval_ = interval_s;
+  }
 
  private:
   void print(double now, bool final);
@@ -49,7 +53,8 @@ class Progress {
   double done_ = 0;      ///< units done so far
   bool active_ = false;  ///< between begin() and end()
   Listener listener_;
-  double last_listened_ = -1e30;  ///< wall time of the last listener call [s]
+  double last_listened_ = -1e30;    ///< wall time of the last listener call [s]
+  double listener_interval_ = 0.1;  ///< least wall time between listener calls from update() [s]
 };
 
 struct RunContext {

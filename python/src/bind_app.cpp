@@ -25,10 +25,11 @@ namespace fs = std::filesystem;
 class Run {
  public:
   Run(std::shared_ptr<const io::Case> kase, std::optional<fs::path> out, int threads, py::object progress,
-      std::int64_t checkpoint_every, std::optional<fs::path> checkpoint, std::optional<fs::path> restart,
-      bool write_summary)
+      double progress_interval, std::int64_t checkpoint_every, std::optional<fs::path> checkpoint,
+      std::optional<fs::path> restart, bool write_summary)
       : kase_(std::move(kase)),
         progress_(!progress.is_none() && !progress.is(py::bool_(true)), ::isatty(2) == 1),
+        progress_interval_(progress_interval),
         threads_(threads),
         write_summary_(write_summary) {
     if (progress.is(py::bool_(false)) || progress.is(py::bool_(true))) progress = py::none();
@@ -105,7 +106,7 @@ class Run {
       raise_input_error(e, kase_->file);
     }
     ThreadCount threads(threads_);
-    ProgressBridge bridge(progress_, callback_);
+    ProgressBridge bridge(progress_, callback_, progress_interval_);
     try {
       py::gil_scoped_release release;
       ScopedStage t(times_, name);
@@ -169,6 +170,7 @@ class Run {
   StageTimes times_;
   app::Progress progress_;
   py::object callback_;
+  double progress_interval_ = 0.1;  ///< least wall time between callback calls [s]
   int threads_ = 0;
   bool write_summary_ = true;
   std::unique_ptr<app::RunContext> ctx_;
@@ -191,15 +193,16 @@ writes them) and leaves its data for Python: Run.model after 'cut', Run.world an
 Ctrl-C during 'mechanics' stops the run after a checkpoint (`checkpoint`, default out/checkpoint.h5)
 and raises KeyboardInterrupt naming it; Run(case, restart=that file) continues it. A second Ctrl-C ends
 the process at once, as in the CLI.)doc")
-      .def(py::init<std::shared_ptr<const io::Case>, std::optional<fs::path>, int, py::object, std::int64_t,
+      .def(py::init<std::shared_ptr<const io::Case>, std::optional<fs::path>, int, py::object, double, std::int64_t,
                     std::optional<fs::path>, std::optional<fs::path>, bool>(),
            py::arg("case"), py::arg("out") = py::none(), py::arg("threads") = 0, py::arg("progress") = py::none(),
-           py::arg("checkpoint_every") = 0, py::arg("checkpoint") = py::none(), py::arg("restart") = py::none(),
-           py::arg("write_summary") = true, R"doc(
+           py::arg("progress_interval") = 0.1, py::arg("checkpoint_every") = 0, py::arg("checkpoint") = py::none(),
+           py::arg("restart") = py::none(), py::arg("write_summary") = true, R"doc(
 A run of `case` writing into `out` (default out/<case name>, created). threads: OpenMP threads for the
 stages (0: all cores or OMP_NUM_THREADS). progress: None or True = the CLI's bar on a terminal (a line
-every 10 s otherwise), False = quiet, or a callable progress(stage, done, total, final) called up to 10
-times a second (an exception it raises stops the run and is re-raised). checkpoint_every: mechanics
+every 10 s otherwise), False = quiet, or a callable progress(stage, done, total, final) called at the
+start, at most once per progress_interval seconds of wall time (default 0.1; 0 = after every step), and
+once at the end with final = True (an exception it raises stops the run and is re-raised). checkpoint_every: mechanics
 steps between checkpoints (0: only on Ctrl-C); checkpoint: its file; restart: a checkpoint to continue
 from. write_summary: write out/summary.json after every stage. Raises InputError for restart or
 checkpoint_every without a 'mechanics' stage.)doc")

@@ -248,9 +248,9 @@ Installs contact detection and the joint laws of the case ([contact], [joint], t
 [mechanics]; with a model, the per-joint-set overrides). Replaces any earlier contacts.)doc")
       .def(
           "run",
-          [](World& w, const io::Case& c, py::object progress) {
+          [](World& w, const io::Case& c, py::object progress, double progress_interval) {
             app::Progress bar(true, false);
-            ProgressBridge bridge(bar, progress);
+            ProgressBridge bridge(bar, progress, progress_interval);
             StopSignals signals;
             engine::RunControl control;
             control.stop = &stop_flag();
@@ -272,12 +272,12 @@ Installs contact detection and the joint laws of the case ([contact], [joint], t
               raise_keyboard_interrupt("World.run stopped at step " + std::to_string(w.steps()) + " by SIGINT");
             return report_dict(rep);
           },
-          py::arg("case"), py::arg("progress") = py::none(), R"doc(
+          py::arg("case"), py::arg("progress") = py::none(), py::arg("progress_interval") = 0.1, R"doc(
 Runs the world as the case's [mechanics] says (relax to equilibrium or dynamic for `time`), with the GIL
 released; returns the run report: steps, time [s], dt [s], critical (dt, body, rotational), converged,
 ratio_max, ratio_mean, stop_reason, history (arrays: step, time [s], ratio_max, ratio_mean, kinetic,
 elastic, gravity, friction, damping [J], balance_error, max_speed [m/s]). `progress(stage, done, total,
-final)` is called up to 10 times a second. Ctrl-C stops the run after the current step and raises
+final)` is called at most once per `progress_interval` seconds (0: after every step) and once at the end. Ctrl-C stops the run after the current step and raises
 KeyboardInterrupt. Raises NumericalError on instability.)doc")
       .def(
           "step",

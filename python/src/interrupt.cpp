@@ -2,6 +2,8 @@
 
 #include <signal.h>
 
+#include <stdexcept>
+
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -57,19 +59,22 @@ ThreadCount::~ThreadCount() {
 #endif
 }
 
-ProgressBridge::ProgressBridge(app::Progress& progress, py::object callback)
+ProgressBridge::ProgressBridge(app::Progress& progress, py::object callback, double interval_s)
     : progress_(progress), callback_(std::move(callback)) {
   if (callback_.is_none()) return;
-  progress_.set_listener([this](const std::string& label, double done, double total, bool final) {
-    if (error_) return;
-    py::gil_scoped_acquire gil;
-    try {
-      callback_(label, done, total, final);
-    } catch (py::error_already_set& e) {
-      error_.emplace(std::move(e));
-      g_stop.store(true);
-    }
-  });
+  if (!(interval_s >= 0)) throw std::invalid_argument("progress_interval must be >= 0 seconds");
+  progress_.set_listener(
+      [this](const std::string& label, double done, double total, bool final) {
+        if (error_) return;
+        py::gil_scoped_acquire gil;
+        try {
+          callback_(label, done, total, final);
+        } catch (py::error_already_set& e) {
+          error_.emplace(std::move(e));
+          g_stop.store(true);
+        }
+      },
+      interval_s);
 }
 
 ProgressBridge::~ProgressBridge() { progress_.set_listener({}); }

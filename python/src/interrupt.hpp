@@ -51,7 +51,8 @@ class ThreadCount {
 /// mechanics run checkpoints and stops) and is re-raised by rethrow() after the call.
 class ProgressBridge {
  public:
-  ProgressBridge(app::Progress& progress, py::object callback);
+  /// `interval_s`: least wall time between the callback's calls during the call (0: every update).
+  ProgressBridge(app::Progress& progress, py::object callback, double interval_s);
   ~ProgressBridge();
   ProgressBridge(const ProgressBridge&) = delete;
   ProgressBridge& operator=(const ProgressBridge&) = delete;

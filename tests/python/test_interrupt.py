@@ -36,6 +36,27 @@ def test_progress_callback_sees_the_mechanics_steps(tmp_path):
     assert done == sorted(done)
 
 
+def test_progress_interval_zero_reports_every_step(tmp_path):
+    # The interrupt tests below stop a run from its callback at a given step; with the default interval
+    # (0.1 s) a fast machine may finish the case before the first call, so they ask for every step.
+    calls = []
+    run = talus.Run(talus.load_case(SLOPE), out=tmp_path, threads=1, progress=lambda *a: calls.append(a),
+                    progress_interval=0)
+    run.run()
+    steps = run.summary["mechanics"]["steps"]
+    during = [c[1] for c in calls if not c[3]]
+    # The start, then one call per history record ([mechanics] history_interval steps apart).
+    assert during[0] == 0 and during[-1] == steps
+    assert during == sorted(during) and len(set(during)) >= 3
+
+
+def test_negative_progress_interval_is_refused(tmp_path):
+    run = talus.Run(talus.load_case(SLOPE), out=tmp_path, threads=1, progress=lambda *a: None,
+                    progress_interval=-1)
+    with pytest.raises(ValueError, match="progress_interval"):
+        run.run()
+
+
 def test_sigint_checkpoints_raises_and_restart_matches(tmp_path):
     straight = talus.Run(talus.load_case(SLOPE), out=tmp_path / "straight", threads=1, progress=False)
     straight.run()
@@ -44,7 +65,8 @@ def test_sigint_checkpoints_raises_and_restart_matches(tmp_path):
         if stage == "mechanics" and done >= 50 and not final:
             os.kill(os.getpid(), signal.SIGINT)
 
-    stopped = talus.Run(talus.load_case(SLOPE), out=tmp_path / "stopped", threads=1, progress=interrupt)
+    stopped = talus.Run(talus.load_case(SLOPE), out=tmp_path / "stopped", threads=1, progress=interrupt,
+                        progress_interval=0)
     with pytest.raises(KeyboardInterrupt, match="continue with talus.Run"):
         stopped.run()
     assert stopped.interrupted
@@ -67,7 +89,7 @@ def test_callback_exception_stops_the_run_and_propagates(tmp_path):
         if done >= 20:
             raise RuntimeError("enough")
 
-    run = talus.Run(talus.load_case(SLOPE), out=tmp_path, threads=1, progress=fail)
+    run = talus.Run(talus.load_case(SLOPE), out=tmp_path, threads=1, progress=fail, progress_interval=0)
     with pytest.raises(RuntimeError, match="enough"):
         run.run()
     assert run.summary["mechanics"]["stop_reason"] == "interrupted"
@@ -111,5 +133,5 @@ def test_world_run_is_interruptible(tmp_path):
             os.kill(os.getpid(), signal.SIGINT)
 
     with pytest.raises(KeyboardInterrupt):
-        world.run(case, progress=interrupt)
+        world.run(case, progress=interrupt, progress_interval=0)
     assert 100 <= world.steps < 4558
