@@ -55,3 +55,71 @@ def test_every_method_and_property_is_in_the_stub_and_documented():
         if cls is talus.KeyblockResults:  # its attributes are set per instance
             extra -= set(vars(talus.KeyblockResults(EMPTY_KEYBLOCK)))
         assert not extra, f"the stub lists {name}.{sorted(extra)}, which the module lacks"
+
+
+def split_top_level(text: str) -> list:
+    """`text` split at the commas outside brackets."""
+    parts, depth, start = [], 0, 0
+    for i, ch in enumerate(text):
+        depth += ch in "([{"
+        depth -= ch in ")]}"
+        if ch == "," and depth == 0:
+            parts.append(text[start:i])
+            start = i + 1
+    parts.append(text[start:])
+    return [p.strip() for p in parts if p.strip()]
+
+
+def runtime_parameters(obj) -> list:
+    """Parameter names of a function or method as the module has them (pybind11: its signature line;
+    `self` dropped; None for an overloaded function, whose lines the stub does not mirror)."""
+    try:
+        return [("*" if p.kind == p.VAR_POSITIONAL else "**" if p.kind == p.VAR_KEYWORD else "") + p.name
+                for p in inspect.signature(obj).parameters.values() if p.name != "self"]
+    except (TypeError, ValueError):
+        pass
+    doc = (obj.__doc__ or "").lstrip()
+    if doc.startswith(obj.__name__ + "(*args, **kwargs)") and "Overloaded function" in doc:
+        return None
+    head = doc.split("\n", 1)[0]
+    inner = head[head.index("(") + 1:head.rindex(")")]
+    names = [p.split("=")[0].split(":")[0].strip() for p in split_top_level(inner)]
+    return [n for n in names if n != "self"]
+
+
+def stub_parameters(fn: ast.FunctionDef) -> list:
+    a = fn.args
+    names = [x.arg for x in a.posonlyargs + a.args]
+    names += ["*" + a.vararg.arg] if a.vararg else []
+    names += [x.arg for x in a.kwonlyargs]
+    names += ["**" + a.kwarg.arg] if a.kwarg else []
+    return [n for n in names if n != "self"]
+
+
+def test_every_signature_in_the_stub_has_the_modules_parameters():
+    """The stub's parameter names, in order, are those of the function the module has (a keyword added
+    to a binding must be added to the stub too)."""
+    tree = ast.parse(STUB.read_text())
+    checked = 0
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            pairs = [(getattr(talus, node.name), node, node.name)]
+        elif isinstance(node, ast.ClassDef) and not issubclass(getattr(talus, node.name), BaseException):
+            cls = getattr(talus, node.name)
+            pairs = [(vars(cls).get(n.name, getattr(cls, n.name, None)), n, f"{node.name}.{n.name}")
+                     for n in node.body if isinstance(n, ast.FunctionDef)]
+        else:
+            continue
+        for obj, fn, where in pairs:
+            if isinstance(obj, property) or obj is None:
+                continue
+            if isinstance(obj, staticmethod):
+                obj = obj.__func__
+            if fn.name == "__init__" and (obj.__doc__ or "").startswith("Initialize self."):
+                continue
+            want = runtime_parameters(obj)
+            if want is None:
+                continue
+            assert stub_parameters(fn) == want, f"{where}: the stub has {stub_parameters(fn)}, the module {want}"
+            checked += 1
+    assert checked >= 40, checked  # the stub's functions and methods, properties aside
