@@ -1,5 +1,5 @@
 // Bitwise fingerprint of a few engine runs, for A/B checks of changes that must not change results
-// (docs/engine.md, "Verification"). Each scene runs a fixed number of steps and prints the world
+// (docs/performance/engine.md, "Commands"). Each scene runs a fixed number of steps and prints the world
 // state hash (World::state_hash), a hash of the complete exported contact state (ContactModel::export_state:
 // every sub-contact array with its joint history, keep/fresh flags, previous normals, detection poses) and
 // the energy ledger in hexadecimal floating point. Two builds give the same results iff the lines match.
@@ -22,8 +22,8 @@
 
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
-#include "scene_cubes.hpp"
-#include "scene_rock_mass.hpp"
+#include "support/cube_bed.hpp"
+#include "support/rock_mass.hpp"
 
 using namespace talus;
 using namespace talus::engine;
@@ -106,10 +106,10 @@ void print(const char* name, int steps, const World& w, const ContactModel& c, b
 }
 
 void rock_mass(const char* name, int n, double update_distance, int steps, bool bonded, bool stats) {
-  bench::RockMassScene scene = bench::rock_mass_scene(n);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
   w.set_simd_lanes(g_simd_lanes);
-  ContactModelSettings cs = bench::rock_mass_contacts(update_distance);
+  ContactModelSettings cs = scenes::rock_mass_contacts(update_distance);
   if (bonded) {  // peak and residual strength, dilation, contact dashpots
     cs.joint.cohesion = 2e4;
     cs.joint.tensile_strength = 1e4;
@@ -126,7 +126,7 @@ void rock_mass(const char* name, int n, double update_distance, int steps, bool 
 }
 
 void cube_bed(const char* name, int n, double update_distance, int steps, bool stats) {
-  bench::CubeScene scene = bench::cube_scene(n, n, n);
+  scenes::CubeScene scene = scenes::cube_scene(n, n, n);
   World& w = scene.world;
   w.set_simd_lanes(g_simd_lanes);
   ContactModelSettings cs;
@@ -146,10 +146,10 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
 /// of the step time and of each stage. The minimum is the cost of an undisturbed step: on a shared machine
 /// it scatters far less than a mean.
 void time_rock_mass(int n, double update_distance, int steps) {
-  bench::RockMassScene scene = bench::rock_mass_scene(n);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
   w.set_simd_lanes(g_simd_lanes);
-  ContactModel* contacts = install_contacts(w, bench::rock_mass_contacts(update_distance));
+  ContactModel* contacts = install_contacts(w, scenes::rock_mass_contacts(update_distance));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
   const double dt = choose_time_step(w, MechanicsSettings{}, critical);

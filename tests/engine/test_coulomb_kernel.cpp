@@ -12,7 +12,7 @@
 #include <cstring>
 #include <string>
 
-#include "bench/engine/scene_rock_mass.hpp"
+#include "support/rock_mass.hpp"
 #include "core/error.hpp"
 #include "core/simd/dispatch.hpp"
 #include "engine/contacts.hpp"
@@ -31,10 +31,10 @@ struct Outcome {
 
 /// The scene relaxed `steps` steps under SIMD setting `simd_lanes` (World::set_simd_lanes).
 Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
-  bench::RockMassScene scene = bench::rock_mass_scene(4, 2600.0);
+  scenes::RockMassScene scene = scenes::rock_mass_scene(4, 2600.0);
   World& w = scene.world;
   w.set_simd_lanes(simd_lanes);
-  ContactModelSettings cs = bench::rock_mass_contacts(1e-3);
+  ContactModelSettings cs = scenes::rock_mass_contacts(1e-3);
   cs.joint = joint;
   ContactModel* c = install_contacts(w, cs);
   MechanicsSettings m;  // relax, local damping 0.8
@@ -79,7 +79,7 @@ void expect_identical(const Outcome& v, const Outcome& s) {
 }
 
 /// The rock mass's joints (LinearCoulomb kn 1e10, ks 1e9 Pa/m, phi 30 deg, no cohesion).
-joints::JointSettings coulomb() { return bench::rock_mass_contacts(1e-3).joint; }
+joints::JointSettings coulomb() { return scenes::rock_mass_contacts(1e-3).joint; }
 
 // The steps of the runs: 60 steps of a 4^3 mass (48 free blocks, about 1,100 sub-contacts).
 constexpr int kSteps = 60;
