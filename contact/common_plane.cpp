@@ -10,6 +10,7 @@
 #include "contact/detail/common_plane_avx2.hpp"
 #include "contact/detail/features.hpp"
 #include "contact/narrow_phase.hpp"
+#include "core/simd/dispatch.hpp"
 
 namespace talus::contact {
 
@@ -77,7 +78,7 @@ struct AxisSearch {
   double lo_a[8], lo_b[8];
   bool face_lanes = false;
 #if defined(__x86_64__)
-  face_lanes = s.simd && a.face_normals.size() <= 8 && b.face_normals.size() <= 8 && detail::cpu_has_avx2();
+  face_lanes = simd::runs(s.simd_lanes, 4) && a.face_normals.size() <= 8 && b.face_normals.size() <= 8;
   if (face_lanes) {
     detail::face_minima_avx2(a, b, lo_a);
     detail::face_minima_avx2(b, a, lo_b);
@@ -196,7 +197,7 @@ struct EdgeAxis {
   static thread_local std::vector<std::uint64_t> crossing;
   crossing.resize(std::size_t(na));
 #if defined(__x86_64__)
-  const bool vectorised = s.simd && detail::cpu_has_avx2() && detail::gauss_crossings_avx2(a, b, crossing.data());
+  const bool vectorised = simd::runs(s.simd_lanes, 4) && detail::gauss_crossings_avx2(a, b, crossing.data());
 #else
   const bool vectorised = false;
 #endif
