@@ -1,7 +1,6 @@
 #pragma once
 /// Internal to contact/: the AVX2 kernels of the common-plane search (contact/common_plane_avx2.cpp), each
-/// bitwise the scalar loop it replaces. Callers check simd::runs(settings.simd_lanes, 4) first
-/// (core/simd/dispatch.hpp).
+/// bitwise the scalar loop it replaces. Callers check simd::runs(lanes, 4) first.
 #include <cstdint>
 
 #include "contact/shape.hpp"
