@@ -3,13 +3,14 @@
 #include "blocks/cutter.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 
+#include "blocks/cut_steps.hpp"
 #include "blocks/polygon.hpp"
 #include "core/error.hpp"
 #include "core/orientation.hpp"
+#include "core/timer.hpp"
 
 namespace talus::blocks {
 
@@ -22,53 +23,6 @@ void check(bool ok, const std::string& key, const std::string& what) {
 struct Piece {
   Polyhedron poly;
   double lo = 0.0, hi = 0.0;  // extent along the sweep direction [m]
-};
-
-/// Cuts blocks by fractures and planes, applying the sliver rule to every cut.
-class Cutter {
- public:
-  Cutter(double tol, double min_volume, double max_aspect, SliverAction action, CutStatistics& stats)
-      : tol_(tol), min_volume_(min_volume), max_aspect_(max_aspect), action_(action), stats_(stats) {}
-
-  double tolerance() const { return tol_; }
-  bool merges() const { return action_ == SliverAction::Uncut; }
-  void count_merge() { ++stats_.slivers_merged; }
-
-  bool is_sliver(const Polyhedron& p) const {
-    if (p.volume() < min_volume_) return true;
-    return std::isfinite(max_aspect_) && p.aspect_ratio() > max_aspect_;
-  }
-
-  /// Splits `b` by `plane`; the cut faces get `origin`, `fracture` and `fraction`. With `finite`
-  /// (disc, polygon) the cut is kept only if the fracture covers part of the cut face. Returns false
-  /// (and leaves `r` meaningless) if the block is not cut.
-  bool cut(const Polyhedron& b, const Plane& plane, FaceOrigin origin, const Fracture* fracture, bool allow_uncut,
-           SplitResult& r) {
-    r = split(b, plane, tol_);
-    if (!r.was_cut()) return false;
-    double fraction = origin == FaceOrigin::Construction ? 0.0 : 1.0;
-    if (fracture && (fracture->shape == FractureShape::Disc || fracture->shape == FractureShape::Polygon)) {
-      fraction = fracture_fraction(*fracture, r.below.face_polygon(r.below_cap));
-      if (!(fraction > 0)) return false;
-    }
-    if (allow_uncut && action_ == SliverAction::Uncut && (is_sliver(r.below) || is_sliver(r.above))) {
-      ++stats_.slivers_merged;
-      return false;
-    }
-    for (auto [poly, cap] : {std::pair{&r.below, r.below_cap}, std::pair{&r.above, r.above_cap}}) {
-      Face& f = poly->faces()[cap];
-      f.origin = origin;
-      f.fracture = fracture ? fracture->id : -1;
-      f.fracture_fraction = fraction;
-    }
-    ++stats_.cuts;
-    return true;
-  }
-
- private:
-  double tol_, min_volume_, max_aspect_;
-  SliverAction action_;
-  CutStatistics& stats_;
 };
 
 Aabb fracture_bounds(const Fracture& f, double tol) {
@@ -93,30 +47,73 @@ Aabb fracture_bounds(const Fracture& f, double tol) {
   return b;
 }
 
-/// Cuts every block by the planes of one joint set with a sweep along the set's mean normal `m`:
-/// each block meets only the planes whose extent along m overlaps its own, found by binary search.
-void cut_joint_set(std::vector<Polyhedron>& blocks, const std::vector<Fracture>& fractures, const std::vector<int>& set,
-                   const Vec3& m, const Vec3& centre, double radius, Cutter& cutter) {
-  if (set.empty()) return;
-  const double tol = cutter.tolerance();
-  struct Span {
-    double a, b;
-    int fracture;
-  };
-  std::vector<Span> spans;
-  double width = 0.0;
-  for (int i : set) {
-    const Plane& p = fractures[i].plane;
+bool same_plane(const Plane& a, const Plane& b, double tol) {
+  return a.normal.dot(b.normal) > 1.0 - 1e-9 && std::abs(a.offset - b.offset) <= tol;
+}
+
+/// The key of the piece appended in round `round` from the piece of key `parent`.
+detail::CutKey child_key(std::int32_t round, const detail::CutKey& parent) {
+  detail::CutKey k;
+  k.reserve(parent.size() + 1);
+  k.push_back(round);
+  k.insert(k.end(), parent.begin(), parent.end());
+  return k;
+}
+
+}  // namespace
+
+namespace detail {
+
+bool Cutter::is_sliver(const Polyhedron& p) const {
+  if (p.volume() < min_volume_) return true;
+  return std::isfinite(max_aspect_) && p.aspect_ratio() > max_aspect_;
+}
+
+bool Cutter::cut(const Polyhedron& b, const Plane& plane, FaceOrigin origin, const Fracture* fracture, bool allow_uncut,
+                 SplitResult& r) {
+  r = split(b, plane, tol_);
+  if (!r.was_cut()) return false;
+  double fraction = origin == FaceOrigin::Construction ? 0.0 : 1.0;
+  if (fracture && (fracture->shape == FractureShape::Disc || fracture->shape == FractureShape::Polygon)) {
+    fraction = fracture_fraction(*fracture, r.below.face_polygon(r.below_cap));
+    if (!(fraction > 0)) return false;
+  }
+  if (allow_uncut && action_ == SliverAction::Uncut && (is_sliver(r.below) || is_sliver(r.above))) {
+    ++stats_.slivers_merged;
+    return false;
+  }
+  for (auto [poly, cap] : {std::pair{&r.below, r.below_cap}, std::pair{&r.above, r.above_cap}}) {
+    Face& f = poly->faces()[cap];
+    f.origin = origin;
+    f.fracture = fracture ? fracture->id : -1;
+    f.fracture_fraction = fraction;
+  }
+  ++stats_.cuts;
+  return true;
+}
+
+JointSetSweep::JointSetSweep(const std::vector<Fracture>& fractures, int set, const Vec3& m, const CutStart& start)
+    : fractures_(fractures), m_(m) {
+  for (const Fracture& f : fractures) {
+    if (f.joint_set != set) continue;
+    const Plane& p = f.plane;
     // Points of plane p within the sphere (centre, radius) that bounds the domain: m.x spans
     // m.x0 +- radius |m - (m.n) n|, x0 the projection of the centre on the plane.
-    const Vec3 x0 = centre - p.signed_distance(centre) * p.normal;
-    const double half = radius * (m - m.dot(p.normal) * p.normal).norm();
-    spans.push_back({m.dot(x0) - half, m.dot(x0) + half, i});
-    width = std::max(width, 2 * half);
+    const Vec3 x0 = start.centre - p.signed_distance(start.centre) * p.normal;
+    const double half = start.radius * (m - m.dot(p.normal) * p.normal).norm();
+    spans_.push_back({m.dot(x0) - half, m.dot(x0) + half, f.id});
+    width_ = std::max(width_, 2 * half);
   }
-  std::sort(spans.begin(), spans.end(), [](const Span& x, const Span& y) { return x.a < y.a; });
-  std::vector<Polyhedron> out;
-  out.reserve(blocks.size() * 2);
+  std::sort(spans_.begin(), spans_.end(), [](const Span& x, const Span& y) { return x.a < y.a; });
+}
+
+void JointSetSweep::cut_block(Polyhedron block, Cutter& cutter, std::vector<Polyhedron>& out) const {
+  if (spans_.empty()) {
+    out.push_back(std::move(block));
+    return;
+  }
+  const double tol = cutter.tolerance();
+  const Vec3& m = m_;
   std::vector<Piece> active;
   SplitResult r;
   auto extent = [&](Piece& p) {
@@ -128,132 +125,156 @@ void cut_joint_set(std::vector<Polyhedron>& blocks, const std::vector<Fracture>&
       p.hi = std::max(p.hi, s);
     }
   };
-  for (Polyhedron& block : blocks) {
-    active.clear();
-    active.push_back({std::move(block), 0, 0});
-    extent(active[0]);
-    auto first = std::lower_bound(spans.begin(), spans.end(), active[0].lo - width - tol,
-                                  [](const Span& s, double x) { return s.a < x; });
-    const double top = active[0].hi + tol;
-    for (auto it = first; it != spans.end() && it->a <= top; ++it) {
-      // Pieces entirely below this span cannot meet it or any later one (spans sorted by a).
-      for (std::size_t k = 0; k < active.size();) {
-        if (active[k].hi + tol < it->a) {
-          out.push_back(std::move(active[k].poly));
-          active[k] = std::move(active.back());
-          active.pop_back();
-        } else {
-          ++k;
-        }
-      }
-      const Fracture& f = fractures[it->fracture];
-      const std::size_t n_active = active.size();
-      for (std::size_t k = 0; k < n_active; ++k) {
-        if (active[k].hi + tol < it->a || active[k].lo - tol > it->b) continue;
-        if (!cutter.cut(active[k].poly, f.plane, FaceOrigin::Fracture, &f, true, r)) continue;
-        active[k].poly = std::move(r.below);
-        extent(active[k]);
-        Piece up{std::move(r.above), 0, 0};
-        extent(up);
-        active.push_back(std::move(up));
+  active.push_back({std::move(block), 0, 0});
+  extent(active[0]);
+  auto first = std::lower_bound(spans_.begin(), spans_.end(), active[0].lo - width_ - tol,
+                                [](const Span& s, double x) { return s.a < x; });
+  const double top = active[0].hi + tol;
+  for (auto it = first; it != spans_.end() && it->a <= top; ++it) {
+    // Pieces entirely below this span cannot meet it or any later one (spans sorted by a).
+    for (std::size_t k = 0; k < active.size();) {
+      if (active[k].hi + tol < it->a) {
+        out.push_back(std::move(active[k].poly));
+        active[k] = std::move(active.back());
+        active.pop_back();
+      } else {
+        ++k;
       }
     }
-    for (Piece& p : active) out.push_back(std::move(p.poly));
+    const Fracture& f = fractures_[it->fracture];
+    const std::size_t n_active = active.size();
+    for (std::size_t k = 0; k < n_active; ++k) {
+      if (active[k].hi + tol < it->a || active[k].lo - tol > it->b) continue;
+      if (!cutter.cut(active[k].poly, f.plane, FaceOrigin::Fracture, &f, true, r)) continue;
+      active[k].poly = std::move(r.below);
+      extent(active[k]);
+      Piece up{std::move(r.above), 0, 0};
+      extent(up);
+      active.push_back(std::move(up));
+    }
   }
-  blocks = std::move(out);
+  for (Piece& p : active) out.push_back(std::move(p.poly));
 }
 
-/// Uniform grid over the bounding boxes of the fractures that are not joint-set planes (they do not
-/// change while cutting); unbounded ones (explicit persistent planes) are kept in a global list.
-class FractureIndex {
- public:
-  FractureIndex(const std::vector<Fracture>& fractures, const Aabb& domain, double tol) {
-    lo_ = domain.min;
-    const Vec3 size = domain.size();
-    h_ = std::max(size.maxCoeff() / 32.0, tol);
-    for (int k = 0; k < 3; ++k) n_[k] = std::max(1, int(std::ceil(size[k] / h_)));
-    cells_.resize(std::size_t(n_[0]) * n_[1] * n_[2]);
-    for (const Fracture& f : fractures) {
-      if (f.joint_set >= 0) continue;
-      const Aabb b = fracture_bounds(f, tol);
-      if (!b.min.allFinite() || !b.max.allFinite()) {
-        global_.push_back(f.id);
-        continue;
-      }
-      if (!b.overlaps(domain)) continue;
-      for_cells(b, [&](std::size_t c) { cells_[c].push_back(f.id); });
+FractureIndex::FractureIndex(const std::vector<Fracture>& fractures, const Aabb& domain, double tol) {
+  lo_ = domain.min;
+  const Vec3 size = domain.size();
+  h_ = std::max(size.maxCoeff() / 32.0, tol);
+  for (int k = 0; k < 3; ++k) n_[k] = std::max(1, int(std::ceil(size[k] / h_)));
+  cells_.resize(std::size_t(n_[0]) * n_[1] * n_[2]);
+  for (const Fracture& f : fractures) {
+    if (f.joint_set >= 0) continue;
+    const Aabb b = fracture_bounds(f, tol);
+    if (!b.min.allFinite() || !b.max.allFinite()) {
+      global_.push_back(f.id);
+      continue;
     }
+    if (!b.overlaps(domain)) continue;
+    for_cells(b, [&](std::size_t c) { cells_[c].push_back(f.id); });
   }
-  /// Ids of the fractures whose bounding box may overlap `b`, ascending (= cutting order).
-  void query(const Aabb& b, std::vector<int>& out) const {
-    out = global_;
-    for_cells(b, [&](std::size_t c) { out.insert(out.end(), cells_[c].begin(), cells_[c].end()); });
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-  }
+}
 
- private:
-  template <class F>
-  void for_cells(const Aabb& b, F&& f) const {
-    int lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::clamp(int(std::floor((b.min[k] - lo_[k]) / h_)), 0, n_[k] - 1);
-      hi[k] = std::clamp(int(std::floor((b.max[k] - lo_[k]) / h_)), 0, n_[k] - 1);
-    }
-    for (int i = lo[0]; i <= hi[0]; ++i)
-      for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int k = lo[2]; k <= hi[2]; ++k) f((std::size_t(i) * n_[1] + j) * n_[2] + k);
-  }
-  Vec3 lo_;
-  double h_ = 1.0;
-  int n_[3] = {1, 1, 1};
-  std::vector<std::vector<int>> cells_;
-  std::vector<int> global_;
-};
+void FractureIndex::query(const Aabb& b, std::vector<int>& out) const {
+  out = global_;
+  for_cells(b, [&](std::size_t c) { out.insert(out.end(), cells_[c].begin(), cells_[c].end()); });
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
 
-/// Cuts every block by the explicit and DFN fractures that meet it, in fracture order. Block by block:
-/// a block's cuts do not depend on other blocks, so this equals cutting fracture by fracture.
-void cut_fractures(std::vector<Polyhedron>& blocks, const std::vector<Fracture>& fractures, const Aabb& domain,
-                   Cutter& cutter) {
-  const FractureIndex index(fractures, domain, cutter.tolerance());
-  std::vector<Polyhedron> out;
-  out.reserve(blocks.size());
-  std::vector<int> candidates;
-  std::vector<Polyhedron> pieces;
-  std::vector<Aabb> bounds;
+template <class F>
+void FractureIndex::for_cells(const Aabb& b, F&& f) const {
+  int lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::clamp(int(std::floor((b.min[k] - lo_[k]) / h_)), 0, n_[k] - 1);
+    hi[k] = std::clamp(int(std::floor((b.max[k] - lo_[k]) / h_)), 0, n_[k] - 1);
+  }
+  for (int i = lo[0]; i <= hi[0]; ++i)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int k = lo[2]; k <= hi[2]; ++k) f((std::size_t(i) * n_[1] + j) * n_[2] + k);
+}
+
+FractureRounds::FractureRounds(Polyhedron block, const FractureIndex& index) {
+  index.query(block.bounds(), candidates);
+  bounds.push_back(block.bounds());
+  pieces.push_back(std::move(block));
+}
+
+void FractureRounds::run(const std::vector<Fracture>& fractures, Cutter& cutter, std::size_t until) {
   SplitResult r;
-  for (Polyhedron& block : blocks) {
-    index.query(block.bounds(), candidates);
-    pieces.clear();
-    bounds.clear();
-    bounds.push_back(block.bounds());
-    pieces.push_back(std::move(block));
-    for (int id : candidates) {
-      const Fracture& f = fractures[id];
-      const Aabb fb = fracture_bounds(f, cutter.tolerance());
-      const std::size_t n = pieces.size();
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!bounds[i].overlaps(fb)) continue;
-        if (!cutter.cut(pieces[i], f.plane, FaceOrigin::Fracture, &f, true, r)) continue;
-        pieces[i] = std::move(r.below);
-        bounds[i] = pieces[i].bounds();
-        bounds.push_back(r.above.bounds());
-        pieces.push_back(std::move(r.above));
+  for (; next < std::min(until, candidates.size()); ++next) {
+    const Fracture& f = fractures[candidates[next]];
+    const Aabb fb = fracture_bounds(f, cutter.tolerance());
+    const std::size_t n = pieces.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!bounds[i].overlaps(fb)) continue;
+      if (!cutter.cut(pieces[i], f.plane, FaceOrigin::Fracture, &f, true, r)) continue;
+      pieces[i] = std::move(r.below);
+      bounds[i] = pieces[i].bounds();
+      bounds.push_back(r.above.bounds());
+      pieces.push_back(std::move(r.above));
+      if (!keys.empty()) keys.push_back(child_key(std::int32_t(next), keys[i]));
+    }
+  }
+}
+
+bool Excavation::clear_of(const Polyhedron& p) const {
+  for (const Plane& pl : planes_) {
+    bool all_out = true;
+    for (const Vec3& v : p.vertices()) all_out = all_out && pl.signed_distance(v) >= -tol_;
+    if (all_out) return true;
+  }
+  return false;
+}
+
+void Excavation::cut(std::vector<Polyhedron>& work, std::vector<CutKey>* keys, Cutter& cutter) const {
+  const int np = int(planes_.size());
+  SplitResult r;
+  std::int32_t round = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int i = 0; i < np; ++i, ++round) {
+      const std::size_t n = work.size();
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!cutter.cut(work[k], planes_[i], FaceOrigin::Construction, nullptr, false, r)) continue;
+        // Keep the cut only if the cut face meets (or touches, within tol) the face i of E.
+        std::vector<Vec3> cap = r.below.face_polygon(r.below_cap);
+        for (int j = 0; j < np && cap.size() >= 3; ++j)
+          if (j != i) cap = clip_polygon(cap, Plane{planes_[j].normal, planes_[j].offset + tol_});
+        if (cap.size() < 3 || polygon_area(cap) <= 0) continue;
+        work[k] = std::move(r.below);
+        work.push_back(std::move(r.above));
+        if (keys) keys->push_back(child_key(round, (*keys)[k]));
+        changed = true;
       }
     }
-    for (Polyhedron& p : pieces) out.push_back(std::move(p));
   }
-  blocks = std::move(out);
 }
 
-bool same_plane(const Plane& a, const Plane& b, double tol) {
-  return a.normal.dot(b.normal) > 1.0 - 1e-9 && std::abs(a.offset - b.offset) <= tol;
+bool Excavation::inside(const Polyhedron& p) const {
+  const Vec3 c = p.mass_properties().centroid;
+  bool in = true;
+  for (const Plane& pl : planes_) in = in && pl.signed_distance(c) < 0;
+  return in;
 }
 
-/// Merges each sliver in `pieces` into a neighbour sharing a face with it when their union is convex:
-/// the convex hull of both vertex sets has the volume of the two (within tol x hull area). The merged
-/// block takes, for each of its faces, the attributes of the coplanar original face of largest area.
-/// Slivers with no such neighbour stay (and are reported by cut()).
+void Excavation::tag_surface(Polyhedron& p) const {
+  const int np = int(planes_.size());
+  for (int f = 0; f < int(p.faces().size()); ++f) {
+    Face& face = p.faces()[f];
+    for (int i = 0; i < np; ++i) {
+      if (!same_plane(face.plane, Plane{-planes_[i].normal, -planes_[i].offset}, tol_)) continue;
+      const Vec3 fc = p.face_centroid(f);
+      bool on_e = true;
+      for (int j = 0; j < np; ++j) on_e = on_e && (j == i || planes_[j].signed_distance(fc) <= tol_);
+      if (on_e) {
+        face.origin = surface_;
+        face.fracture = -1;
+        face.fracture_fraction = 1.0;
+      }
+    }
+  }
+}
+
 void merge_slivers(std::vector<Polyhedron>& pieces, Cutter& cutter) {
   const double tol = cutter.tolerance();
   std::vector<char> dead(pieces.size(), 0);
@@ -321,69 +342,28 @@ void merge_slivers(std::vector<Polyhedron>& pieces, Cutter& cutter) {
   pieces = std::move(out);
 }
 
-/// Removes the convex region E = {x : n_i.x <= d_i for every plane} from the blocks. Blocks crossing
-/// the boundary of E are cut by the plane of each face of E they meet (repeated until no cut is
-/// possible), so every piece is inside or outside E; pieces inside are removed. Faces of the kept
-/// pieces that lie on a face of E get `surface`; the other faces these cuts made are Construction
-/// faces (bonded rock). Returns the removed volume [m^3].
-double excavate(std::vector<Polyhedron>& blocks, const std::vector<Plane>& planes, FaceOrigin surface, Cutter& cutter) {
-  const double tol = cutter.tolerance();
-  const int np = int(planes.size());
-  auto outside_some_plane = [&](const Polyhedron& p) {
-    for (const Plane& pl : planes) {
-      bool all_out = true;
-      for (const Vec3& v : p.vertices()) all_out = all_out && pl.signed_distance(v) >= -tol;
-      if (all_out) return true;
-    }
-    return false;
-  };
+}  // namespace detail
+
+namespace {
+
+using detail::Cutter;
+
+/// Removes the excavation `e` from the blocks (detail::Excavation). Returns the removed volume [m^3].
+double excavate(std::vector<Polyhedron>& blocks, const detail::Excavation& e, Cutter& cutter) {
   std::vector<Polyhedron> kept, work;
-  for (Polyhedron& b : blocks) (outside_some_plane(b) ? kept : work).push_back(std::move(b));
-  SplitResult r;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int i = 0; i < np; ++i) {
-      const std::size_t n = work.size();
-      for (std::size_t k = 0; k < n; ++k) {
-        if (!cutter.cut(work[k], planes[i], FaceOrigin::Construction, nullptr, false, r)) continue;
-        // Keep the cut only if the cut face meets (or touches, within tol) the face i of E.
-        std::vector<Vec3> cap = r.below.face_polygon(r.below_cap);
-        for (int j = 0; j < np && cap.size() >= 3; ++j)
-          if (j != i) cap = clip_polygon(cap, Plane{planes[j].normal, planes[j].offset + tol});
-        if (cap.size() < 3 || polygon_area(cap) <= 0) continue;
-        work[k] = std::move(r.below);
-        work.push_back(std::move(r.above));
-        changed = true;
-      }
-    }
-  }
+  for (Polyhedron& b : blocks) (e.clear_of(b) ? kept : work).push_back(std::move(b));
+  e.cut(work, nullptr, cutter);
   double removed = 0.0;
   std::vector<Polyhedron> near;  // kept pieces of the blocks that crossed the boundary of E
   for (Polyhedron& p : work) {
-    const Vec3 c = p.mass_properties().centroid;
-    bool inside = true;
-    for (const Plane& pl : planes) inside = inside && pl.signed_distance(c) < 0;
-    if (inside) {
+    if (e.inside(p)) {
       removed += p.volume();
       continue;
     }
-    for (int f = 0; f < int(p.faces().size()); ++f) {
-      Face& face = p.faces()[f];
-      for (int i = 0; i < np; ++i) {
-        if (!same_plane(face.plane, Plane{-planes[i].normal, -planes[i].offset}, tol)) continue;
-        const Vec3 fc = p.face_centroid(f);
-        bool on_e = true;
-        for (int j = 0; j < np; ++j) on_e = on_e && (j == i || planes[j].signed_distance(fc) <= tol);
-        if (on_e) {
-          face.origin = surface;
-          face.fracture = -1;
-          face.fracture_fraction = 1.0;
-        }
-      }
-    }
+    e.tag_surface(p);
     near.push_back(std::move(p));
   }
-  if (cutter.merges()) merge_slivers(near, cutter);
+  if (cutter.merges()) detail::merge_slivers(near, cutter);
   for (Polyhedron& p : near) kept.push_back(std::move(p));
   blocks = std::move(kept);
   return removed;
@@ -560,21 +540,25 @@ std::vector<Polyhedron> intact_domain(const DomainSettings& d, double tol) {
       check(face.signed_distance(blocks[0].mass_properties().centroid) < 0, "domain.face_point",
             "the slope face leaves no rock in the domain");
   } else {
-    excavate(blocks, {Plane{-nf, -face.offset}, Plane{-Vec3::UnitZ(), -d.toe_elevation}}, FaceOrigin::Domain, cutter);
+    excavate(blocks,
+             detail::Excavation({Plane{-nf, -face.offset}, Plane{-Vec3::UnitZ(), -d.toe_elevation}}, FaceOrigin::Domain,
+                                tol),
+             cutter);
   }
   check(!blocks.empty(), "domain.face_point", "the slope face leaves no rock in the domain");
   return blocks;
 }
 
-Model cut(const ModelSettings& s, std::uint64_t seed) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Model model;
+namespace detail {
+
+CutStart start_cut(const ModelSettings& s, std::uint64_t seed, Model& model) {
   CutStatistics& st = model.stats;
   check(s.cut.tolerance > 0 && s.cut.tolerance < 1e-3, "cut.tolerance", "relative tolerance must be in (0, 1e-3)");
-  const double tol = model_tolerance(s);
-  model.tolerance = tol;
-  std::vector<Polyhedron> blocks = intact_domain(s.domain, tol);
-  for (const Polyhedron& b : blocks) st.intact_volume += b.volume();
+  CutStart c;
+  c.tolerance = model_tolerance(s);
+  model.tolerance = c.tolerance;
+  c.blocks = intact_domain(s.domain, c.tolerance);
+  for (const Polyhedron& b : c.blocks) st.intact_volume += b.volume();
   check(st.intact_volume > 0, "domain", "the intact domain has no volume");
   model.fractures = generate_fractures(s, seed);
   {
@@ -598,38 +582,31 @@ Model cut(const ModelSettings& s, std::uint64_t seed) {
               " blocks, more than cut.max_blocks = " + std::to_string(static_cast<long long>(s.cut.max_blocks)) +
               "; increase the spacings or raise cut.max_blocks");
   }
-
-  Cutter cutter(tol, s.cut.min_volume * st.intact_volume, s.cut.max_aspect, s.cut.sliver_action, st);
-  Aabb dom;
-  for (const Polyhedron& b : blocks) {
+  for (const Polyhedron& b : c.blocks) {
     const Aabb bb = b.bounds();
-    dom.extend(bb.min);
-    dom.extend(bb.max);
+    c.domain.extend(bb.min);
+    c.domain.extend(bb.max);
   }
-  const Vec3 centre = 0.5 * (dom.min + dom.max);
-  const double radius = 0.5 * dom.size().norm() + tol;
-  for (std::size_t k = 0; k < s.joint_sets.size(); ++k) {
-    std::vector<int> set;
-    for (const Fracture& f : model.fractures)
-      if (f.joint_set == int(k)) set.push_back(f.id);
-    cut_joint_set(blocks, model.fractures, set, normal_from_dip(s.joint_sets[k].dip, s.joint_sets[k].dip_direction),
-                  centre, radius, cutter);
-  }
-  cut_fractures(blocks, model.fractures, dom, cutter);
-  if (s.domain.type == "tunnel") {
-    check(s.domain.tunnel.has_value(), "domain.tunnel", "a tunnel domain needs a [domain.tunnel] table");
-    st.excavated_volume = excavate(blocks, tunnel_planes(*s.domain.tunnel), FaceOrigin::Excavation, cutter);
-    check(st.excavated_volume > 0, "domain.tunnel.center", "the tunnel does not pass through the domain");
-  }
+  c.centre = 0.5 * (c.domain.min + c.domain.max);
+  c.radius = 0.5 * c.domain.size().norm() + c.tolerance;
+  return c;
+}
 
-  // Open-fracture fraction of every fracture face from its own polygon (a face split by later cuts
-  // inherits its parent's value until here).
-  for (Polyhedron& b : blocks)
-    for (int f = 0; f < int(b.faces().size()); ++f) {
-      Face& face = b.faces()[f];
-      if (face.origin == FaceOrigin::Fracture && face.fracture >= 0)
-        face.fracture_fraction = fracture_fraction(model.fractures[face.fracture], b.face_polygon(f));
-    }
+Cutter make_cutter(const ModelSettings& s, Model& model) {
+  return Cutter(model.tolerance, s.cut.min_volume * model.stats.intact_volume, s.cut.max_aspect, s.cut.sliver_action,
+                model.stats);
+}
+
+void set_face_fractions(Polyhedron& b, const std::vector<Fracture>& fractures) {
+  for (int f = 0; f < int(b.faces().size()); ++f) {
+    Face& face = b.faces()[f];
+    if (face.origin == FaceOrigin::Fracture && face.fracture >= 0)
+      face.fracture_fraction = fracture_fraction(fractures[face.fracture], b.face_polygon(f));
+  }
+}
+
+void finish_model(Model& model, std::vector<Polyhedron> blocks, const Cutter& cutter, double seconds) {
+  CutStatistics& st = model.stats;
   st.volume_min = blocks.empty() ? 0.0 : std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const double v = blocks[i].volume();
@@ -641,7 +618,46 @@ Model cut(const ModelSettings& s, std::uint64_t seed) {
   }
   st.slivers_reported = int(st.sliver_blocks.size());
   model.blocks = std::move(blocks);
-  st.cut_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st.cut_seconds = seconds;
+}
+
+}  // namespace detail
+
+Model cut(const ModelSettings& s, std::uint64_t seed) {
+  const Stopwatch clock;
+  Model model;
+  detail::CutStart start = detail::start_cut(s, seed, model);
+  Cutter cutter = detail::make_cutter(s, model);
+  std::vector<Polyhedron> blocks = std::move(start.blocks);
+  for (std::size_t k = 0; k < s.joint_sets.size(); ++k) {
+    const detail::JointSetSweep sweep(model.fractures, int(k),
+                                      normal_from_dip(s.joint_sets[k].dip, s.joint_sets[k].dip_direction), start);
+    if (sweep.empty()) continue;
+    std::vector<Polyhedron> out;
+    out.reserve(blocks.size() * 2);
+    for (Polyhedron& b : blocks) sweep.cut_block(std::move(b), cutter, out);
+    blocks = std::move(out);
+  }
+  {
+    // Block by block: a block's cuts do not depend on other blocks, so this equals cutting fracture by fracture.
+    const detail::FractureIndex index(model.fractures, start.domain, cutter.tolerance());
+    std::vector<Polyhedron> out;
+    out.reserve(blocks.size());
+    for (Polyhedron& b : blocks) {
+      detail::FractureRounds r(std::move(b), index);
+      r.run(model.fractures, cutter, r.candidates.size());
+      for (Polyhedron& p : r.pieces) out.push_back(std::move(p));
+    }
+    blocks = std::move(out);
+  }
+  if (s.domain.type == "tunnel") {
+    check(s.domain.tunnel.has_value(), "domain.tunnel", "a tunnel domain needs a [domain.tunnel] table");
+    const detail::Excavation e(tunnel_planes(*s.domain.tunnel), FaceOrigin::Excavation, cutter.tolerance());
+    model.stats.excavated_volume = excavate(blocks, e, cutter);
+    check(model.stats.excavated_volume > 0, "domain.tunnel.center", "the tunnel does not pass through the domain");
+  }
+  for (Polyhedron& b : blocks) detail::set_face_fractions(b, model.fractures);
+  detail::finish_model(model, std::move(blocks), cutter, clock.seconds());
   return model;
 }
 
