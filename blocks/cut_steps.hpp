@@ -108,6 +108,8 @@ struct FractureRounds {
   std::size_t next = 0;         ///< the next round (index into candidates)
 
   FractureRounds(Polyhedron block, const FractureIndex& index);
+  /// A piece of a block whose rounds are under way: that block's `candidates`, from round `next` on.
+  FractureRounds(Polyhedron piece, CutKey key, std::vector<int> candidates, std::size_t next);
   /// Runs rounds `next` .. `until` - 1.
   void run(const std::vector<Fracture>& fractures, Cutter& cutter, std::size_t until);
   bool done() const { return next >= candidates.size(); }

@@ -199,6 +199,12 @@ FractureRounds::FractureRounds(Polyhedron block, const FractureIndex& index) {
   pieces.push_back(std::move(block));
 }
 
+FractureRounds::FractureRounds(Polyhedron piece, CutKey key, std::vector<int> candidates, std::size_t next)
+    : keys{std::move(key)}, candidates(std::move(candidates)), next(next) {
+  bounds.push_back(piece.bounds());
+  pieces.push_back(std::move(piece));
+}
+
 void FractureRounds::run(const std::vector<Fracture>& fractures, Cutter& cutter, std::size_t until) {
   SplitResult r;
   for (; next < std::min(until, candidates.size()); ++next) {

@@ -11,12 +11,18 @@ namespace talus {
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, int line, std::string key, const std::string& what)
-      : std::runtime_error(format(file, line, key, what)), file_(std::move(file)), line_(line), key_(std::move(key)) {}
+      : std::runtime_error(format(file, line, key, what)),
+        file_(std::move(file)),
+        line_(line),
+        key_(std::move(key)),
+        message_(what) {}
   /// Error with no file context (library use); the CLI adds the file when it knows it.
   explicit InputError(const std::string& what) : InputError("", 0, "", what) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& key() const { return key_; }
+  /// The message without the file, line and key (what() has them in front).
+  const std::string& message() const { return message_; }
 
  private:
   static std::string format(const std::string& file, int line, const std::string& key, const std::string& what) {
@@ -30,6 +36,7 @@ class InputError : public std::runtime_error {
   std::string file_;
   int line_ = 0;
   std::string key_;
+  std::string message_;
 };
 
 /// A numerical failure that was detected (instability, NaN, non-convergence when convergence was required).

@@ -1,1 +1,1 @@
-talus_add_test(test_blocks SOURCES test_polyhedron.cpp test_cutter.cpp exact_check.cpp LIBS talus_blocks CGAL::CGAL)
+talus_add_test(test_blocks SOURCES test_polyhedron.cpp test_cutter.cpp test_cut_ranks.cpp exact_check.cpp LIBS talus_blocks CGAL::CGAL)
