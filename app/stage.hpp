@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "blocks/model.hpp"
+#include "core/comm.hpp"
 #include "core/timer.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
@@ -72,7 +73,15 @@ struct RunContext {
   // ---- what the mechanics stage leaves for callers that read it after the stage (Python bindings) ----
   std::optional<engine::World> world{};                 ///< the world at the end of the run, contacts installed
   std::optional<engine::RunReport> mechanics_report{};  ///< its run report (history records)
+  // ---- ranks (docs/performance/distributed.md) ----
+  /// The ranks of the run (serial_comm() unless started by mpirun in a TALUS_MPI build). The "cut" stage
+  /// runs on every rank (blocks::cut_on_ranks); the other stages run on rank 0, and only rank 0 writes
+  /// results and summary.json.
+  const Comm* comm = &serial_comm();
 };
+
+/// Stages that run on every rank of a distributed run; the others run on rank 0 while the rest wait.
+bool runs_on_every_rank(const std::string& stage);
 
 using StageFunction = std::function<void(RunContext&)>;
 

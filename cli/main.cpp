@@ -2,6 +2,9 @@
 /// writes summary.json (also on failure) and maps errors to exit codes:
 /// 0 ok, 2 bad input (InputError), 3 numerical failure (NumericalError), 1 anything else, and
 /// 130 / 143 for a run stopped by SIGINT / SIGTERM (128 + signal number) after its final checkpoint.
+/// Under mpirun (TALUS_MPI builds) every rank loads the case and cuts its share; the later stages run on
+/// rank 0; only rank 0 prints and writes files; a failure on any rank ends every rank with its exit code
+/// (core/comm.hpp, docs/performance/distributed.md).
 #include <signal.h>
 #include <unistd.h>
 
@@ -22,6 +25,9 @@
 #include <vector>
 
 #include "app/stage.hpp"
+#ifdef TALUS_MPI
+#include "mpi/comm.hpp"
+#endif
 #include "blocks/library_versions.hpp"
 #include "contact/library_versions.hpp"
 #include "core/library_version.hpp"
@@ -111,7 +117,46 @@ std::vector<std::string> stages_for(const std::string& command, const io::Case& 
   return s;
 }
 
-int execute(const std::string& command, const Options& o) {
+int exit_code(io::RunStatus status, bool interrupted) {
+  if (interrupted && status == io::RunStatus::Ok) return 128 + (g_signal == SIGINT ? SIGINT : SIGTERM);
+  switch (status) {
+    case io::RunStatus::Ok: return kExitOk;
+    case io::RunStatus::BadInput: return kExitBadInput;
+    case io::RunStatus::NumericalFailure: return kExitNumerical;
+    case io::RunStatus::Error: return kExitError;
+  }
+  return kExitError;
+}
+
+/// The failing-rank tests (tests/mpi): TALUS_FAIL_RANK=R with TALUS_FAIL_STAGE=NAME makes rank R fail at
+/// the start of stage NAME (only in a run on ranks).
+void fail_if_injected(const Comm& comm, const std::string& stage) {
+  if (comm.size() == 1) return;
+  const char* r = std::getenv("TALUS_FAIL_RANK");
+  const char* s = std::getenv("TALUS_FAIL_STAGE");
+  if (r && s && std::atoi(r) == comm.rank() && stage == s)
+    throw NumericalError("failure injected on rank " + std::to_string(comm.rank()) + " at the start of stage '" +
+                         stage + "' (TALUS_FAIL_RANK, TALUS_FAIL_STAGE)");
+}
+
+/// The `parallel` summary key of a run on ranks, and the warning that its later stages use one rank.
+void report_ranks(const Comm& comm, const std::vector<std::string>& stages, nlohmann::json& summary) {
+  if (comm.size() == 1) return;
+  nlohmann::json& p = summary["parallel"];
+  p["ranks"] = comm.size();
+  p["mpi"] = comm.describe();
+  std::vector<std::string> every, root;
+  for (const auto& s : stages) (app::runs_on_every_rank(s) ? every : root).push_back(s);
+  p["stages_on_every_rank"] = every;
+  p["stages_on_rank_0"] = root;
+  if (!root.empty())
+    summary["warnings"].push_back("stages " + join(root) +
+                                  " run on rank 0 alone (the engine is not distributed yet); " +
+                                  std::to_string(comm.size() - 1) + " ranks wait for them");
+}
+
+int execute(const std::string& command, const Options& o, const Comm& comm, int local_ranks) {
+  const bool root = comm.root();
   nlohmann::json summary = nlohmann::json::object();
   summary["talus_version"] = kVersion;
   summary["command"] = command;
@@ -123,12 +168,12 @@ int execute(const std::string& command, const Options& o) {
   fs::path out_dir = o.out.empty() ? fs::path("out") / fs::path(o.case_path).stem() : fs::path(o.out);
   const bool check = command == "check";
   bool interrupted = false;  // a stop signal arrived; the run checkpointed and stopped early
-  bool write_summary = !check || !o.json.empty();
+  bool write_summary = root && (!check || !o.json.empty());
 
   try {
     {
       ScopedStage t(times, "load");
-      kase = io::load_case(o.case_path, o.sets);
+      comm.collectively([&] { kase = io::load_case(o.case_path, o.sets); });
     }
     summary["case"] = io::toml_to_json(kase->resolved);
     if (o.out.empty()) out_dir = fs::path("out") / kase->name;
@@ -136,19 +181,24 @@ int execute(const std::string& command, const Options& o) {
     for (const auto& s : stages) (void)app::find_stage(s);  // unknown names fail before anything runs
     summary["stages"] = stages;
     if (check) {
-      std::cout << "ok: " << o.case_path << " is a valid case '" << kase->name << "' (stages: " << join(stages)
-                << ")\n";
+      if (root)
+        std::cout << "ok: " << o.case_path << " is a valid case '" << kase->name << "' (stages: " << join(stages)
+                  << ")\n";
     } else {
 #ifdef _OPENMP
       if (o.threads > 0) omp_set_num_threads(o.threads);
+      // Ranks on one machine share its cores: by default each takes its part of them.
+      if (o.threads == 0 && local_ranks > 1) omp_set_num_threads(std::max(1, omp_get_num_procs() / local_ranks));
       const int threads = omp_get_max_threads();
 #else
       const int threads = 1;
 #endif
       summary["threads"] = threads;
-      fs::create_directories(out_dir);
-      app::Progress progress(o.quiet, ::isatty(STDERR_FILENO) == 1);
+      report_ranks(comm, stages, summary);
+      if (root) fs::create_directories(out_dir);
+      app::Progress progress(o.quiet || !root, ::isatty(STDERR_FILENO) == 1);
       app::RunContext ctx{*kase, out_dir, summary, times, progress, threads, std::nullopt, std::nullopt};
+      ctx.comm = &comm;
       const bool mechanics = std::find(stages.begin(), stages.end(), "mechanics") != stages.end();
       if ((!o.restart.empty() || o.checkpoint_every > 0) && !mechanics)
         throw InputError(o.case_path, 0, "stages",
@@ -162,7 +212,10 @@ int execute(const std::string& command, const Options& o) {
         if (g_stop.load() && !(name == "mechanics" || (name == "cut" && mechanics))) break;
         const app::StageFunction f = app::find_stage(name);
         ScopedStage t(times, name);
-        f(ctx);
+        comm.collectively([&] {
+          fail_if_injected(comm, name);
+          if (root || app::runs_on_every_rank(name)) f(ctx);
+        });
       }
       interrupted = g_stop.load();
     }
@@ -197,6 +250,7 @@ int execute(const std::string& command, const Options& o) {
     }
   }
 
+  if (!root) return exit_code(status, interrupted);
   switch (status) {
     case io::RunStatus::Ok: break;
     case io::RunStatus::BadInput: std::cerr << "talus: bad input: " << message << "\n"; break;
@@ -222,14 +276,7 @@ int execute(const std::string& command, const Options& o) {
   }
   if (write_summary && (!check || status != io::RunStatus::Ok)) std::cout << "summary: " << json_path.string() << "\n";
 
-  if (interrupted && status == io::RunStatus::Ok) return 128 + (g_signal == SIGINT ? SIGINT : SIGTERM);
-  switch (status) {
-    case io::RunStatus::Ok: return kExitOk;
-    case io::RunStatus::BadInput: return kExitBadInput;
-    case io::RunStatus::NumericalFailure: return kExitNumerical;
-    case io::RunStatus::Error: return kExitError;
-  }
-  return kExitError;
+  return exit_code(status, interrupted);
 }
 
 void add_common_options(CLI::App* sub, Options& o, bool runs) {
@@ -290,5 +337,15 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   if (command != "check") install_stop_handlers();
-  return execute(command, o);
+#ifdef TALUS_MPI
+  mpi::Session session(argc, argv);
+  const int rc = execute(command, o, session.comm(), session.local_ranks());
+  // No rank leaves before rank 0 has written summary.json: mpirun ends the job when a rank exits non-zero.
+  try {
+    session.comm().barrier();
+  } catch (const std::exception&) {}
+  return rc;
+#else
+  return execute(command, o, serial_comm(), 1);
+#endif
 }

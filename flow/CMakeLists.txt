@@ -6,3 +6,9 @@ talus_add_layer(flow
   PUBLIC_DEPS talus_blocks
   PRIVATE_DEPS CGAL::CGAL ${CHOLMOD_LIBRARY})
 target_include_directories(talus_flow PRIVATE ${CHOLMOD_INCLUDE_DIR})
+# PETSc (TALUS_PETSC) inside flow/solver_petsc.cpp.
+if(TALUS_PETSC)
+  target_sources(talus_flow PRIVATE solver_petsc.cpp)
+  target_link_libraries(talus_flow PRIVATE PkgConfig::PETSC talus_mpi)
+  target_compile_definitions(talus_flow PRIVATE TALUS_PETSC=1)
+endif()

@@ -67,7 +67,7 @@ struct FlowSettings {
   std::string discretisation = "mesh";   ///< "mesh" (conforming triangulation) or "graph"
   std::string graph_edges = "delaunay";  ///< graph pipes per fracture: "delaunay" (neighbours) or "complete"
   double element_size = 0.0;             ///< target mesh edge length [m]; 0 = domain diagonal / 50
-  std::string solver = "auto";           ///< "auto", "cg" (CG + incomplete Cholesky) or "cholmod"
+  std::string solver = "auto";           ///< "auto", "cg" (CG + incomplete Cholesky), "cholmod" or "petsc"
   double tolerance = 1e-12;              ///< CG relative residual [-]
   int max_iterations = 0;                ///< CG iteration cap; 0 = 10 n + 1000
   double viscosity = 1e-3;               ///< dynamic viscosity mu [Pa s]

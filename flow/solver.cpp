@@ -65,7 +65,15 @@ std::string auto_solver(bool mesh, long unknowns) {
 std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolerance, int max_iterations) {
   if (name == "cg") return std::make_unique<CgSolver>(tolerance, max_iterations);
   if (name == "cholmod") return make_cholmod_solver();
-  throw InputError("unknown solver \"" + name + "\"; expected \"cg\" or \"cholmod\"");
+#ifdef TALUS_PETSC
+  if (name == "petsc") return make_petsc_solver(tolerance, max_iterations);
+#else
+  if (name == "petsc")
+    throw InputError(
+        "solver \"petsc\" needs a build with PETSc (cmake -DTALUS_MPI=ON, docs/flow.md); this build has "
+        "\"cg\" and \"cholmod\"");
+#endif
+  throw InputError("unknown solver \"" + name + "\"; expected \"cg\", \"cholmod\" or \"petsc\"");
 }
 
 }  // namespace talus::flow

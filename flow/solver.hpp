@@ -1,7 +1,8 @@
 #pragma once
 /// Sparse symmetric positive definite solvers behind one interface: the pattern is analysed once
 /// (symbolic factorisation, ordering), the values factorised whenever the apertures change, and any
-/// number of right-hand sides solved. A PETSc solver would be one more implementation of LinearSolver.
+/// number of right-hand sides solved. Implementations: CG + incomplete Cholesky (Eigen), CHOLMOD, and PETSc
+/// KSP (builds with TALUS_PETSC).
 ///
 ///   auto s = flow::make_solver("cg", 1e-12, 0);
 ///   s->analyse(A); s->factorise(A); flow::SolveReport r = s->solve(b, x);  // x: initial guess in, solution out
@@ -14,7 +15,7 @@ namespace talus::flow {
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 struct SolveReport {
-  std::string solver;      ///< "cg" (CG + incomplete Cholesky) or "cholmod"
+  std::string solver;      ///< "cg" (CG + incomplete Cholesky), "cholmod" or "petsc" (KSP CG + GAMG)
   int iterations = 0;      ///< CG iterations (0 for the direct solver)
   double residual = 0.0;   ///< |A x - b| / |b| [-]
   double analyse_s = 0.0;  ///< symbolic phase [s]
@@ -39,8 +40,12 @@ class LinearSolver {
 
 /// "cg" (Eigen conjugate gradients, incomplete Cholesky preconditioner, relative residual `tolerance`,
 /// at most `max_iterations`, 0 = 10 n + 1000) or "cholmod" (CHOLMOD simplicial Cholesky, SuiteSparse).
-/// Throws InputError for an unknown name.
+/// or "petsc" (PETSc KSP: CG with the algebraic multigrid GAMG, same residual test as "cg"; only in builds
+/// with TALUS_PETSC). Throws InputError for an unknown name, or "petsc" in a build without PETSc.
 std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolerance, int max_iterations);
+
+/// The PETSc solver (flow/solver_petsc.cpp, built with TALUS_PETSC; the only file that includes PETSc).
+std::unique_ptr<LinearSolver> make_petsc_solver(double tolerance, int max_iterations);
 
 /// The CHOLMOD solver (flow/solver_cholmod.cpp, the only file that includes SuiteSparse).
 std::unique_ptr<LinearSolver> make_cholmod_solver();

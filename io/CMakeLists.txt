@@ -5,3 +5,6 @@ talus_add_layer(io
           library_versions.cpp
   PUBLIC_DEPS talus_engine talus_keyblock talus_flow toml11::toml11 nlohmann_json::nlohmann_json
   PRIVATE_DEPS hdf5::hdf5)
+if(TALUS_MPI)
+  target_link_libraries(talus_io PRIVATE MPI::MPI_C)  # the parallel HDF5's headers include <mpi.h>
+endif()

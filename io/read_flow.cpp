@@ -115,7 +115,7 @@ void read_flow_sections(CaseTable& root, Case& c) {
   f.discretisation = t->choice("discretisation", "mesh", {"mesh", "graph"});
   f.graph_edges = t->choice("graph_edges", "delaunay", {"delaunay", "complete"});
   if (t->has("element_size")) f.element_size = t->number("element_size", Range::positive());
-  f.solver = t->choice("solver", "auto", {"auto", "cg", "cholmod"});
+  f.solver = t->choice("solver", "auto", {"auto", "cg", "cholmod", "petsc"});
   f.tolerance = t->number("tolerance", 1e-12, Range{0.0, 1e-3, true, false});
   f.max_iterations = int(t->integer("max_iterations", 0, 0, 1'000'000'000));
   f.viscosity = t->number("viscosity", 1e-3, Range::positive());

@@ -7,6 +7,7 @@ PACKAGES=(
   cmake ninja-build g++ pkg-config           # toolchain
   libeigen3-dev libcgal-dev libfcl-dev libccd-dev libhdf5-dev
   libsuitesparse-dev                         # CHOLMOD: the direct solver of flow/
+  libopenmpi-dev openmpi-bin libpetsc-real-dev libhdf5-openmpi-dev  # the mpi preset (TALUS_MPI, docs/performance/distributed.md)
   libtoml11-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev # tests and benchmarks
   gnuplot-nox                                # PNG charts

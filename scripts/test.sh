@@ -3,7 +3,8 @@
 # build/ and runs every test; builds the asan preset (AddressSanitizer + UBSan, no benchmarks) and runs
 # every test again; runs each libFuzzer target for 10,000 inputs (seed 1, reproducible) from its committed
 # seeds; installs Talus to a temporary prefix and builds and runs examples/ against it, and imports the
-# installed Python package.
+# installed Python package. Between the two, the mpi preset (TALUS_MPI: MPI ranks and PETSc, build-mpi/)
+# builds `talus` and the distributed tests and runs them (ctest -L mpi: 1, 2 and 3 ranks).
 #   TALUS_SKIP_ASAN=1  skip the sanitizer build and the fuzzers (local use; CI runs everything)
 #   TALUS_FUZZ_STRICT=1  new fuzzing findings fail the run (default: reported, inputs kept)
 #   TALUS_FUZZ_RUNS=N, TALUS_FUZZ_SEED=S, TALUS_FUZZ_SECONDS=T  fuzz inputs per target (10000), libFuzzer
@@ -23,6 +24,12 @@ cmake --preset release
 cmake --build --preset release -j "$jobs"
 step "release tests"
 ctest --preset release -j "$jobs" --output-on-failure
+
+step "mpi build (TALUS_MPI)"
+cmake --preset mpi
+cmake --build --preset mpi -j "$jobs" --target talus test_mpi test_flow_petsc
+step "mpi tests"
+ctest --preset mpi -j "$jobs" -L mpi --output-on-failure
 
 if [ "${TALUS_SKIP_ASAN:-0}" = 1 ]; then
   step "asan: skipped (TALUS_SKIP_ASAN=1)"

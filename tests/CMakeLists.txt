@@ -21,3 +21,6 @@ foreach(d core blocks joints contact engine keyblock flow io app cli reliability
     add_subdirectory(${d})
   endif()
 endforeach()
+if(TALUS_MPI)
+  add_subdirectory(mpi)
+endif()
