@@ -1,5 +1,5 @@
 #pragma once
-/// The cut on ranks (docs/blocks.md, "Cutting on ranks"): each rank cuts its own part of the domain and
+/// The cut on ranks (docs/blocks.md, "Cutting on ranks"; docs/performance/distributed.md): each rank cuts its own part of the domain and
 /// the gathered model is exactly the serial one of blocks::cut() (same blocks, same order, same
 /// statistics), at any number of ranks.
 ///

@@ -59,7 +59,13 @@ class CgSolver final : public LinearSolver {
 }  // namespace
 
 std::string auto_solver(bool mesh, long unknowns) {
-  return mesh && unknowns <= kAutoDirectMaxUnknowns ? "cholmod" : "cg";
+  if (mesh && unknowns <= kAutoDirectMaxUnknowns) return "cholmod";
+#ifdef TALUS_PETSC
+  // A mesh too large for the direct solver: GAMG needs 13-18x fewer iterations than CG + IC, and the gap
+  // grows with n (docs/performance/distributed.md).
+  if (mesh) return "petsc";
+#endif
+  return "cg";
 }
 
 std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolerance, int max_iterations) {

@@ -53,7 +53,8 @@ std::unique_ptr<LinearSolver> make_cholmod_solver();
 /// The solver "auto" stands for (measured in docs/performance/flow.md): "cholmod" for a conforming mesh
 /// (a set of planar meshes joined along traces: little fill, and CG+IC slows down at the slivers of
 /// grazing traces) up to `kAutoDirectMaxUnknowns` unknowns, "cg" above that (memory); "cg" for a graph
-/// (its pipes join far nodes: the Cholesky factor fills in).
+/// (its pipes join far nodes: the Cholesky factor fills in). In builds with PETSc a mesh above that size takes
+/// "petsc" (CG + GAMG: 13-18x fewer iterations than CG + IC, docs/performance/distributed.md).
 inline constexpr long kAutoDirectMaxUnknowns = 4'000'000;
 std::string auto_solver(bool mesh, long unknowns);
 
