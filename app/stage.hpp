@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "blocks/model.hpp"
+#include "core/comm.hpp"
 #include "core/timer.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
@@ -86,7 +87,15 @@ struct RunContext {
   /// What the flow stage leaves (not with [flow.study]): network, discretisation and solution on the
   /// case's apertures.
   std::shared_ptr<const flow::FlowRun> flow{};
+  // ---- ranks (docs/performance/distributed.md) ----
+  /// The ranks of the run (serial_comm() unless started by mpirun in a TALUS_MPI build). The "cut" stage
+  /// runs on every rank (blocks::cut_on_ranks); the other stages run on rank 0, and only rank 0 writes
+  /// results and summary.json.
+  const Comm* comm = &serial_comm();
 };
+
+/// Stages that run on every rank of a distributed run; the others run on rank 0 while the rest wait.
+bool runs_on_every_rank(const std::string& stage);
 
 using StageFunction = std::function<void(RunContext&)>;
 

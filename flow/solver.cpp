@@ -59,13 +59,27 @@ class CgSolver final : public LinearSolver {
 }  // namespace
 
 std::string auto_solver(bool mesh, long unknowns) {
-  return mesh && unknowns <= kAutoDirectMaxUnknowns ? "cholmod" : "cg";
+  if (mesh && unknowns <= kAutoDirectMaxUnknowns) return "cholmod";
+#ifdef TALUS_PETSC
+  // A mesh too large for the direct solver: GAMG needs 13-18x fewer iterations than CG + IC, and the gap
+  // grows with n (docs/performance/distributed.md).
+  if (mesh) return "petsc";
+#endif
+  return "cg";
 }
 
 std::unique_ptr<LinearSolver> make_solver(const std::string& name, double tolerance, int max_iterations) {
   if (name == "cg") return std::make_unique<CgSolver>(tolerance, max_iterations);
   if (name == "cholmod") return make_cholmod_solver();
-  throw InputError("unknown solver \"" + name + "\"; expected \"cg\" or \"cholmod\"");
+#ifdef TALUS_PETSC
+  if (name == "petsc") return make_petsc_solver(tolerance, max_iterations);
+#else
+  if (name == "petsc")
+    throw InputError(
+        "solver \"petsc\" needs a build with PETSc (cmake -DTALUS_MPI=ON, docs/flow.md); this build has "
+        "\"cg\" and \"cholmod\"");
+#endif
+  throw InputError("unknown solver \"" + name + "\"; expected \"cg\", \"cholmod\" or \"petsc\"");
 }
 
 }  // namespace talus::flow
