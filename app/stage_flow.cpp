@@ -5,6 +5,7 @@
 /// summary keys (docs/summary/flow.md). Wall time: timing.flow_s.
 #include <algorithm>
 
+#include "app/flow_keys.hpp"
 #include "app/stage.hpp"
 #include "blocks/cutter.hpp"
 #include "flow/flow.hpp"
@@ -15,23 +16,21 @@
 
 namespace talus::app {
 
-namespace {
-
 using nlohmann::json;
 
-json matrix(const Mat3& m) {
+json matrix_json(const Mat3& m) {
   json a = json::array();
   for (int i = 0; i < 3; ++i) a.push_back({m(i, 0), m(i, 1), m(i, 2)});
   return a;
 }
 
-json by_face(const std::array<double, 6>& v) {
+json face_json(const std::array<double, 6>& v) {
   json o = json::object();
   for (int f = 0; f < 6; ++f) o[flow::kBoxFaceNames[f]] = v[f];
   return o;
 }
 
-json network_keys(const flow::Network& n) {
+json network_json(const flow::Network& n) {
   const flow::NetworkStats& s = n.stats;
   json j;
   j["input_fractures"] = s.input_fractures;
@@ -52,16 +51,16 @@ json network_keys(const flow::Network& n) {
   return j;
 }
 
-json tensor_keys(const flow::PermeabilityTensor& k) {
+json tensor_json(const flow::PermeabilityTensor& k) {
   json j;
-  j["permeability"] = matrix(k.permeability);
-  j["symmetric"] = matrix(k.symmetric);
-  j["conductivity"] = matrix(k.conductivity);
+  j["permeability"] = matrix_json(k.permeability);
+  j["symmetric"] = matrix_json(k.symmetric);
+  j["conductivity"] = matrix_json(k.conductivity);
   j["asymmetry"] = k.asymmetry;
   j["principal"] = {k.principal[0], k.principal[1], k.principal[2]};
-  j["directions"] = matrix(k.directions);  // columns
+  j["directions"] = matrix_json(k.directions);  // columns
   json flows = json::array();
-  for (int g = 0; g < 3; ++g) flows.push_back(by_face(k.face_outflow[g]));
+  for (int g = 0; g < 3; ++g) flows.push_back(face_json(k.face_outflow[g]));
   j["face_outflow"] = flows;
   j["balance_error"] = k.balance_error;
   j["unknowns"] = k.unknowns;
@@ -71,6 +70,8 @@ json tensor_keys(const flow::PermeabilityTensor& k) {
   j["residual"] = res;
   return j;
 }
+
+namespace {
 
 /// Directional permeability along axis `a` from a face solve between its two faces: k = Q mu L / (rho g A dh).
 double directional_k(const std::vector<blocks::Fracture>& fr, const io::Case& c, int axis) {
@@ -164,6 +165,7 @@ void run_flow(RunContext& ctx) {
   const flow::FlowSettings& s = c.flow;
   if (!s.present) throw InputError(c.file, 0, "flow", "stage 'flow' needs a [flow] section");
   if (s.study.present) return run_study(ctx);
+  if (s.coupling.present) return run_coupled_flow(ctx);
   ctx.progress.begin("flow", 0);
   const std::vector<blocks::Fracture> fractures =
       ctx.model ? ctx.model->fractures : blocks::generate_fractures(c.model, c.seed);
@@ -174,7 +176,7 @@ void run_flow(RunContext& ctx) {
   json& f = ctx.summary["flow"];
   f["discretisation"] = s.discretisation;
   f["solver"] = r.solver;
-  f["network"] = network_keys(r.network);
+  f["network"] = network_json(r.network);
   f["nodes"] = r.disc.nodes();
   f["elements"] = r.disc.elements();
   f["couplings"] = r.disc.couplings();
@@ -199,14 +201,14 @@ void run_flow(RunContext& ctx) {
     f["inflow"] = r.faces->inflow;
     f["outflow"] = r.faces->outflow;
     f["balance_error"] = r.faces->balance_error;
-    f["face_inflow"] = by_face(r.face_inflow);
+    f["face_inflow"] = face_json(r.face_inflow);
     f["percolates"] = r.percolates;
     f["inactive_nodes"] = r.inactive_nodes;
     f["iterations"] = r.faces->report.iterations;
     f["residual"] = r.faces->report.residual;
     f["memory_bytes"] = r.system_bytes;
   }
-  if (r.tensor) f["tensor"] = tensor_keys(*r.tensor);
+  if (r.tensor) f["tensor"] = tensor_json(*r.tensor);
   f["timing"] = {
       {"network_s", r.network_s},         {"discretise_s", r.discretise_s},         {"solve_s", r.solve_s},
       {"network_cpu_s", r.network_cpu_s}, {"discretise_cpu_s", r.discretise_cpu_s}, {"solve_cpu_s", r.solve_cpu_s}};

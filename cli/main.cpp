@@ -156,10 +156,14 @@ int execute(const std::string& command, const Options& o) {
       app::Progress progress(o.quiet, ::isatty(STDERR_FILENO) == 1);
       app::RunContext ctx{*kase, out_dir, summary, times, progress, threads, std::nullopt, std::nullopt};
       const bool mechanics = std::find(stages.begin(), stages.end(), "mechanics") != stages.end();
-      if ((!o.restart.empty() || o.checkpoint_every > 0) && !mechanics)
+      // A stress study of [flow.coupling] relaxes in the flow stage and checkpoints after every state.
+      const bool study = kase->flow.coupling.present && !kase->flow.coupling.states.empty() &&
+          std::find(stages.begin(), stages.end(), "flow") != stages.end();
+      if ((!o.restart.empty() && !mechanics && !study) || (o.checkpoint_every > 0 && !mechanics))
         throw InputError(o.case_path, 0, "stages",
                          std::string(o.restart.empty() ? "--checkpoint-every" : "--restart") +
-                             " needs a 'mechanics' stage, and the case runs: " + join(stages));
+                             " needs a 'mechanics' stage" + (o.restart.empty() ? "" : " or a [flow.coupling] stress study") +
+                             ", and the case runs: " + join(stages));
       ctx.checkpoint_every = o.checkpoint_every;
       ctx.checkpoint_path = o.checkpoint.empty() ? out_dir / "checkpoint.h5" : fs::path(o.checkpoint);
       ctx.restart_from = o.restart;

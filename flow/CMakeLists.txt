@@ -2,7 +2,7 @@
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 talus_add_layer(flow
-  SOURCES network.cpp aperture.cpp graph.cpp mesh_cgal.cpp solver.cpp solver_cholmod.cpp system.cpp flow.cpp
+  SOURCES network.cpp aperture.cpp block_faces.cpp coupling.cpp graph.cpp mesh_cgal.cpp solver.cpp solver_cholmod.cpp system.cpp flow.cpp
   PUBLIC_DEPS talus_blocks
   PRIVATE_DEPS CGAL::CGAL ${CHOLMOD_LIBRARY})
 target_include_directories(talus_flow PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -12,6 +12,8 @@ namespace talus::flow {
 
 namespace {
 
+double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
 /// The mass balance measures how well the fixed-node reactions, differences of heads, resolve the flow.
 /// With a strong transmissivity contrast the head drop across the strong fractures falls below the
 /// round-off of the heads (T ratio 1e9: 1e-5 of the flow; 1e12: 2 %): above 1e-7 a warning, above 1e-3
@@ -34,19 +36,47 @@ std::vector<double> element_transmissivity(const Discretisation& d, std::span<co
   return t;
 }
 
+std::vector<double> element_transmissivity(std::span<const double> aperture_per_element, const Fluid& fluid) {
+  std::vector<double> t(aperture_per_element.size());
+  for (std::size_t e = 0; e < t.size(); ++e) t[e] = transmissivity(aperture_per_element[e], fluid);
+  return t;
+}
+
+namespace {
+
+std::array<Boundary, 3> gradient_boundaries(const Discretisation& d, const Network& net) {
+  const Vec3 centre = 0.5 * (net.lo + net.hi);
+  // -grad h = e_g: head falls along axis g.
+  return {linear_boundary(d, Vec3::UnitX(), centre), linear_boundary(d, Vec3::UnitY(), centre),
+          linear_boundary(d, Vec3::UnitZ(), centre)};
+}
+
+}  // namespace
+
+TensorSolver::TensorSolver(const Discretisation& d, const Network& net, const std::string& solver, double tolerance,
+                           int max_iterations)
+    : d_(d),
+      net_(net),
+      gradient_(gradient_boundaries(d, net)),
+      sys_(d, gradient_[0].fixed, make_solver(solver, tolerance, max_iterations)),
+      solver_(solver) {}
+
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
                                        const Fluid& fluid, const std::string& solver, double tolerance,
                                        int max_iterations) {
+  return TensorSolver(d, net, solver, tolerance, max_iterations).solve(t, fluid);
+}
+
+PermeabilityTensor TensorSolver::solve(std::span<const double> t, const Fluid& fluid) {
+  const Discretisation& d = d_;
   PermeabilityTensor k;
-  const Vec3 centre = 0.5 * (net.lo + net.hi);
-  const double volume = (net.hi - net.lo).prod();
-  Boundary first = linear_boundary(d, Vec3::UnitX(), centre);
-  FlowSystem sys(d, first.fixed, make_solver(solver, tolerance, max_iterations));
+  const Vec3 centre = 0.5 * (net_.lo + net_.hi);
+  const double volume = (net_.hi - net_.lo).prod();
+  FlowSystem& sys = sys_;
   sys.set_transmissivity(t);
   double imbalance[3] = {0, 0, 0}, largest_inflow = 0;
   for (int g = 0; g < 3; ++g) {
-    // -grad h = e_g: head falls along axis g.
-    const Boundary b = linear_boundary(d, Vec3::Unit(g), centre);
+    const Boundary& b = gradient_[g];
     const HeadSolution s = sys.solve(b.head);
     Vec3 moment = Vec3::Zero();
     for (std::size_t i = 0; i < d.nodes(); ++i) {
@@ -64,7 +94,7 @@ PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const 
   }
   k.unknowns = sys.unknowns();
   for (double x : imbalance) k.balance_error = std::max(k.balance_error, largest_inflow > 0 ? x / largest_inflow : 0.0);
-  check_balance(k.balance_error, solver, "the tensor solves", nullptr);
+  check_balance(k.balance_error, solver_, "the tensor solves", nullptr);
   k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
   k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
   const double norm = k.permeability.norm();
@@ -109,14 +139,16 @@ std::uint8_t condition_faces(const FlowSettings& s) {
 namespace {
 
 /// Elements of clusters that touch none of `faces` carry no flow in a solve with conditions on `faces`:
-/// their transmissivity is set to 0 and their nodes (and nodes of no element) are fixed at head 0, so
-/// they neither float nor count in the balance. Returns the number of such nodes.
-long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces, Boundary& b, std::vector<double>& t) {
+/// they are marked in `inactive` (their transmissivity is set to 0) and their nodes (and nodes of no element)
+/// are fixed at head 0, so they neither float nor count in the balance. Returns the number of such nodes.
+long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces, Boundary& b,
+                std::vector<char>& inactive) {
   std::vector<char> active(d.nodes(), 0);
+  inactive.assign(d.elements(), 0);
   for (std::size_t e = 0; e < d.elements(); ++e) {
     const int c = net.fractures[d.element_fracture[e]].cluster;
     if (!(net.clusters[c].faces & faces)) {
-      t[e] = 0.0;
+      inactive[e] = 1;
       continue;
     }
     for (int k = 0; k < d.nodes_per_element; ++k) active[d.element_nodes[e * d.nodes_per_element + k]] = 1;
@@ -128,20 +160,20 @@ long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces,
 }
 
 /// Inflow, outflow and balance from the net flow through each face (local re-entry at a face nets out).
-void face_totals(FlowRun& r) {
+void face_totals(const std::array<double, 6>& face_inflow, HeadSolution& s) {
   double in = 0, out = 0, net = 0;
-  for (double q : r.face_inflow) {
+  for (double q : face_inflow) {
     if (q > 0) in += q;
     else out -= q;
     net += q;
   }
-  r.faces->inflow = in, r.faces->outflow = out;
-  r.faces->balance_error = in > 0 ? std::abs(net) / in : 0.0;
+  s.inflow = in, s.outflow = out;
+  s.balance_error = in > 0 ? std::abs(net) / in : 0.0;
 }
 
 /// Does some cluster touch two faces whose heads differ? Face heads: the value, or for a pressure the
 /// range of p / (rho g) + z over the face (a pressure face alone can drive flow through its own cluster).
-bool percolates(const Network& net, const FlowSettings& s) {
+bool network_percolates(const Network& net, const FlowSettings& s) {
   for (const Cluster& c : net.clusters) {
     std::vector<double> heads;
     for (const FaceCondition& f : s.boundary)
@@ -157,76 +189,126 @@ bool percolates(const Network& net, const FlowSettings& s) {
 
 }  // namespace
 
+namespace {
+
+Boundary face_solve_boundary(const Discretisation& d, const Network& net, const FlowSettings& s,
+                             std::vector<char>& inactive, long& inactive_nodes) {
+  Boundary b = face_boundary(d, s.boundary, s.density * s.gravity);
+  std::uint8_t bc = 0;
+  for (const FaceCondition& f : s.boundary) bc |= std::uint8_t(1u << int(f.face));
+  inactive_nodes = deactivate(d, net, bc, b, inactive);
+  return b;
+}
+
+}  // namespace
+
+FaceSolver::FaceSolver(const Discretisation& d, const Network& net, const FlowSettings& s, const std::string& solver)
+    : d_(d),
+      boundary_(face_solve_boundary(d, net, s, inactive_, inactive_nodes_)),
+      percolates_(network_percolates(net, s)),
+      solver_(solver),
+      sys_(d, boundary_.fixed, make_solver(solver, s.tolerance, s.max_iterations)) {
+  no_flow_warning_ = "no flow: no cluster of the network connects faces of different head (" +
+      std::to_string(net.clusters.size()) + " clusters kept); flow.percolates = false";
+}
+
+FaceSolver::Result FaceSolver::solve(std::span<const double> t, std::vector<std::string>* warnings) {
+  std::vector<double> active(t.begin(), t.end());
+  for (std::size_t e = 0; e < active.size(); ++e)
+    if (inactive_[e]) active[e] = 0.0;
+  sys_.set_transmissivity(active);
+  Result r;
+  r.solution = sys_.solve(boundary_.head);
+  for (std::size_t i = 0; i < d_.nodes(); ++i)
+    if (boundary_.face[i] >= 0) r.face_inflow[boundary_.face[i]] += r.solution.reaction[i];
+  if (!percolates_) {  // no path between different heads: the exact answer is no flow
+    std::fill(r.face_inflow.begin(), r.face_inflow.end(), 0.0);
+    std::fill(r.solution.flux.begin(), r.solution.flux.end(), 0.0);
+    std::fill(r.solution.reaction.begin(), r.solution.reaction.end(), 0.0);
+    if (warnings) warnings->push_back(no_flow_warning_);
+  }
+  face_totals(r.face_inflow, r.solution);
+  check_balance(r.solution.balance_error, solver_, "the face solve", warnings);
+  return r;
+}
+
+FlowGeometry build_flow_geometry(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi,
+                                 const FlowSettings& s, std::uint64_t seed) {
+  FlowGeometry g;
+  const std::uint8_t faces = condition_faces(s);
+  if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
+  {
+    Stopwatch w;
+    const double c = cpu_seconds();
+    g.network = build_network(fractures, lo, hi, s.network, faces);
+    g.apertures = assign_apertures(g.network, fractures, s.aperture, seed);
+    g.network_s = w.seconds();
+    g.network_cpu_s = cpu_seconds() - c;
+  }
+  {
+    Stopwatch w;
+    const double c = cpu_seconds();
+    g.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
+    const GraphEdges edges = s.graph_edges == "complete" ? GraphEdges::Complete : GraphEdges::Delaunay;
+    g.disc = s.discretisation == "graph" ? build_graph(g.network, faces, edges) : build_mesh(g.network, g.element_size);
+    g.discretise_s = w.seconds();
+    g.discretise_cpu_s = cpu_seconds() - c;
+  }
+  if (g.disc.steiner_nodes > 0)
+    g.warnings.push_back(std::to_string(g.disc.steiner_nodes) +
+                         " mesh nodes were added where traces cross at points the trace split did not find; head "
+                         "continuity there holds only on one fracture");
+  // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
+  long free_nodes = 0;
+  for (std::uint8_t b : g.disc.node_faces) free_nodes += (b & faces) == 0;
+  g.solver = s.solver == "auto" ? auto_solver(g.disc.method == Method::Mesh, free_nodes) : s.solver;
+  // Slivers slow CG (not CHOLMOD): a warning when CG is to solve them; the angle is in the summary anyway.
+  if (g.solver == "cg" && g.disc.method == Method::Mesh && g.disc.elements() > 0 && g.disc.min_angle_deg < 1.0)
+    g.warnings.push_back(
+        "the mesh has triangles with angles down to " + std::to_string(g.disc.min_angle_deg) +
+        " deg (network fracture " + std::to_string(g.disc.min_angle_fracture) + ", source fracture " +
+        std::to_string(g.network.fractures[g.disc.min_angle_fracture].source) +
+        "): traces at grazing angles; CG may need many iterations (solver = \"cholmod\" is not affected)");
+  return g;
+}
+
 FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi, const FlowSettings& s,
                  std::uint64_t seed) {
   FlowRun r;
-  const std::uint8_t faces = condition_faces(s);
-  if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
   const Fluid fluid{s.viscosity, s.density, s.gravity};
-  auto cpu = [] { return double(std::clock()) / CLOCKS_PER_SEC; };
+  FlowGeometry g = build_flow_geometry(fractures, lo, hi, s, seed);
+  r.network = std::move(g.network);
+  r.apertures = std::move(g.apertures);
+  r.disc = std::move(g.disc);
+  r.solver = std::move(g.solver);
+  r.element_size = g.element_size;
+  r.network_s = g.network_s, r.network_cpu_s = g.network_cpu_s;
+  r.discretise_s = g.discretise_s, r.discretise_cpu_s = g.discretise_cpu_s;
+  r.warnings = std::move(g.warnings);
   {
     Stopwatch w;
-    const double c = cpu();
-    r.network = build_network(fractures, lo, hi, s.network, faces);
-    r.apertures = assign_apertures(r.network, fractures, s.aperture, seed);
-    r.network_s = w.seconds();
-    r.network_cpu_s = cpu() - c;
-  }
-  {
-    Stopwatch w;
-    const double c = cpu();
-    r.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
-    const GraphEdges edges = s.graph_edges == "complete" ? GraphEdges::Complete : GraphEdges::Delaunay;
-    r.disc = s.discretisation == "graph" ? build_graph(r.network, faces, edges) : build_mesh(r.network, r.element_size);
+    const double c = cpu_seconds();
     r.transmissivity = element_transmissivity(r.disc, r.apertures.hydraulic, fluid);
-    r.discretise_s = w.seconds();
-    r.discretise_cpu_s = cpu() - c;
+    r.discretise_s += w.seconds();
+    r.discretise_cpu_s += cpu_seconds() - c;
   }
-  if (r.disc.steiner_nodes > 0)
-    r.warnings.push_back(std::to_string(r.disc.steiner_nodes) +
-                         " mesh nodes were added where traces cross at points the trace split did not find; head "
-                         "continuity there holds only on one fracture");
   Stopwatch w;
-  const double solve_cpu = cpu();
-  // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
-  long free_nodes = 0;
-  for (std::uint8_t b : r.disc.node_faces) free_nodes += (b & faces) == 0;
-  r.solver = s.solver == "auto" ? auto_solver(r.disc.method == Method::Mesh, free_nodes) : s.solver;
-  // Slivers slow CG (not CHOLMOD): a warning when CG is to solve them; the angle is in the summary anyway.
-  if (r.solver == "cg" && r.disc.method == Method::Mesh && r.disc.elements() > 0 && r.disc.min_angle_deg < 1.0)
-    r.warnings.push_back(
-        "the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
-        " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) + ", source fracture " +
-        std::to_string(r.network.fractures[r.disc.min_angle_fracture].source) +
-        "): traces at grazing angles; CG may need many iterations (solver = \"cholmod\" is not affected)");
+  const double solve_cpu = cpu_seconds();
   if (!s.boundary.empty()) {
-    r.boundary = face_boundary(r.disc, s.boundary, fluid.rho_g());
-    std::vector<double> t = r.transmissivity;
-    std::uint8_t bc = 0;
-    for (const FaceCondition& f : s.boundary) bc |= std::uint8_t(1u << int(f.face));
-    r.inactive_nodes = deactivate(r.disc, r.network, bc, r.boundary, t);
-    FlowSystem sys(r.disc, r.boundary.fixed, make_solver(r.solver, s.tolerance, s.max_iterations));
-    sys.set_transmissivity(t);
-    r.faces = sys.solve(r.boundary.head);
-    r.unknowns = sys.unknowns();
-    r.system_bytes = sys.memory_bytes();
-    for (std::size_t i = 0; i < r.disc.nodes(); ++i)
-      if (r.boundary.face[i] >= 0) r.face_inflow[r.boundary.face[i]] += r.faces->reaction[i];
-    r.percolates = percolates(r.network, s);
-    if (!r.percolates) {  // no path between different heads: the exact answer is no flow
-      std::fill(r.face_inflow.begin(), r.face_inflow.end(), 0.0);
-      std::fill(r.faces->flux.begin(), r.faces->flux.end(), 0.0);
-      std::fill(r.faces->reaction.begin(), r.faces->reaction.end(), 0.0);
-      r.warnings.push_back("no flow: no cluster of the network connects faces of different head (" +
-                           std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
-    }
-    face_totals(r);
-    check_balance(r.faces->balance_error, r.solver, "the face solve", &r.warnings);
+    FaceSolver faces(r.disc, r.network, s, r.solver);
+    FaceSolver::Result f = faces.solve(r.transmissivity, &r.warnings);
+    r.boundary = faces.boundary();
+    r.inactive_nodes = faces.inactive_nodes();
+    r.percolates = faces.percolates();
+    r.faces = std::move(f.solution);
+    r.face_inflow = f.face_inflow;
+    r.unknowns = faces.system().unknowns();
+    r.system_bytes = faces.system().memory_bytes();
   }
   if (s.tensor)
     r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance, s.max_iterations);
   r.solve_s = w.seconds();
-  r.solve_cpu_s = cpu() - solve_cpu;
+  r.solve_cpu_s = cpu_seconds() - solve_cpu;
   return r;
 }
 

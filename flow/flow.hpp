@@ -35,6 +35,8 @@ inline double transmissivity(double b, const Fluid& f) { return f.rho_g() * b * 
 /// T per element of `d` from the hydraulic aperture of each network fracture [m^2/s].
 std::vector<double> element_transmissivity(const Discretisation& d, std::span<const double> aperture,
                                            const Fluid& fluid);
+/// T per element from a hydraulic aperture per element [m^2/s] (apertures from the mechanics).
+std::vector<double> element_transmissivity(std::span<const double> aperture_per_element, const Fluid& fluid);
 
 /// Equivalent permeability of the rock mass from three orthogonal unit head gradients applied as a linear
 /// head on every boundary node; the mean Darcy flux is the first moment of the boundary reactions,
@@ -54,14 +56,80 @@ struct PermeabilityTensor {
   long unknowns = 0;                         ///< free heads of the tensor system
 };
 
+/// The three gradient solves of the tensor on one system, built once (fixed nodes: every node on a box face;
+/// pattern, coupling slots, symbolic analysis); solve() refills it with new transmissivities and refactorises it
+/// numerically, so the tensors of a sequence of aperture fields share everything but the values.
+class TensorSolver {
+ public:
+  TensorSolver(const Discretisation& d, const Network& net, const std::string& solver, double tolerance,
+               int max_iterations);
+  /// Throws NumericalError for a singular system or a mass balance beyond 1e-3 (docs/flow.md, "Stability").
+  PermeabilityTensor solve(std::span<const double> t, const Fluid& fluid);
+  const FlowSystem& system() const { return sys_; }
+
+ private:
+  const Discretisation& d_;
+  const Network& net_;
+  std::array<Boundary, 3> gradient_;  ///< linear heads of -grad h = e_x, e_y, e_z
+  FlowSystem sys_;
+  std::string solver_;
+};
+
 /// Runs the three gradients on one system (one factorisation, three right-hand sides).
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
                                        const Fluid& fluid, const std::string& solver, double tolerance,
                                        int max_iterations);
 
+/// The solve with the [[flow.boundary]] face conditions, built once like TensorSolver. Clusters touching none
+/// of the faces with a condition carry no flow: their elements get T = 0 and their nodes a fixed head 0.
+class FaceSolver {
+ public:
+  FaceSolver(const Discretisation& d, const Network& net, const FlowSettings& s, const std::string& solver);
+  struct Result {
+    HeadSolution solution;
+    std::array<double, 6> face_inflow{};  ///< net flow entering through each face [m^3/s]
+  };
+  /// Throws NumericalError for a singular system or a mass balance beyond 1e-3; `warnings` gets one above 1e-7.
+  Result solve(std::span<const double> t, std::vector<std::string>* warnings);
+  const Boundary& boundary() const { return boundary_; }
+  long inactive_nodes() const { return inactive_nodes_; }
+  /// Some cluster joins two faces of different head (decided on the network).
+  bool percolates() const { return percolates_; }
+  const FlowSystem& system() const { return sys_; }
+
+ private:
+  const Discretisation& d_;
+  std::vector<char> inactive_;  ///< per element: in a cluster touching no face with a condition
+  long inactive_nodes_ = 0;
+  Boundary boundary_;
+  bool percolates_ = false;
+  std::string solver_;
+  FlowSystem sys_;
+  std::string no_flow_warning_;
+};
+
 /// Per element: Darcy flux per unit width -T grad h in 3D [m^2/s] for triangles (3 values); flow rate
 /// along the pipe [m^3/s] for pipes (1 value).
 std::vector<double> element_flux(const Discretisation& d, std::span<const double> t, std::span<const double> head);
+
+/// What a flow model keeps whatever its apertures: the network, the fractures' own apertures, the discretisation
+/// and the solver `auto` resolved to. Built once; a model whose apertures change (flow/coupling.hpp) solves
+/// again on it with TensorSolver and FaceSolver.
+struct FlowGeometry {
+  Network network;
+  Apertures apertures;  ///< per network fracture, from [flow.aperture]
+  Discretisation disc;
+  std::string solver;         ///< "cg" or "cholmod"
+  double element_size = 0.0;  ///< mesh element size used [m]
+  double network_s = 0.0, discretise_s = 0.0;          ///< wall times [s]
+  double network_cpu_s = 0.0, discretise_cpu_s = 0.0;  ///< process CPU times [s]
+  std::vector<std::string> warnings;
+};
+
+/// Network, apertures and discretisation of `fractures` in the box [lo, hi] under `s` (the faces with a
+/// condition: those of `s.boundary`, all six when s.tensor). Throws InputError for bad settings.
+FlowGeometry build_flow_geometry(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi,
+                                 const FlowSettings& s, std::uint64_t seed);
 
 /// Everything a flow run produced.
 struct FlowRun {

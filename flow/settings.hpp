@@ -62,6 +62,35 @@ struct StudySettings {
   int seeds = 5;            ///< realisations per intensity
 };
 
+/// One boundary stress state of a coupled study: principal stresses along the box axes, compression positive.
+struct StressState {
+  Vec3 stress = Vec3::Zero();  ///< sigma_x, sigma_y, sigma_z [Pa], compression positive
+  std::string kind = "state";  ///< how the case gave it: "isotropic", "ratio" or "state"
+  double ratio = 1.0;          ///< sigma_x / sigma_y [-] (1 for an isotropic state)
+};
+
+/// [flow.coupling]: apertures from the joint states of the mechanics, the effective stress of the joint
+/// pressure, and a sequence of boundary stress states (docs/flow.md, "Coupling").
+struct CouplingSettings {
+  bool present = false;
+  /// "one-way" (the mechanics under the joint pressure `pore_pressure`, then the flow) or "two-way" (the
+  /// pressures of the face solve fed back as joint pressures, iterated to `tolerance`).
+  std::string mode = "one-way";
+  double residual_aperture = 1e-6;  ///< b_res: no element closes below it [m]
+  double pore_pressure = 0.0;       ///< uniform joint pressure [Pa] (one-way; the "uniform" start of two-way)
+  double tolerance = 1e-3;          ///< two-way: largest change of an element's aperture between iterations / b [-]
+  int max_iterations = 20;          ///< two-way: iterations (mechanics relaxation + flow solve) at most
+  double relaxation = 1.0;          ///< two-way: under-relaxation of the pressure update, in (0, 1] [-]
+  /// Two-way starting pressure: "zero", "uniform" (`pore_pressure`) or "flow" (the face solve with the
+  /// apertures of the fractures before any closure).
+  std::string start = "zero";
+  /// Boundary stress states of a study, in order; empty: one state, the one the mechanics stage left.
+  std::vector<StressState> states;
+  /// Normal stiffness of the frictionless platens that hold the x-, y- and z- faces of the box in a study
+  /// [Pa/m]; 0 = the largest normal stiffness of the joints.
+  double platen_stiffness = 0.0;
+};
+
 struct FlowSettings {
   bool present = false;                  ///< the case has a [flow] section
   std::string discretisation = "mesh";   ///< "mesh" (conforming triangulation) or "graph"
@@ -78,6 +107,7 @@ struct FlowSettings {
   NetworkSettings network;
   ApertureSettings aperture;
   StudySettings study;
+  CouplingSettings coupling;
 };
 
 }  // namespace talus::flow

@@ -103,6 +103,7 @@ void FlowSystem::set_transmissivity(std::span<const double> t) {
   }
   if (a_.rows() > 0) solver_->factorise(a_);
   factorised_ = true;
+  ++factorisations_;
 }
 
 HeadSolution FlowSystem::solve(std::span<const double> head) {

@@ -40,6 +40,9 @@ class FlowSystem {
   HeadSolution solve(std::span<const double> head);
 
   long unknowns() const { return long(free_.size()); }
+  /// Numeric factorisations so far (one per set_transmissivity); the pattern and the symbolic analysis are
+  /// made once, in the constructor.
+  long factorisations() const { return factorisations_; }
   const SparseMatrix& matrix() const { return a_; }
   const LinearSolver& solver() const { return *solver_; }
   std::size_t memory_bytes() const;  ///< matrix, slots and vectors held [bytes]
@@ -56,6 +59,7 @@ class FlowSystem {
   std::unique_ptr<LinearSolver> solver_;
   Eigen::VectorXd x_;
   bool factorised_ = false;
+  long factorisations_ = 0;
 };
 
 /// Fixed-node masks and head values for boundary conditions on box faces.

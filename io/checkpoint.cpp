@@ -440,6 +440,10 @@ void write_checkpoint(const std::filesystem::path& path, const Checkpoint& cp) {
   write_run(f.create_group("run"), cp.run, cp.next_snapshot);
   write_snapshots(f.create_group("snapshots"), cp.snapshots,
                   cp.snapshots.empty() ? 0 : cp.snapshots.front().velocity.size() / 3);
+  if (!cp.study_json.empty()) {
+    std::vector<std::int32_t> study(cp.study_json.begin(), cp.study_json.end());
+    f.write("study_json", study, {study.size()});
+  }
   f.close();
 }
 
@@ -471,6 +475,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
     cp.contacts = read_contacts(f.open_group("contacts"));
     cp.run = read_run(f.open_group("run"), cp.next_snapshot);
     cp.snapshots = read_snapshots(f.open_group("snapshots"));
+    if (f.exists("study_json"))
+      for (std::int64_t ch : get_ints(f, "study_json")) cp.study_json.push_back(static_cast<char>(ch));
     if (cp.run.steps != cp.world.steps) throw std::runtime_error("run/steps does not match world/steps");
   } catch (const InputError&) {
     throw;

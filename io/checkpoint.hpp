@@ -42,6 +42,9 @@ struct Checkpoint {
   engine::RunReport run;            ///< steps, time, dt, critical step and history so far
   std::int64_t next_snapshot = -1;  ///< step of the next results.h5 snapshot (-1: none)
   std::vector<SnapshotRecord> snapshots;
+  /// A stress study of the coupled flow stage (app/stage_coupling.cpp): its finished states as JSON text, the
+  /// world above being the state at the end of the last of them; empty for a mechanics run.
+  std::string study_json;
 };
 
 /// FNV-1a 64-bit hash of a text.

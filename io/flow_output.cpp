@@ -14,11 +14,7 @@ namespace talus::io {
 
 namespace {
 
-struct Field {
-  std::string name, unit;
-  int components = 1;
-  std::vector<double> values;
-};
+using Field = FlowField;
 
 /// The head field shown as "head": the face solve, else the x-gradient solve of the tensor.
 const std::vector<double>* main_head(const flow::FlowRun& r) {
@@ -65,67 +61,144 @@ std::vector<Field> element_fields(const flow::FlowRun& r) {
 
 }  // namespace
 
-void write_flow_results(const std::filesystem::path& dir, const std::string& stem, const flow::FlowRun& r,
-                        const flow::Fluid& fluid, const std::string& case_name) {
-  const flow::Discretisation& d = r.disc;
+namespace {
+
+/// Writes the mesh (or graph) of `d` into `f`: /flow/nodes, /flow/elements, the source and network fracture of
+/// every element.
+void write_mesh(h5::File& f, const flow::Network& net, const flow::Discretisation& d, const std::string& case_name) {
   const std::size_t n = d.nodes(), m = d.elements(), k = std::size_t(d.nodes_per_element);
-  const std::filesystem::path h5path = dir / (stem + ".h5"), xdmf = dir / (stem + ".xdmf");
-  const std::vector<Field> nf = node_fields(r, fluid), ef = element_fields(r);
   std::vector<std::int32_t> source(m), network(m);
   for (std::size_t e = 0; e < m; ++e) {
     network[e] = d.element_fracture[e];
-    source[e] = r.network.fractures[d.element_fracture[e]].source;
+    source[e] = net.fractures[d.element_fracture[e]].source;
   }
+  f.set_attribute("talus_version", kVersion);
+  f.set_attribute("case", case_name);
+  f.set_attribute("discretisation", d.method == flow::Method::Mesh ? "mesh" : "graph");
+  f.write("flow/nodes", std::span<const double>(d.node_xyz), {n, 3});
+  f.set_attribute("unit", "m", "flow/nodes");
+  f.write("flow/elements", std::span<const std::int32_t>(d.element_nodes), {m, k});
+  f.write("flow/element/fracture", std::span<const std::int32_t>(source), {m});
+  f.write("flow/element/network_fracture", std::span<const std::int32_t>(network), {m});
+}
+
+/// Writes node and element fields into `f` under /flow/node/ and /flow/element/.
+void write_fields(h5::File& f, const std::vector<Field>& node, const std::vector<Field>& element) {
+  for (const Field& x : node) {
+    f.write("flow/node/" + x.name, std::span<const double>(x.values), {x.values.size()});
+    f.set_attribute("unit", x.unit, "flow/node/" + x.name);
+  }
+  for (const Field& x : element) {
+    h5::Dims dims{x.values.size() / std::size_t(x.components)};
+    if (x.components == 3) dims.push_back(3);
+    f.write("flow/element/" + x.name, std::span<const double>(x.values), dims);
+    f.set_attribute("unit", x.unit, "flow/element/" + x.name);
+  }
+}
+
+/// XDMF text of the flow grids.
+class FlowXdmf {
+ public:
+  explicit FlowXdmf(const flow::Discretisation& d) : d_(d) {
+    x_ << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
+  }
+  /// Opens a grid whose topology and geometry are in `mesh_h5`; `time` >= 0 adds a Time element.
+  void begin_grid(const std::string& name, const std::string& mesh_h5, double time = -1.0) {
+    const std::size_t n = d_.nodes(), m = d_.elements(), k = std::size_t(d_.nodes_per_element);
+    x_ << "    <Grid Name=\"" << name << "\" GridType=\"Uniform\">\n";
+    if (time >= 0) x_ << "      <Time Value=\"" << time << "\"/>\n";
+    if (d_.method == flow::Method::Mesh)
+      x_ << "      <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << m << "\">\n";
+    else x_ << "      <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << m << "\">\n";
+    item(mesh_h5, std::to_string(m) + " " + std::to_string(k), true, "/flow/elements");
+    x_ << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
+    item(mesh_h5, std::to_string(n) + " 3", false, "/flow/nodes");
+    x_ << "      </Geometry>\n";
+    attribute(mesh_h5, "fracture", true, 1, true, "/flow/element/fracture");
+  }
+  void fields(const std::string& h5, const std::vector<Field>& node, const std::vector<Field>& element) {
+    for (const Field& f : node) attribute(h5, f.name, false, 1, false, "/flow/node/" + f.name);
+    for (const Field& f : element) attribute(h5, f.name, true, f.components, false, "/flow/element/" + f.name);
+  }
+  void end_grid() { x_ << "    </Grid>\n"; }
+  void raw(const std::string& text) { x_ << text; }
+  std::string finish() {
+    x_ << "  </Domain>\n</Xdmf>\n";
+    return x_.str();
+  }
+
+ private:
+  void item(const std::string& h5, const std::string& dims, bool is_int, const std::string& path) {
+    x_ << "        <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << (is_int ? "Int" : "Float")
+       << "\" Precision=\"" << (is_int ? 4 : 8) << "\" Format=\"HDF\">" << h5 << ":" << path << "</DataItem>\n";
+  }
+  void attribute(const std::string& h5, const std::string& name, bool cell, int comps, bool is_int,
+                 const std::string& path) {
+    const std::size_t count = cell ? d_.elements() : d_.nodes();
+    x_ << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << (comps == 3 ? "Vector" : "Scalar")
+       << "\" Center=\"" << (cell ? "Cell" : "Node") << "\">\n";
+    item(h5, std::to_string(count) + (comps == 3 ? " 3" : ""), is_int, path);
+    x_ << "      </Attribute>\n";
+  }
+  const flow::Discretisation& d_;
+  std::ostringstream x_;
+};
+
+}  // namespace
+
+void write_flow_results(const std::filesystem::path& dir, const std::string& stem, const flow::FlowRun& r,
+                        const flow::Fluid& fluid, const std::string& case_name) {
+  const flow::Discretisation& d = r.disc;
+  const std::filesystem::path h5path = dir / (stem + ".h5"), xdmf = dir / (stem + ".xdmf");
+  const std::vector<Field> nf = node_fields(r, fluid), ef = element_fields(r);
   {
     h5::File f = h5::File::create(h5path);
-    f.set_attribute("talus_version", kVersion);
-    f.set_attribute("case", case_name);
-    f.set_attribute("discretisation", d.method == flow::Method::Mesh ? "mesh" : "graph");
-    f.write("flow/nodes", std::span<const double>(d.node_xyz), {n, 3});
-    f.set_attribute("unit", "m", "flow/nodes");
-    f.write("flow/elements", std::span<const std::int32_t>(d.element_nodes), {m, k});
-    f.write("flow/element/fracture", std::span<const std::int32_t>(source), {m});
-    f.write("flow/element/network_fracture", std::span<const std::int32_t>(network), {m});
-    for (const Field& x : nf) {
-      f.write("flow/node/" + x.name, std::span<const double>(x.values), {n});
-      f.set_attribute("unit", x.unit, "flow/node/" + x.name);
-    }
-    for (const Field& x : ef) {
-      h5::Dims dims{m};
-      if (x.components == 3) dims.push_back(3);
-      f.write("flow/element/" + x.name, std::span<const double>(x.values), dims);
-      f.set_attribute("unit", x.unit, "flow/element/" + x.name);
-    }
+    write_mesh(f, r.network, d, case_name);
+    write_fields(f, nf, ef);
     f.close();
   }
   const std::string h5 = h5path.filename().string();
-  std::ostringstream x;
-  auto item = [&](const std::string& dims, bool is_int, const std::string& path) {
-    x << "        <DataItem Dimensions=\"" << dims << "\" NumberType=\"" << (is_int ? "Int" : "Float")
-      << "\" Precision=\"" << (is_int ? 4 : 8) << "\" Format=\"HDF\">" << h5 << ":" << path << "</DataItem>\n";
-  };
-  auto attribute = [&](const std::string& name, bool cell, std::size_t count, int comps, bool is_int,
-                       const std::string& path) {
-    x << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << (comps == 3 ? "Vector" : "Scalar")
-      << "\" Center=\"" << (cell ? "Cell" : "Node") << "\">\n";
-    item(std::to_string(count) + (comps == 3 ? " 3" : ""), is_int, path);
-    x << "      </Attribute>\n";
-  };
-  x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n";
-  x << "    <Grid Name=\"" << (d.method == flow::Method::Mesh ? "fracture_mesh" : "fracture_graph")
-    << "\" GridType=\"Uniform\">\n";
-  if (d.method == flow::Method::Mesh)
-    x << "      <Topology TopologyType=\"Triangle\" NumberOfElements=\"" << m << "\">\n";
-  else x << "      <Topology TopologyType=\"Polyline\" NodesPerElement=\"2\" NumberOfElements=\"" << m << "\">\n";
-  item(std::to_string(m) + " " + std::to_string(k), true, "/flow/elements");
-  x << "      </Topology>\n      <Geometry GeometryType=\"XYZ\">\n";
-  item(std::to_string(n) + " 3", false, "/flow/nodes");
-  x << "      </Geometry>\n";
-  for (const Field& f : nf) attribute(f.name, false, n, 1, false, "/flow/node/" + f.name);
-  attribute("fracture", true, m, 1, true, "/flow/element/fracture");
-  for (const Field& f : ef) attribute(f.name, true, m, f.components, false, "/flow/element/" + f.name);
-  x << "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  write_file_atomic(xdmf, x.str());
+  FlowXdmf x(d);
+  x.begin_grid(d.method == flow::Method::Mesh ? "fracture_mesh" : "fracture_graph", h5);
+  x.fields(h5, nf, ef);
+  x.end_grid();
+  write_file_atomic(xdmf, x.finish());
+}
+
+void write_coupled_mesh(const std::filesystem::path& dir, const std::string& stem, const flow::Network& net,
+                        const flow::Discretisation& d, const std::string& case_name) {
+  h5::File f = h5::File::create(dir / (stem + ".h5"));
+  write_mesh(f, net, d, case_name);
+  f.close();
+}
+
+std::string coupled_state_file(const std::string& stem, std::size_t state) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%03zu", state);
+  return stem + "_state_" + buf + ".h5";
+}
+
+void write_coupled_state(const std::filesystem::path& dir, const std::string& stem, std::size_t state,
+                         const std::vector<FlowField>& node, const std::vector<FlowField>& element) {
+  h5::File f = h5::File::create(dir / coupled_state_file(stem, state));
+  f.set_attribute("talus_version", kVersion);
+  f.set_attribute("state", std::int64_t(state));
+  write_fields(f, node, element);
+  f.close();
+}
+
+void write_coupled_xdmf(const std::filesystem::path& dir, const std::string& stem, const flow::Discretisation& d,
+                        const std::vector<std::size_t>& states, const std::vector<FlowField>& node,
+                        const std::vector<FlowField>& element) {
+  FlowXdmf x(d);
+  x.raw("    <Grid Name=\"stress_states\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+  for (std::size_t k : states) {
+    x.begin_grid("state_" + std::to_string(k), stem + ".h5", double(k));
+    x.fields(coupled_state_file(stem, k), node, element);
+    x.end_grid();
+  }
+  x.raw("    </Grid>\n");
+  write_file_atomic(dir / (stem + ".xdmf"), x.finish());
 }
 
 std::optional<std::string> write_network_png(const flow::FlowRun& r, const std::filesystem::path& png) {

@@ -1,4 +1,5 @@
-// Reader for [flow], [flow.network], [flow.aperture] and [[flow.boundary]] (docs/cases/flow.md).
+// Reader for [flow], [flow.network], [flow.aperture], [[flow.boundary]], [flow.study] and [flow.coupling]
+// (docs/cases/flow.md).
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +106,43 @@ void read_boundary(std::vector<CaseTable>& tables, flow::FlowSettings& f) {
   }
 }
 
+/// [flow.coupling] with its stress states (docs/cases/flow.md, "[flow.coupling]").
+void read_coupling(CaseTable& t, const Case& c, flow::FlowSettings& f) {
+  flow::CouplingSettings& k = f.coupling;
+  k.present = true;
+  k.mode = t.choice("mode", "one-way", {"one-way", "two-way"});
+  k.residual_aperture = t.number("residual_aperture", 1e-6, Range::positive());
+  k.pore_pressure = t.number("pore_pressure", 0.0, Range::non_negative());
+  k.tolerance = t.number("tolerance", 1e-3, Range::open(0.0, 1.0));
+  k.max_iterations = int(t.integer("max_iterations", 20, 1, 1000));
+  k.relaxation = t.number("relaxation", 1.0, Range{0.0, 1.0, true, false});
+  k.start = t.choice("start", "zero", {"zero", "uniform", "flow"});
+  k.platen_stiffness = t.number("platen_stiffness", 0.0, Range::non_negative());
+  for (double s : t.numbers("isotropic", 0, Range::non_negative())) k.states.push_back({Vec3::Constant(s), "isotropic", 1.0});
+  if (t.has("ratios")) {
+    const double mean = t.number("mean", Range::positive());
+    const double vertical = t.number("vertical", mean, Range::non_negative());
+    for (double r : t.numbers("ratios", 1, Range::positive()))
+      k.states.push_back({Vec3(2 * mean * r / (1 + r), 2 * mean / (1 + r), vertical), "ratio", r});
+  } else if (t.has("mean") || t.has("vertical")) {
+    throw t.error(t.has("mean") ? "mean" : "vertical", "expected `ratios` with it: sigma_x / sigma_y of each state");
+  }
+  for (CaseTable& st : t.tables("state")) {
+    const Vec3 s = st.vec3("stress");
+    if (!(s.minCoeff() >= 0) || !s.allFinite())
+      throw st.error("stress", "expected three finite principal stresses >= 0 [Pa] (sigma_x, sigma_y, sigma_z, compression positive)");
+    k.states.push_back({s, "state", s.y() > 0 ? s.x() / s.y() : 1.0});
+    st.finish();
+  }
+  if (k.mode == "two-way" && f.boundary.empty())
+    throw t.error("mode", "two-way coupling feeds the pressures of the face solve back to the joints: give [[flow.boundary]] conditions (face, head or pressure)");
+  if (k.start == "flow" && f.boundary.empty())
+    throw t.error("start", "start = \"flow\" starts from a face solve: give [[flow.boundary]] conditions");
+  if (!k.states.empty() && !c.mechanics.boundaries.empty())
+    throw t.error("isotropic", "the stress states of [flow.coupling] load the box faces themselves; the case also has [[boundary]] loads: give one or the other");
+  t.finish();
+}
+
 }  // namespace
 
 void read_flow_sections(CaseTable& root, Case& c) {
@@ -140,9 +178,12 @@ void read_flow_sections(CaseTable& root, Case& c) {
   }
   std::vector<CaseTable> bc = t->tables("boundary");
   read_boundary(bc, f);
+  if (auto k = t->table("coupling")) read_coupling(*k, c, f);
   if (f.boundary.size() == 1)
     throw bc[0].error("face", "flow needs conditions on at least two faces (one [[flow.boundary]] given)");
-  if (f.boundary.empty() && !f.tensor && !f.study.present)
+  if (f.coupling.present && f.study.present)
+    throw t->error("study", "[flow.study] redraws the DFN; [flow.coupling] reads apertures from the blocks: give one");
+  if (f.boundary.empty() && !f.tensor && !f.study.present && !f.coupling.present)
     throw t->error("boundary",
                    "no pressure faces: give [[flow.boundary]] tables (face, head or pressure) on at least two faces, "
                    "or tensor = true");

@@ -111,3 +111,41 @@ TEST(FlowCases, SnowThreeOrthogonalSets) {
   EXPECT_LT(j["flow"]["tensor"]["asymmetry"].get<double>(), 1e-10);
   EXPECT_EQ(j["flow"]["network"]["fractures"].get<int>(), 6 + 3 + 4);
 }
+
+// Apertures from the mechanics through the CLI (cases/flow/coupled_joints.toml): four joints normal to z closed
+// by isotropic stress sigma; the linear law closes them by sigma / kn, Barton-Bandis by sigma Vm / (Kni Vm +
+// sigma) (Kni = 2e10 Pa/m, Vm = 2e-4 m), both by hand, and k_xx = k_yy = b^3 / 12 (n / H = 1 per metre). The
+// relaxation stops at an unbalanced-force ratio of 1e-7, which leaves the closure within about 3e-8 of its
+// equilibrium (measured); the tolerance 1e-6 on closure and k is that, with room for thread and ISA order.
+TEST(FlowCases, CoupledJointsCloseByTheJointLaw) {
+  const fs::path out = fs::temp_directory_path() / "talus_flow_case_coupled";
+  for (const char* law : {"coulomb", "barton_bandis"}) {
+    const nlohmann::json j = run("run", "coupled_joints.toml", out, std::string("--set 'joint.model=\"") + law + "\"'");
+    ASSERT_TRUE(j.contains("flow")) << j.dump();
+    const nlohmann::json& c = j["flow"]["coupling"];
+    ASSERT_EQ(c["states"].size(), 3u) << law;
+    EXPECT_EQ(c["face_pairs"].get<int>(), 4);
+    EXPECT_EQ(c["unmatched_elements"].get<int>(), 0);
+    EXPECT_EQ(c["network_builds"].get<int>(), 1);
+    EXPECT_EQ(c["systems"]["tensor_factorisations"].get<int>(), 3);
+    for (const nlohmann::json& s : c["states"]) {
+      const double sigma = s["stress"][2].get<double>();
+      const double dv = std::string(law) == "coulomb" ? sigma / 2e10 : sigma * 2e-4 / (2e10 * 2e-4 + sigma);
+      const double b = 1e-4 - dv, k = b * b * b / 12.0;
+      EXPECT_NEAR(s["closure"]["mean"].get<double>() / dv, 1.0, 1e-6) << law << " " << sigma;
+      EXPECT_NEAR(s["closure"]["min"].get<double>() / dv, 1.0, 1e-6) << law << " " << sigma;
+      EXPECT_NEAR(s["closure"]["max"].get<double>() / dv, 1.0, 1e-6) << law << " " << sigma;
+      EXPECT_NEAR(s["principal"][0].get<double>() / k, 1.0, 1e-6) << law << " " << sigma;
+      EXPECT_NEAR(s["principal"][1].get<double>() / k, 1.0, 1e-6) << law << " " << sigma;
+      EXPECT_NEAR(s["principal"][2].get<double>() / k, 0.0, 1e-9) << law << " " << sigma;
+      EXPECT_EQ(s["joints"]["in_contact"].get<int>(), 4);
+      EXPECT_EQ(s["joints"]["sliding"].get<int>(), 0);
+    }
+    std::ifstream csv(out / "flow_coupling.csv");
+    int lines = 0;
+    for (std::string l; std::getline(csv, l);) ++lines;
+    EXPECT_EQ(lines, 1 + 3);
+    EXPECT_TRUE(fs::exists(out / "flow_coupling_k_isotropic.png"));
+    EXPECT_TRUE(fs::exists(out / "flow_state_002.h5"));
+  }
+}
