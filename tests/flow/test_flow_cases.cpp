@@ -3,6 +3,7 @@
 // and the DFN study writes its table.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -148,4 +149,92 @@ TEST(FlowCases, CoupledJointsCloseByTheJointLaw) {
     EXPECT_TRUE(fs::exists(out / "flow_coupling_k_isotropic.png"));
     EXPECT_TRUE(fs::exists(out / "flow_state_002.h5"));
   }
+}
+
+// Effective stress, one-way: a uniform joint pressure p = 0.1 MPa closes each joint by (sigma - p) / kn, as
+// sigma - p would without it (same tolerance as above).
+TEST(FlowCases, CoupledJointPressureLowersTheClosure) {
+  const fs::path out = fs::temp_directory_path() / "talus_flow_case_coupled_p";
+  const nlohmann::json j = run("run", "coupled_joints.toml", out, "--set flow.coupling.pore_pressure=1e5");
+  ASSERT_TRUE(j.contains("flow")) << j.dump();
+  for (const nlohmann::json& s : j["flow"]["coupling"]["states"]) {
+    const double dv = (s["stress"][2].get<double>() - 1e5) / 2e10;
+    EXPECT_NEAR(s["closure"]["mean"].get<double>() / dv, 1.0, 1e-6) << s["stress"][2];
+    EXPECT_NEAR(s["principal"][0].get<double>() / (std::pow(1e-4 - dv, 3) / 12.0), 1.0, 1e-6) << s["stress"][2];
+  }
+}
+
+// Two-way (cases/flow/coupled_two_way.toml): water at 0.3 and 0.1 MPa on x- and x+; the pressure is linear
+// along each joint, its mean 0.2 MPa, so each rigid-walled joint closes by (1 MPa - 0.2 MPa) / kn = 4e-5 m and
+// k = (6e-5)^3 / 12 = 1.8e-14 m^2. The iteration converges (tolerance 1e-6 on the aperture change) in at least
+// two rounds; from a uniform 0.6 MPa start it reaches the same k to 1e-5 (a few times the aperture tolerance,
+// tripled by the cube). Too few rounds is an error naming the fracture, with status numerical_failure.
+TEST(FlowCases, CoupledTwoWayConvergesFromAnyStart) {
+  const fs::path out = fs::temp_directory_path() / "talus_flow_case_two_way";
+  const nlohmann::json a = run("run", "coupled_two_way.toml", out);
+  ASSERT_TRUE(a.contains("flow")) << a.dump();
+  const nlohmann::json& s = a["flow"]["coupling"]["states"][0];
+  EXPECT_NEAR(s["closure"]["mean"].get<double>() / 4e-5, 1.0, 1e-6);
+  EXPECT_NEAR(s["principal"][0].get<double>() / 1.8e-14, 1.0, 1e-5);
+  EXPECT_GE(s["iterations"].get<int>(), 2);
+  EXPECT_LE(s["aperture_change"].get<double>(), 1e-6);
+  EXPECT_GT(s["inflow"].get<double>(), 0.0);
+  const nlohmann::json b = run("run", "coupled_two_way.toml", out,
+                               "--set 'flow.coupling.start=\"uniform\"' --set flow.coupling.pore_pressure=6e5");
+  ASSERT_TRUE(b.contains("flow")) << b.dump();
+  const nlohmann::json& t = b["flow"]["coupling"]["states"][0];
+  EXPECT_NEAR(t["principal"][0].get<double>() / s["principal"][0].get<double>(), 1.0, 1e-5);
+
+  fs::remove_all(out);
+  const std::string cmd = std::string(TALUS_BINARY_DIR) + "/bin/talus run " + TALUS_SOURCE_DIR +
+      "/cases/flow/coupled_two_way.toml --quiet --out " + out.string() +
+      " --set flow.coupling.max_iterations=2 --set flow.coupling.tolerance=1e-12 > /dev/null 2>&1";
+  EXPECT_NE(std::system(cmd.c_str()), 0);
+  std::ifstream in(out / "summary.json");
+  nlohmann::json e;
+  in >> e;
+  EXPECT_EQ(e["status"], "numerical_failure");
+  const std::string msg = e["error"].get<std::string>();
+  EXPECT_NE(msg.find("did not converge in 2 iterations"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("on fracture "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("stress state 0"), std::string::npos) << msg;
+}
+
+// The stress-ratio study (cases/flow/stress_ratio_study.toml): three orthogonal sets, r = sigma_x / sigma_y from
+// 1 to 5 at a mean of 5 MPa. Each set closes by its normal stress / kn, so at every state k_xx = (b_y^3 +
+// b_z^3) / 12, k_yy = (b_x^3 + b_z^3) / 12, k_zz = (b_x^3 + b_y^3) / 12 (s = 1 m) with b_i = b0 - sigma_i / kn.
+// Tolerance 1e-3: diagonal neighbours, which touch along an edge only, overlap there as the joints close and
+// their edge-edge point contacts carry a little of the load, so the joints close a little less than sigma / kn:
+// k is 1.6e-4 to 4.9e-4 above the closed form (measured). One network, one symbolic analysis, one numeric
+// factorisation per state.
+TEST(FlowCases, StressRatioStudyFollowsSnowWithClosedJoints) {
+  const fs::path out = fs::temp_directory_path() / "talus_flow_case_ratio_study";
+  const nlohmann::json j = run("run", "stress_ratio_study.toml", out);
+  ASSERT_TRUE(j.contains("flow")) << j.dump();
+  const nlohmann::json& c = j["flow"]["coupling"];
+  ASSERT_EQ(c["states"].size(), 6u);
+  EXPECT_EQ(c["network_builds"].get<int>(), 1);
+  EXPECT_EQ(c["systems"]["analyses"].get<int>(), 1);
+  EXPECT_EQ(c["systems"]["tensor_factorisations"].get<int>(), 6);
+  for (const nlohmann::json& s : c["states"]) {
+    const double r = s["ratio"].get<double>();
+    const double sigma[3] = {2 * 5e6 * r / (1 + r), 2 * 5e6 / (1 + r), 5e6};
+    double b3[3];
+    for (int i = 0; i < 3; ++i) b3[i] = std::pow(1e-4 - sigma[i] / 1e11, 3);
+    const double k[3] = {(b3[1] + b3[2]) / 12, (b3[0] + b3[2]) / 12, (b3[0] + b3[1]) / 12};
+    const nlohmann::json& K = s["tensor"]["symmetric"];
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(K[i][i].get<double>() / k[i], 1.0, 1e-3) << "r = " << r << " axis " << i;
+      for (int m = 0; m < 3; ++m)
+        if (m != i) EXPECT_NEAR(K[i][m].get<double>() / k[i], 0.0, 1e-8) << "r = " << r;
+    }
+    EXPECT_EQ(s["joints"]["sliding"].get<int>(), 0);
+    EXPECT_EQ(s["at_residual"].get<int>(), 0);
+  }
+  std::ifstream csv(out / "flow_coupling.csv");
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 6);
+  EXPECT_TRUE(fs::exists(out / "flow_coupling_k_ratio.png"));
+  EXPECT_LT(j["timing"]["total_s"].get<double>(), 120.0);
 }
