@@ -86,9 +86,10 @@ struct StateResult {
   std::vector<double> transmissivity;
   flow::PermeabilityTensor tensor;
   std::optional<flow::FaceSolver::Result> face;
-  int iterations = 0;      ///< relaxation + face solve rounds (two-way); 1 otherwise
-  double change = 0.0;     ///< two-way: the last largest relative aperture change
-  std::int64_t steps = 0;  ///< relaxation steps
+  int iterations = 0;        ///< relaxation + face solve rounds (two-way); 1 otherwise
+  double change = 0.0;       ///< two-way: the last largest relative aperture change
+  std::int64_t steps = 0;    ///< relaxation steps
+  engine::RunReport report;  ///< of the last relaxation (its dt and critical step go into the checkpoint)
   bool interrupted = false;
   Parts parts;
 };
@@ -106,7 +107,7 @@ std::string state_name(std::size_t index, const flow::StressState* s) {
 /// signal interrupted it. A relaxation that ends at the step limit has not reached the state: a NumericalError
 /// naming the state and the block with the largest unbalanced force.
 bool relax(RunContext& ctx, engine::World& world, std::vector<engine::BoundaryFaceLoad> loads, const std::string& state,
-           std::int64_t& steps) {
+           std::int64_t& steps, engine::RunReport& report) {
   world.set_boundary_loads(std::move(loads));
   engine::MechanicsSettings m = ctx.kase.mechanics;
   m.boundaries.clear();
@@ -115,6 +116,7 @@ bool relax(RunContext& ctx, engine::World& world, std::vector<engine::BoundaryFa
   control.stop = ctx.stop;
   const std::int64_t before = world.steps();
   const engine::RunReport rep = engine::run(world, m, {}, control);
+  report = rep;
   steps += world.steps() - before;
   if (rep.stop_reason == "interrupted") return false;
   if (!rep.converged) {
@@ -169,7 +171,7 @@ StateResult solve_state(RunContext& ctx, Coupled& m, engine::World& world,
   for (int it = 1;; ++it) {
     if (relaxes) {
       PartTimer t(r.parts.relax_s, r.parts.relax_cpu_s);
-      if (!relax(ctx, world, m.joints.with_pressure(loads, pressure), name, r.steps)) {
+      if (!relax(ctx, world, m.joints.with_pressure(loads, pressure), name, r.steps, r.report)) {
         r.interrupted = true;
         return r;
       }
@@ -413,8 +415,8 @@ void write_snapshot(RunContext& ctx, const io::SnapshotRecord& r) {
 }
 
 /// The checkpoint after a finished state: the world at its end and the states finished so far.
-void write_checkpoint(RunContext& ctx, const engine::World& world, const std::string& case_json,
-                      std::uint64_t geometry_hash, const std::vector<json>& done,
+void write_checkpoint(RunContext& ctx, const engine::World& world, const engine::RunReport& report,
+                      const std::string& case_json, std::uint64_t geometry_hash, const std::vector<json>& done,
                       const std::vector<io::SnapshotRecord>& snapshots) {
   if (ctx.checkpoint_path.empty()) return;
   const auto* contacts = dynamic_cast<const engine::ContactModel*>(world.interactions());
@@ -427,6 +429,7 @@ void write_checkpoint(RunContext& ctx, const engine::World& world, const std::st
   cp.geometry_hash = geometry_hash;
   cp.world = world.export_state();
   cp.contacts = contacts->export_state();
+  cp.run = report;
   cp.run.steps = world.steps();
   cp.run.time = world.time();
   cp.snapshots = snapshots;
@@ -630,7 +633,7 @@ void run_coupled_flow(RunContext& ctx) {
     if (study) {
       snapshots.push_back(block_snapshot(world, model.blocks.size(), double(i)));
       write_snapshot(ctx, snapshots.back());
-      write_checkpoint(ctx, world, case_json, geometry_hash, done, snapshots);
+      write_checkpoint(ctx, world, r.report, case_json, geometry_hash, done, snapshots);
     }
     flush(ctx, warnings);
     ctx.progress.update(double(i + 1));

@@ -42,41 +42,36 @@ std::vector<double> element_transmissivity(std::span<const double> aperture_per_
   return t;
 }
 
-namespace {
-
-std::array<Boundary, 3> gradient_boundaries(const Discretisation& d, const Network& net) {
-  const Vec3 centre = 0.5 * (net.lo + net.hi);
-  // -grad h = e_g: head falls along axis g.
-  return {linear_boundary(d, Vec3::UnitX(), centre), linear_boundary(d, Vec3::UnitY(), centre),
-          linear_boundary(d, Vec3::UnitZ(), centre)};
-}
-
-}  // namespace
-
 TensorSolver::TensorSolver(const Discretisation& d, const Network& net, const std::string& solver, double tolerance,
                            int max_iterations)
-    : d_(d),
-      net_(net),
-      gradient_(gradient_boundaries(d, net)),
-      sys_(d, gradient_[0].fixed, make_solver(solver, tolerance, max_iterations)),
-      solver_(solver) {}
+    : d_(d), net_(net), sys_(d, tensor_boundary(d, net).fixed, make_solver(solver, tolerance, max_iterations)) {}
+
+PermeabilityTensor TensorSolver::solve(std::span<const double> t, const Fluid& fluid) {
+  sys_.set_transmissivity(t);
+  return permeability_tensor(sys_, d_, net_, fluid);
+}
 
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
                                        const Fluid& fluid, const std::string& solver, double tolerance,
                                        int max_iterations) {
-  return TensorSolver(d, net, solver, tolerance, max_iterations).solve(t, fluid);
+  FlowSystem sys(d, tensor_boundary(d, net).fixed, make_solver(solver, tolerance, max_iterations));
+  sys.set_transmissivity(t);
+  return permeability_tensor(sys, d, net, fluid);
 }
 
-PermeabilityTensor TensorSolver::solve(std::span<const double> t, const Fluid& fluid) {
-  const Discretisation& d = d_;
+Boundary tensor_boundary(const Discretisation& d, const Network& net) {
+  return linear_boundary(d, Vec3::UnitX(), 0.5 * (net.lo + net.hi));
+}
+
+PermeabilityTensor permeability_tensor(FlowSystem& sys, const Discretisation& d, const Network& net,
+                                       const Fluid& fluid) {
   PermeabilityTensor k;
-  const Vec3 centre = 0.5 * (net_.lo + net_.hi);
-  const double volume = (net_.hi - net_.lo).prod();
-  FlowSystem& sys = sys_;
-  sys.set_transmissivity(t);
+  const Vec3 centre = 0.5 * (net.lo + net.hi);
+  const double volume = (net.hi - net.lo).prod();
   double imbalance[3] = {0, 0, 0}, largest_inflow = 0;
   for (int g = 0; g < 3; ++g) {
-    const Boundary& b = gradient_[g];
+    // -grad h = e_g: head falls along axis g.
+    const Boundary b = linear_boundary(d, Vec3::Unit(g), centre);
     const HeadSolution s = sys.solve(b.head);
     Vec3 moment = Vec3::Zero();
     for (std::size_t i = 0; i < d.nodes(); ++i) {
@@ -94,7 +89,7 @@ PermeabilityTensor TensorSolver::solve(std::span<const double> t, const Fluid& f
   }
   k.unknowns = sys.unknowns();
   for (double x : imbalance) k.balance_error = std::max(k.balance_error, largest_inflow > 0 ? x / largest_inflow : 0.0);
-  check_balance(k.balance_error, solver_, "the tensor solves", nullptr);
+  check_balance(k.balance_error, sys.solver().name(), "the tensor solves", nullptr);
   k.permeability = k.conductivity * (fluid.viscosity / fluid.rho_g());
   k.symmetric = 0.5 * (k.permeability + k.permeability.transpose());
   const double norm = k.permeability.norm();
@@ -130,6 +125,30 @@ std::vector<double> element_flux(const Discretisation& d, std::span<const double
   return out;
 }
 
+HeadSolution solve_faces(FlowSystem& sys, const Boundary& b, bool percolates, std::array<double, 6>& face_inflow,
+                         std::vector<std::string>& warnings) {
+  HeadSolution h = sys.solve(b.head);
+  face_inflow.fill(0.0);
+  if (percolates) {
+    for (std::size_t i = 0; i < b.face.size(); ++i)
+      if (b.face[i] >= 0) face_inflow[b.face[i]] += h.reaction[i];
+  } else {  // no path between different heads: the exact answer is no flow
+    std::fill(h.flux.begin(), h.flux.end(), 0.0);
+    std::fill(h.reaction.begin(), h.reaction.end(), 0.0);
+  }
+  // Inflow, outflow and balance from the net flow through each face (local re-entry at a face nets out).
+  double in = 0, out = 0, net = 0;
+  for (double q : face_inflow) {
+    if (q > 0) in += q;
+    else out -= q;
+    net += q;
+  }
+  h.inflow = in, h.outflow = out;
+  h.balance_error = in > 0 ? std::abs(net) / in : 0.0;
+  check_balance(h.balance_error, sys.solver().name(), "the face solve", &warnings);
+  return h;
+}
+
 std::uint8_t condition_faces(const FlowSettings& s) {
   std::uint8_t bits = s.tensor ? 0x3F : 0;
   for (const FaceCondition& f : s.boundary) bits |= std::uint8_t(1u << int(f.face));
@@ -139,16 +158,14 @@ std::uint8_t condition_faces(const FlowSettings& s) {
 namespace {
 
 /// Elements of clusters that touch none of `faces` carry no flow in a solve with conditions on `faces`:
-/// they are marked in `inactive` (their transmissivity is set to 0) and their nodes (and nodes of no element)
-/// are fixed at head 0, so they neither float nor count in the balance. Returns the number of such nodes.
-long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces, Boundary& b,
-                std::vector<char>& inactive) {
+/// their transmissivity is set to 0 and their nodes (and nodes of no element) are fixed at head 0, so
+/// they neither float nor count in the balance. Returns the number of such nodes.
+long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces, Boundary& b, std::vector<double>& t) {
   std::vector<char> active(d.nodes(), 0);
-  inactive.assign(d.elements(), 0);
   for (std::size_t e = 0; e < d.elements(); ++e) {
     const int c = net.fractures[d.element_fracture[e]].cluster;
     if (!(net.clusters[c].faces & faces)) {
-      inactive[e] = 1;
+      t[e] = 0.0;
       continue;
     }
     for (int k = 0; k < d.nodes_per_element; ++k) active[d.element_nodes[e * d.nodes_per_element + k]] = 1;
@@ -157,18 +174,6 @@ long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces,
   for (std::size_t i = 0; i < d.nodes(); ++i)
     if (!active[i] && !b.fixed[i]) b.fixed[i] = 1, b.head[i] = 0.0, ++n;
   return n;
-}
-
-/// Inflow, outflow and balance from the net flow through each face (local re-entry at a face nets out).
-void face_totals(const std::array<double, 6>& face_inflow, HeadSolution& s) {
-  double in = 0, out = 0, net = 0;
-  for (double q : face_inflow) {
-    if (q > 0) in += q;
-    else out -= q;
-    net += q;
-  }
-  s.inflow = in, s.outflow = out;
-  s.balance_error = in > 0 ? std::abs(net) / in : 0.0;
 }
 
 /// Does some cluster touch two faces whose heads differ? Face heads: the value, or for a pressure the
@@ -189,25 +194,15 @@ bool network_percolates(const Network& net, const FlowSettings& s) {
 
 }  // namespace
 
-namespace {
-
-Boundary face_solve_boundary(const Discretisation& d, const Network& net, const FlowSettings& s,
-                             std::vector<char>& inactive, long& inactive_nodes) {
-  Boundary b = face_boundary(d, s.boundary, s.density * s.gravity);
+FaceSolver::FaceSolver(const Discretisation& d, const Network& net, const FlowSettings& s, const std::string& solver)
+    : boundary_(face_boundary(d, s.boundary, s.density * s.gravity)), percolates_(network_percolates(net, s)) {
   std::uint8_t bc = 0;
   for (const FaceCondition& f : s.boundary) bc |= std::uint8_t(1u << int(f.face));
-  inactive_nodes = deactivate(d, net, bc, b, inactive);
-  return b;
-}
-
-}  // namespace
-
-FaceSolver::FaceSolver(const Discretisation& d, const Network& net, const FlowSettings& s, const std::string& solver)
-    : d_(d),
-      boundary_(face_solve_boundary(d, net, s, inactive_, inactive_nodes_)),
-      percolates_(network_percolates(net, s)),
-      solver_(solver),
-      sys_(d, boundary_.fixed, make_solver(solver, s.tolerance, s.max_iterations)) {
+  std::vector<double> ones(d.elements(), 1.0);
+  inactive_nodes_ = deactivate(d, net, bc, boundary_, ones);
+  inactive_.resize(d.elements());
+  for (std::size_t e = 0; e < ones.size(); ++e) inactive_[e] = ones[e] == 0.0;
+  sys_.emplace(d, boundary_.fixed, make_solver(solver, s.tolerance, s.max_iterations));
   no_flow_warning_ = "no flow: no cluster of the network connects faces of different head (" +
       std::to_string(net.clusters.size()) + " clusters kept); flow.percolates = false";
 }
@@ -216,19 +211,12 @@ FaceSolver::Result FaceSolver::solve(std::span<const double> t, std::vector<std:
   std::vector<double> active(t.begin(), t.end());
   for (std::size_t e = 0; e < active.size(); ++e)
     if (inactive_[e]) active[e] = 0.0;
-  sys_.set_transmissivity(active);
+  sys_->set_transmissivity(active);
   Result r;
-  r.solution = sys_.solve(boundary_.head);
-  for (std::size_t i = 0; i < d_.nodes(); ++i)
-    if (boundary_.face[i] >= 0) r.face_inflow[boundary_.face[i]] += r.solution.reaction[i];
-  if (!percolates_) {  // no path between different heads: the exact answer is no flow
-    std::fill(r.face_inflow.begin(), r.face_inflow.end(), 0.0);
-    std::fill(r.solution.flux.begin(), r.solution.flux.end(), 0.0);
-    std::fill(r.solution.reaction.begin(), r.solution.reaction.end(), 0.0);
-    if (warnings) warnings->push_back(no_flow_warning_);
-  }
-  face_totals(r.face_inflow, r.solution);
-  check_balance(r.solution.balance_error, solver_, "the face solve", warnings);
+  std::vector<std::string> local;
+  std::vector<std::string>& w = warnings ? *warnings : local;
+  r.solution = solve_faces(*sys_, boundary_, percolates_, r.face_inflow, w);
+  if (!percolates_) w.push_back(no_flow_warning_);
   return r;
 }
 

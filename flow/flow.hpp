@@ -70,15 +70,26 @@ class TensorSolver {
  private:
   const Discretisation& d_;
   const Network& net_;
-  std::array<Boundary, 3> gradient_;  ///< linear heads of -grad h = e_x, e_y, e_z
-  FlowSystem sys_;
-  std::string solver_;
+  FlowSystem sys_;  ///< on tensor_boundary(d, net).fixed
 };
 
 /// Runs the three gradients on one system (one factorisation, three right-hand sides).
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
                                        const Fluid& fluid, const std::string& solver, double tolerance,
                                        int max_iterations);
+/// The fixed nodes of the tensor solves (every node on a box face); build the FlowSystem of the tensor on
+/// its `fixed`.
+Boundary tensor_boundary(const Discretisation& d, const Network& net);
+/// The three gradients on `sys`, built on tensor_boundary(d, net).fixed with its transmissivity set: a
+/// re-solve with new apertures is sys.set_transmissivity(t) and this call (no new analysis).
+PermeabilityTensor permeability_tensor(FlowSystem& sys, const Discretisation& d, const Network& net,
+                                       const Fluid& fluid);
+
+/// The face solve on `sys` (built on b.fixed, transmissivity set) with the heads of `b`: heads, reactions,
+/// the net flow entering through each face (`face_inflow`), inflow, outflow and balance error (a warning
+/// into `warnings` above 1e-7, NumericalError above 1e-3). `percolates` false: the exact answer, no flow.
+HeadSolution solve_faces(FlowSystem& sys, const Boundary& b, bool percolates, std::array<double, 6>& face_inflow,
+                         std::vector<std::string>& warnings);
 
 /// The solve with the [[flow.boundary]] face conditions, built once like TensorSolver. Clusters touching none
 /// of the faces with a condition carry no flow: their elements get T = 0 and their nodes a fixed head 0.
@@ -95,16 +106,14 @@ class FaceSolver {
   long inactive_nodes() const { return inactive_nodes_; }
   /// Some cluster joins two faces of different head (decided on the network).
   bool percolates() const { return percolates_; }
-  const FlowSystem& system() const { return sys_; }
+  const FlowSystem& system() const { return *sys_; }
 
  private:
-  const Discretisation& d_;
-  std::vector<char> inactive_;  ///< per element: in a cluster touching no face with a condition
-  long inactive_nodes_ = 0;
   Boundary boundary_;
   bool percolates_ = false;
-  std::string solver_;
-  FlowSystem sys_;
+  std::vector<char> inactive_;  ///< per element: in a cluster touching no face with a condition
+  long inactive_nodes_ = 0;
+  std::optional<FlowSystem> sys_;  ///< on boundary_.fixed (built once the inactive nodes are fixed)
   std::string no_flow_warning_;
 };
 
@@ -119,8 +128,8 @@ struct FlowGeometry {
   Network network;
   Apertures apertures;  ///< per network fracture, from [flow.aperture]
   Discretisation disc;
-  std::string solver;         ///< "cg" or "cholmod"
-  double element_size = 0.0;  ///< mesh element size used [m]
+  std::string solver;                                  ///< "cg" or "cholmod"
+  double element_size = 0.0;                           ///< mesh element size used [m]
   double network_s = 0.0, discretise_s = 0.0;          ///< wall times [s]
   double network_cpu_s = 0.0, discretise_cpu_s = 0.0;  ///< process CPU times [s]
   std::vector<std::string> warnings;

@@ -24,6 +24,7 @@ min = [0.0, 0.0, 0.0]
 max = [2.0, 2.0, 2.0]
 [[joint_set]]
 dip = 0.0
+dip_direction = 0.0
 spacing = 1.0
 [flow]
 )";
