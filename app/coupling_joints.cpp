@@ -7,7 +7,6 @@
 #include "blocks/polygon.hpp"
 #include "engine/contacts.hpp"
 #include "engine/scene.hpp"
-#include "joints/normal_state.hpp"
 
 namespace talus::app {
 
@@ -31,6 +30,15 @@ double largest_normal_stiffness(const std::vector<joints::JointSettings>& laws, 
   };
   for (const joints::JointSettings& j : laws) k = std::max(k, of(j));
   return std::max(k, of(joint));
+}
+
+/// The closure the in-situ normal stress sigma_n [Pa] gives a new sub-contact of `law` at zero overlap (the
+/// normal_shift joints::set_initial_stress writes) [m]; 0 for the laws without one.
+double in_situ_closure(const joints::JointLaw& law, double sigma_n) {
+  joints::ContactKinematics k;
+  k.area = 1.0;
+  joints::ContactHistory h;
+  return joints::set_initial_stress(law, k, sigma_n, Vec3::Zero(), h) ? h.normal_shift : 0.0;
 }
 
 }  // namespace
@@ -68,15 +76,14 @@ std::vector<flow::PairState> JointStates::read(const engine::World& world) const
   if (!contacts) throw std::logic_error("JointStates::read: the world has no contact model");
   const engine::SubContactArrays& sc = contacts->sub_contacts();
   const auto in_situ = [&](const joints::JointLaw& law, const Vec3& n) {
-    return initial_stress_ ? joints::in_situ_shift(law, joints::joint_stress_from_tensor(*initial_stress_, n).sigma_n)
-                           : 0.0;
+    return initial_stress_ ? in_situ_closure(law, joints::joint_stress_from_tensor(*initial_stress_, n).sigma_n) : 0.0;
   };
   std::vector<std::vector<flow::SubContactState>> of(map_.pairs.size());
   for (std::size_t s = 0; s < sc.size(); ++s) {
     const auto it = pair_of_blocks_.find(block_key(sc.a[s], sc.b[s]));
     if (it == pair_of_blocks_.end()) continue;
     const joints::JointLaw& law = laws_[std::size_t(law_of(world, sc.a[s], sc.b[s], sc.feature[s]))];
-    const joints::NormalState n = joints::normal_state(law, sc.overlap[s], sc.history[s], in_situ(law, sc.normal[s]));
+    const joints::JointOpening n = joints::opening(law, sc.overlap[s], sc.history[s]);
     of[std::size_t(it->second)].push_back({sc.area[s], n.closure, n.dilation, (sc.events[s] & joints::kSlipping) != 0});
   }
   std::vector<flow::PairState> out(map_.pairs.size());

@@ -15,7 +15,7 @@
 
 namespace talus::flow {
 
-/// One sub-contact as the aperture rule reads it (joints::NormalState and the contact's area).
+/// One sub-contact as the aperture rule reads it (joints::opening() and the contact's area).
 struct SubContactState {
   double area = 0.0;      ///< area the joint law uses [m^2]
   double closure = 0.0;   ///< normal closure the law's stress follows [m] (negative: open)

@@ -9,6 +9,8 @@
 //   build/bin/engine_state_check --time 22 1000 [steps]   min / median step and stage times of RockMass, and
 //                                                          its narrow-phase pair tests per step
 //   valgrind --tool=callgrind build/bin/engine_state_check --only rock8_d1mm   instruction counts of one scene
+//   build/bin/engine_state_check --simd N   the same scenes under SIMD setting N (World::set_simd_lanes: 0, 1, 4,
+//                                           8); every setting must print the same lines
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,6 +29,8 @@ using namespace talus;
 using namespace talus::engine;
 
 namespace {
+
+int g_simd_lanes = simd::kWidest;  // --simd
 
 struct Hash {
   std::uint64_t h = 1469598103934665603ULL;  // FNV-1a
@@ -54,18 +58,21 @@ std::uint64_t contact_hash(const ContactModelState& s) {
   const SubContactArrays& c = s.current;
   h.vec(c.a), h.vec(c.b), h.vec(c.feature), h.vec(c.type), h.vec(c.point), h.vec(c.normal), h.vec(c.area);
   h.vec(c.overlap);
-  // The history field by field in a fixed order, so that fingerprints do not depend on the record's layout.
+  // The history field by field in the order of the record's first layout, so that fingerprints do not depend on
+  // the layout: two fields of that layout that no law wrote (a normal stress and an overlap of the last step)
+  // hash as the zeros they held; a field added since (the dilation) does not enter the fingerprint.
   const std::size_t nh = c.history.size();
   h.value(nh);
+  const double never_written = 0.0;
   for (const joints::ContactHistory& r : c.history) {
-    h.value(r.shear), h.value(r.shear_displacement), h.value(r.normal_shift), h.value(r.normal_stress);
-    h.value(r.last_overlap), h.value(r.plastic_shear), h.value(r.friction_state), h.value(r.reversal_factor);
+    h.value(r.shear), h.value(r.shear_displacement), h.value(r.normal_shift), h.value(never_written);
+    h.value(never_written), h.value(r.plastic_shear), h.value(r.friction_state), h.value(r.reversal_factor);
     h.value(r.last_direction), h.value(r.state), h.value(r.padding);
   }
   h.vec(c.force), h.vec(c.normal_force), h.vec(c.elastic), h.vec(c.events);
   h.vec(c.normal_margin), h.vec(c.drift);
-  h.vec(s.normal_old), h.vec(s.fresh), h.vec(s.keep), h.vec(s.detected_position);
-  for (const Quat& q : s.detected_orientation) h.bytes(q.coeffs().data(), 4 * sizeof(double));
+  h.vec(s.slots.normal_old), h.vec(s.slots.fresh), h.vec(s.slots.keep), h.vec(s.detected.position);
+  for (const Quat& q : s.detected.orientation) h.bytes(q.coeffs().data(), 4 * sizeof(double));
   for (const blocks::Aabb& b : s.broad_phase_bounds)
     h.bytes(b.min.data(), 3 * sizeof(double)), h.bytes(b.max.data(), 3 * sizeof(double));
   h.value(s.broad_phase_rebuilds), h.value(s.counters.pairs_tested), h.value(s.need_detection),
@@ -101,6 +108,7 @@ void print(const char* name, int steps, const World& w, const ContactModel& c, b
 void rock_mass(const char* name, int n, double update_distance, int steps, bool bonded, bool stats) {
   scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
+  w.set_simd_lanes(g_simd_lanes);
   ContactModelSettings cs = scenes::rock_mass_contacts(update_distance);
   if (bonded) {  // peak and residual strength, dilation, contact dashpots
     cs.joint.cohesion = 2e4;
@@ -120,6 +128,7 @@ void rock_mass(const char* name, int n, double update_distance, int steps, bool 
 void cube_bed(const char* name, int n, double update_distance, int steps, bool stats) {
   scenes::CubeScene scene = scenes::cube_scene(n, n, n);
   World& w = scene.world;
+  w.set_simd_lanes(g_simd_lanes);
   ContactModelSettings cs;
   cs.joint.normal_stiffness = 5e7;
   cs.joint.shear_stiffness = 1.25e7;
@@ -139,6 +148,7 @@ void cube_bed(const char* name, int n, double update_distance, int steps, bool s
 void time_rock_mass(int n, double update_distance, int steps) {
   scenes::RockMassScene scene = scenes::rock_mass_scene(n);
   World& w = scene.world;
+  w.set_simd_lanes(g_simd_lanes);
   ContactModel* contacts = install_contacts(w, scenes::rock_mass_contacts(update_distance));
   w.set_damping(DampingKind::Local, 0.8);
   CriticalStep critical;
@@ -197,6 +207,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--stats") == 0) stats = true;
     if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) only = argv[++i];
+    if (std::strcmp(argv[i], "--simd") == 0 && i + 1 < argc) g_simd_lanes = std::atoi(argv[++i]);
     if (std::strcmp(argv[i], "--time") == 0 && i + 2 < argc) {  // --time N D_UM: RockMass N^3, update distance D [um]
       const int n = std::atoi(argv[i + 1]);
       const double d = 1e-6 * std::atof(argv[i + 2]);
