@@ -460,7 +460,8 @@ std::vector<json> restore(RunContext& ctx, engine::World& world, const std::stri
   }
   std::vector<json> done;
   try {
-    for (const json& s : json::parse(cp.study_json).at("states")) done.push_back(s);
+    const json record = json::parse(cp.study_json);  // kept alive: the loop reads into it
+    for (const json& s : record.at("states")) done.push_back(s);
   } catch (const std::exception& e) {
     throw InputError(file, 0, "", std::string("the study record of the checkpoint is damaged: ") + e.what());
   }

@@ -241,3 +241,20 @@ TEST(FlowCases, StressRatioStudyFollowsSnowWithClosedJoints) {
   EXPECT_LT(j["timing"]["total_s"].get<double>(), 120.0);
 }
 
+// A study checkpoints after every state; --restart from it keeps the finished states and runs the rest (here
+// none: the checkpoint of the last state), with the same table.
+TEST(FlowCases, CoupledStudyRestartsFromItsCheckpoint) {
+  const fs::path out = fs::temp_directory_path() / "talus_flow_case_coupled_restart";
+  const nlohmann::json a = run("run", "coupled_joints.toml", out);
+  ASSERT_TRUE(a.contains("flow")) << a.dump();
+  EXPECT_EQ(a["checkpoint"]["written"].get<int>(), 3);
+  const fs::path saved = fs::temp_directory_path() / "talus_flow_case_coupled_restart.h5";
+  fs::copy_file(out / "checkpoint.h5", saved, fs::copy_options::overwrite_existing);
+  const nlohmann::json b = run("run", "coupled_joints.toml", out, "--restart " + saved.string());
+  ASSERT_TRUE(b.contains("flow")) << b.dump();
+  EXPECT_EQ(b["restart"]["state"].get<int>(), 3);
+  ASSERT_EQ(b["flow"]["coupling"]["states"].size(), 3u);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(b["flow"]["coupling"]["states"][i]["principal"], a["flow"]["coupling"]["states"][i]["principal"]) << i;
+  fs::remove(saved);
+}
