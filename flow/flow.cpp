@@ -12,6 +12,8 @@ namespace talus::flow {
 
 namespace {
 
+double cpu_seconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
+
 /// The mass balance measures how well the fixed-node reactions, differences of heads, resolve the flow.
 /// With a strong transmissivity contrast the head drop across the strong fractures falls below the
 /// round-off of the heads (T ratio 1e9: 1e-5 of the flow; 1e12: 2 %): above 1e-7 a warning, above 1e-3
@@ -32,6 +34,21 @@ std::vector<double> element_transmissivity(const Discretisation& d, std::span<co
   std::vector<double> t(d.elements());
   for (std::size_t e = 0; e < t.size(); ++e) t[e] = transmissivity(aperture[d.element_fracture[e]], fluid);
   return t;
+}
+
+std::vector<double> element_transmissivity(std::span<const double> aperture_per_element, const Fluid& fluid) {
+  std::vector<double> t(aperture_per_element.size());
+  for (std::size_t e = 0; e < t.size(); ++e) t[e] = transmissivity(aperture_per_element[e], fluid);
+  return t;
+}
+
+TensorSolver::TensorSolver(const Discretisation& d, const Network& net, const std::string& solver, double tolerance,
+                           int max_iterations)
+    : d_(d), net_(net), sys_(d, tensor_boundary(d, net).fixed, make_solver(solver, tolerance, max_iterations)) {}
+
+PermeabilityTensor TensorSolver::solve(std::span<const double> t, const Fluid& fluid) {
+  sys_.set_transmissivity(t);
+  return permeability_tensor(sys_, d_, net_, fluid);
 }
 
 PermeabilityTensor permeability_tensor(const Discretisation& d, std::span<const double> t, const Network& net,
@@ -161,7 +178,7 @@ long deactivate(const Discretisation& d, const Network& net, std::uint8_t faces,
 
 /// Does some cluster touch two faces whose heads differ? Face heads: the value, or for a pressure the
 /// range of p / (rho g) + z over the face (a pressure face alone can drive flow through its own cluster).
-bool percolates(const Network& net, const FlowSettings& s) {
+bool network_percolates(const Network& net, const FlowSettings& s) {
   for (const Cluster& c : net.clusters) {
     std::vector<double> heads;
     for (const FaceCondition& f : s.boundary)
@@ -177,68 +194,109 @@ bool percolates(const Network& net, const FlowSettings& s) {
 
 }  // namespace
 
+FaceSolver::FaceSolver(const Discretisation& d, const Network& net, const FlowSettings& s, const std::string& solver)
+    : boundary_(face_boundary(d, s.boundary, s.density * s.gravity)), percolates_(network_percolates(net, s)) {
+  std::uint8_t bc = 0;
+  for (const FaceCondition& f : s.boundary) bc |= std::uint8_t(1u << int(f.face));
+  std::vector<double> ones(d.elements(), 1.0);
+  inactive_nodes_ = deactivate(d, net, bc, boundary_, ones);
+  inactive_.resize(d.elements());
+  for (std::size_t e = 0; e < ones.size(); ++e) inactive_[e] = ones[e] == 0.0;
+  sys_.emplace(d, boundary_.fixed, make_solver(solver, s.tolerance, s.max_iterations));
+  no_flow_warning_ = "no flow: no cluster of the network connects faces of different head (" +
+      std::to_string(net.clusters.size()) + " clusters kept); flow.percolates = false";
+}
+
+FaceSolver::Result FaceSolver::solve(std::span<const double> t, std::vector<std::string>* warnings) {
+  std::vector<double> active(t.begin(), t.end());
+  for (std::size_t e = 0; e < active.size(); ++e)
+    if (inactive_[e]) active[e] = 0.0;
+  sys_->set_transmissivity(active);
+  Result r;
+  std::vector<std::string> local;
+  std::vector<std::string>& w = warnings ? *warnings : local;
+  r.solution = solve_faces(*sys_, boundary_, percolates_, r.face_inflow, w);
+  if (!percolates_) w.push_back(no_flow_warning_);
+  return r;
+}
+
+FlowGeometry build_flow_geometry(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi,
+                                 const FlowSettings& s, std::uint64_t seed) {
+  FlowGeometry g;
+  const std::uint8_t faces = condition_faces(s);
+  if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
+  {
+    Stopwatch w;
+    const double c = cpu_seconds();
+    g.network = build_network(fractures, lo, hi, s.network, faces);
+    g.apertures = assign_apertures(g.network, fractures, s.aperture, seed);
+    g.network_s = w.seconds();
+    g.network_cpu_s = cpu_seconds() - c;
+  }
+  {
+    Stopwatch w;
+    const double c = cpu_seconds();
+    g.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
+    const GraphEdges edges = s.graph_edges == "complete" ? GraphEdges::Complete : GraphEdges::Delaunay;
+    g.disc = s.discretisation == "graph" ? build_graph(g.network, faces, edges) : build_mesh(g.network, g.element_size);
+    g.discretise_s = w.seconds();
+    g.discretise_cpu_s = cpu_seconds() - c;
+  }
+  if (g.disc.steiner_nodes > 0)
+    g.warnings.push_back(std::to_string(g.disc.steiner_nodes) +
+                         " mesh nodes were added where traces cross at points the trace split did not find; head "
+                         "continuity there holds only on one fracture");
+  // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
+  long free_nodes = 0;
+  for (std::uint8_t b : g.disc.node_faces) free_nodes += (b & faces) == 0;
+  g.solver = s.solver == "auto" ? auto_solver(g.disc.method == Method::Mesh, free_nodes) : s.solver;
+  // Slivers slow CG (not CHOLMOD): a warning when CG is to solve them; the angle is in the summary anyway.
+  if (g.solver == "cg" && g.disc.method == Method::Mesh && g.disc.elements() > 0 && g.disc.min_angle_deg < 1.0)
+    g.warnings.push_back(
+        "the mesh has triangles with angles down to " + std::to_string(g.disc.min_angle_deg) +
+        " deg (network fracture " + std::to_string(g.disc.min_angle_fracture) + ", source fracture " +
+        std::to_string(g.network.fractures[g.disc.min_angle_fracture].source) +
+        "): traces at grazing angles; CG may need many iterations (solver = \"cholmod\" is not affected)");
+  return g;
+}
+
 FlowRun run_flow(const std::vector<blocks::Fracture>& fractures, const Vec3& lo, const Vec3& hi, const FlowSettings& s,
                  std::uint64_t seed) {
   FlowRun r;
-  const std::uint8_t faces = condition_faces(s);
-  if (!faces) throw InputError("flow needs [[flow.boundary]] conditions on at least two faces, or tensor = true");
   const Fluid fluid{s.viscosity, s.density, s.gravity};
-  auto cpu = [] { return double(std::clock()) / CLOCKS_PER_SEC; };
+  FlowGeometry g = build_flow_geometry(fractures, lo, hi, s, seed);
+  r.network = std::move(g.network);
+  r.apertures = std::move(g.apertures);
+  r.disc = std::move(g.disc);
+  r.solver = std::move(g.solver);
+  r.element_size = g.element_size;
+  r.network_s = g.network_s, r.network_cpu_s = g.network_cpu_s;
+  r.discretise_s = g.discretise_s, r.discretise_cpu_s = g.discretise_cpu_s;
+  r.warnings = std::move(g.warnings);
   {
     Stopwatch w;
-    const double c = cpu();
-    r.network = build_network(fractures, lo, hi, s.network, faces);
-    r.apertures = assign_apertures(r.network, fractures, s.aperture, seed);
-    r.network_s = w.seconds();
-    r.network_cpu_s = cpu() - c;
-  }
-  {
-    Stopwatch w;
-    const double c = cpu();
-    r.element_size = s.element_size > 0 ? s.element_size : (hi - lo).norm() / 50;
-    const GraphEdges edges = s.graph_edges == "complete" ? GraphEdges::Complete : GraphEdges::Delaunay;
-    r.disc = s.discretisation == "graph" ? build_graph(r.network, faces, edges) : build_mesh(r.network, r.element_size);
+    const double c = cpu_seconds();
     r.transmissivity = element_transmissivity(r.disc, r.apertures.hydraulic, fluid);
-    r.discretise_s = w.seconds();
-    r.discretise_cpu_s = cpu() - c;
+    r.discretise_s += w.seconds();
+    r.discretise_cpu_s += cpu_seconds() - c;
   }
-  if (r.disc.steiner_nodes > 0)
-    r.warnings.push_back(std::to_string(r.disc.steiner_nodes) +
-                         " mesh nodes were added where traces cross at points the trace split did not find; head "
-                         "continuity there holds only on one fracture");
   Stopwatch w;
-  const double solve_cpu = cpu();
-  // Unknowns of the face solve or of the tensor solve (all boundary nodes fixed): the larger decides.
-  long free_nodes = 0;
-  for (std::uint8_t b : r.disc.node_faces) free_nodes += (b & faces) == 0;
-  r.solver = s.solver == "auto" ? auto_solver(r.disc.method == Method::Mesh, free_nodes) : s.solver;
-  // Slivers slow CG (not CHOLMOD): a warning when CG is to solve them; the angle is in the summary anyway.
-  if (r.solver == "cg" && r.disc.method == Method::Mesh && r.disc.elements() > 0 && r.disc.min_angle_deg < 1.0)
-    r.warnings.push_back(
-        "the mesh has triangles with angles down to " + std::to_string(r.disc.min_angle_deg) +
-        " deg (network fracture " + std::to_string(r.disc.min_angle_fracture) + ", source fracture " +
-        std::to_string(r.network.fractures[r.disc.min_angle_fracture].source) +
-        "): traces at grazing angles; CG may need many iterations (solver = \"cholmod\" is not affected)");
+  const double solve_cpu = cpu_seconds();
   if (!s.boundary.empty()) {
-    r.boundary = face_boundary(r.disc, s.boundary, fluid.rho_g());
-    std::vector<double> t = r.transmissivity;
-    std::uint8_t bc = 0;
-    for (const FaceCondition& f : s.boundary) bc |= std::uint8_t(1u << int(f.face));
-    r.inactive_nodes = deactivate(r.disc, r.network, bc, r.boundary, t);
-    FlowSystem sys(r.disc, r.boundary.fixed, make_solver(r.solver, s.tolerance, s.max_iterations));
-    sys.set_transmissivity(t);
-    r.percolates = percolates(r.network, s);
-    r.faces = solve_faces(sys, r.boundary, r.percolates, r.face_inflow, r.warnings);
-    r.unknowns = sys.unknowns();
-    r.system_bytes = sys.memory_bytes();
-    if (!r.percolates)
-      r.warnings.push_back("no flow: no cluster of the network connects faces of different head (" +
-                           std::to_string(r.network.clusters.size()) + " clusters kept); flow.percolates = false");
+    FaceSolver faces(r.disc, r.network, s, r.solver);
+    FaceSolver::Result f = faces.solve(r.transmissivity, &r.warnings);
+    r.boundary = faces.boundary();
+    r.inactive_nodes = faces.inactive_nodes();
+    r.percolates = faces.percolates();
+    r.faces = std::move(f.solution);
+    r.face_inflow = f.face_inflow;
+    r.unknowns = faces.system().unknowns();
+    r.system_bytes = faces.system().memory_bytes();
   }
   if (s.tensor)
     r.tensor = permeability_tensor(r.disc, r.transmissivity, r.network, fluid, r.solver, s.tolerance, s.max_iterations);
   r.solve_s = w.seconds();
-  r.solve_cpu_s = cpu() - solve_cpu;
+  r.solve_cpu_s = cpu_seconds() - solve_cpu;
   return r;
 }
 
