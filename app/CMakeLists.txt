@@ -1,3 +1,3 @@
 talus_add_layer(app
-  SOURCES progress.cpp registry.cpp stage_cut.cpp stage_keyblock.cpp stage_mechanics.cpp
+  SOURCES progress.cpp registry.cpp stage_cut.cpp stage_keyblock.cpp stage_mechanics.cpp warnings.cpp
   PUBLIC_DEPS talus_io nlohmann_json::nlohmann_json)

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -62,7 +63,16 @@ struct RunContext {
   std::filesystem::path restart_from{};     ///< checkpoint to continue from; empty = start afresh
   const std::atomic<bool>* stop = nullptr;  ///< raised by SIGINT / SIGTERM: checkpoint and stop
   bool interrupted = false;                 ///< set by a stage that stopped on `stop`
+  /// Set by the "keyblock" stage when it screened a cut model: the blocks it flags for a dynamic check
+  /// (keyblock::Screen::dynamic_check), read by "mechanics" to warn when one of them is fixed.
+  std::optional<std::vector<int>> keyblock_flagged{};
+  /// Warnings of summary["warnings"] already printed on stderr (warn_now); the CLI prints the rest at the end.
+  std::size_t* warnings_printed = nullptr;
 };
+
+/// Adds `message` to the summary's warnings and prints every warning not yet printed on stderr at once
+/// ("talus: warning: ..."), for what the user should know before a long run goes on.
+void warn_now(RunContext& ctx, const std::string& message);
 
 using StageFunction = std::function<void(RunContext&)>;
 

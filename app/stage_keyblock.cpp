@@ -41,7 +41,7 @@ keyblock::Loads make_loads(const io::Case& c, const keyblock::KeyblockSettings& 
   const double trend = k.seismic_trend ? *k.seismic_trend : k.slope.face_dip_direction;
   l.seismic_direction = line_from_trend_plunge(trend, k.seismic_plunge);
   for (const keyblock::BoltSettings& b : k.bolts)
-    l.bolts.push_back({line_from_trend_plunge(b.trend, b.plunge), b.capacity, b.surface});
+    l.bolts.push_back({line_from_trend_plunge(b.trend, b.plunge), b.capacity, b.surface, b.passive});
   const keyblock::WaterSettings& w = k.water;
   l.water.unit_weight = w.unit_weight;
   l.water.level = w.level;
@@ -49,6 +49,7 @@ keyblock::Loads make_loads(const io::Case& c, const keyblock::KeyblockSettings& 
   if (w.model == "water_table") l.water.model = keyblock::WaterModel::WaterTable;
   if (w.model == "tension_crack") l.water.model = keyblock::WaterModel::TensionCrack;
   if (w.model == "face_pressure") l.water.model = keyblock::WaterModel::FacePressure;
+  if (w.model == "saturated_wedge") l.water.model = keyblock::WaterModel::SaturatedWedge;
   return l;
 }
 
@@ -91,6 +92,8 @@ void run_keyblock(RunContext& ctx) {
       g.crack_dip_direction = k.slope.crack_dip_direction;
       g.crack_distance = k.slope.crack_distance;
       g.width = k.slope.width;
+      g.plane1_height = k.slope.height_plane1;
+      g.crack_distance_plane1 = k.slope.crack_distance_plane1;
       // Face pressures follow the analysed planes (wedge planes, then the basal plane).
       std::vector<int> idx = g.planes;
       if (g.basal_plane >= 0) idx.push_back(g.basal_plane);
@@ -107,15 +110,20 @@ void run_keyblock(RunContext& ctx) {
     }
   } catch (const InputError& e) {
     if (!e.file().empty()) throw;
-    throw InputError(c.file, 0, "keyblock", e.what());
+    throw InputError(c.file, 0, e.key().empty() ? "keyblock" : e.key(), e.what());
   }
 
   json out;
   out["mode"] = k.mode;
   json planes = json::array();
   for (const keyblock::JointPlane& p : a.planes) {
+    // The dip and dip direction as the case gives them (a normal turned back into angles rounds them).
     double dip = 0, dd = 0;
     dip_from_normal(p.normal, dip, dd);
+    if (p.joint_set >= 0 && p.joint_set < int(c.model.joint_sets.size())) {
+      dip = c.model.joint_sets[static_cast<std::size_t>(p.joint_set)].dip;
+      dd = c.model.joint_sets[static_cast<std::size_t>(p.joint_set)].dip_direction;
+    }
     planes.push_back({{"joint_set", p.joint_set},
                       {"dip", dip},
                       {"dip_direction", dd},
@@ -157,7 +165,10 @@ void run_keyblock(RunContext& ctx) {
                       {"joint_areas", areas},
                       {"water_forces", water},
                       {"crack_water_force", b.loads.crack_water_force},
-                      {"active_force", vec(b.loads.active)}});
+                      {"active_force", vec(b.loads.active)},
+                      {"passive_force", vec(b.loads.passive)},
+                      {"toppling", e.toppling},
+                      {"fs_toppling", std::isnan(e.fs_toppling) ? json(nullptr) : fs_value(e.fs_toppling)}});
   }
   out["blocks"] = blocks;
 
@@ -175,6 +186,7 @@ void run_keyblock(RunContext& ctx) {
     keyblock::Loads sl = loads;
     sl.water.face_pressure = pressure_by_set;
     const keyblock::Screen s = keyblock::screen_blocks(*ctx.model, all, def, sl, ss);
+    ctx.keyblock_flagged = s.dynamic_check;
     json exposed = json::array();
     for (const keyblock::ScreenedBlock& b : s.exposed)
       exposed.push_back({{"block", b.block},
@@ -186,6 +198,10 @@ void run_keyblock(RunContext& ctx) {
                          {"mode", keyblock::mode_name(b.equilibrium.mode)},
                          {"sliding_direction", direction(b.equilibrium)},
                          {"fs", b.removable ? fs_value(b.equilibrium.fs) : json(nullptr)},
+                         {"toppling", b.equilibrium.toppling},
+                         {"fs_toppling",
+                          std::isnan(b.equilibrium.fs_toppling) || !b.removable ? json(nullptr)
+                                                                                : fs_value(b.equilibrium.fs_toppling)},
                          {"needs_dynamic_check", b.needs_dynamic_check}});
     out["screen"] = {{"blocks_total", ctx.model->blocks.size()},
                      {"exposed", exposed},

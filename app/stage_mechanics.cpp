@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/stage.hpp"
+#include "engine/boundary_conditions.hpp"
 #include "engine/contacts.hpp"
 #include "engine/run.hpp"
 #include "engine/scene.hpp"
@@ -27,6 +28,9 @@ namespace {
 using nlohmann::json;
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+/// Added mass (fraction of the free blocks' mass) above which mass scaling gets a warning.
+constexpr double kMassScalingWarning = 0.05;
 
 std::string number(double x) {
   char buf[32];
@@ -82,7 +86,7 @@ std::vector<joints::JointSettings> fracture_joints(const blocks::Model& model, c
   return out;
 }
 
-void write_history(RunContext& ctx, const engine::RunReport& rep) {
+void write_history(RunContext& ctx, const engine::RunReport& rep, const engine::World& world) {
   io::CsvTable t({"step", "time_s", "ratio_max", "ratio_mean", "kinetic_J", "elastic_J", "gravity_work_J", "friction_J",
                   "damping_J", "balance_error", "max_speed_m_per_s"});
   for (const engine::HistoryRecord& h : rep.history)
@@ -100,6 +104,10 @@ void write_history(RunContext& ctx, const engine::RunReport& rep) {
   conv.x_label = "step";
   conv.y_label = "ratio [-]";
   conv.log_y = true;
+  int free_blocks = 0;
+  for (BodyId i = 0; i < world.body_count(); ++i) free_blocks += world.fixed(i) ? 0 : 1;
+  conv.empty_reason = free_blocks == 0 ? "no block is free, so there is no unbalanced force: every ratio is 0"
+                                       : "every unbalanced-force ratio recorded is 0 (the free blocks carry no force)";
   conv.series.push_back({"max ratio", step, positive(t.column("ratio_max"))});
   conv.series.push_back({"mean ratio", step, positive(t.column("ratio_mean"))});
   if (auto w = io::write_chart_png(conv, ctx.out_dir / "mechanics_convergence.png")) io::add_warning(ctx.summary, *w);
@@ -127,16 +135,186 @@ engine::ContactModelSettings contact_settings(const io::Case& c, const blocks::M
   return cs;
 }
 
-void run_mechanics(RunContext& ctx) {
+namespace {
+
+/// summary mechanics.boundary_conditions: per rule the faces and blocks it took, and the totals.
+void write_conditions(json& s, const engine::BlockConditions& conditions, const engine::World& world) {
+  json rules = json::array();
+  for (const engine::BlockConditions::RuleCount& r : conditions.rules)
+    rules.push_back({{"rule", r.rule}, {"action", r.action}, {"faces", r.faces}, {"blocks", r.blocks}});
+  const int fixed = conditions.count_fixed(), rollers = conditions.count_rollers();
+  s["boundary_conditions"] = {{"rules", rules},
+                              {"fixed_blocks", fixed},
+                              {"roller_blocks", rollers},
+                              {"free_blocks", world.body_count() - fixed - rollers}};
+}
+
+/// summary mechanics.initialisation, and a warning when the elastic phase stopped at its step limit.
+void write_initialisation(RunContext& ctx, json& s, const engine::RunReport& rep) {
+  const engine::MechanicsSettings& m = ctx.kase.mechanics;
+  json j = {{"method", engine::initialisation_name(rep.initialisation)}};
+  if (rep.initialisation == engine::Initialisation::ElasticFirst) {
+    j["elastic_steps"] = rep.elastic_steps >= 0 ? json(rep.elastic_steps) : json(nullptr);
+    j["elastic_converged"] = rep.elastic_converged;
+    if (rep.elastic_steps >= 0 && !rep.elastic_converged)
+      io::add_warning(ctx.summary,
+                      "the elastic phase of initialisation = \"elastic_first\" did not reach equilibrium in " +
+                          std::to_string(m.elastic_max_steps) +
+                          " steps (mechanics.elastic_max_steps): some blocks were moving without any "
+                          "joint slipping (falling, or unsupported), and the joints got their strength "
+                          "while they moved");
+  }
+  if (rep.initialisation == engine::Initialisation::GravityRamp) j["ramp_steps"] = m.ramp_steps;
+  s["initialisation"] = j;
+}
+
+/// summary mechanics.mass_scaling (the added mass is read from the world, so a restart reports it too).
+void write_mass_scaling(RunContext& ctx, json& s, const engine::World& world, const engine::RunReport& rep) {
+  const engine::MechanicsSettings& m = ctx.kase.mechanics;
+  if (m.mass_scaling == engine::MassScaling::None) {
+    s["mass_scaling"] = {{"method", "none"}};
+    return;
+  }
+  double added = 0.0, free_mass = 0.0, largest = 1.0;
+  int scaled = 0;
+  for (BodyId i = 0; i < world.body_count(); ++i) {
+    if (world.fixed(i)) continue;
+    free_mass += world.mass(i);
+    const double f = world.mass_scale(i);
+    if (f > 1.0) ++scaled, added += world.gravity_mass(i) - world.mass(i), largest = std::max(largest, f);
+  }
+  const double fraction = free_mass > 0 ? added / free_mass : 0.0;
+  const double dt_unscaled = m.dt > 0 ? m.dt : m.dt_safety * rep.critical.dt;
+  s["mass_scaling"] = {
+      {"method", "added_mass"},
+      {"limit", m.mass_scaling_limit},
+      {"blocks_scaled", scaled},
+      {"added_mass", added},
+      {"added_fraction", fraction},
+      {"largest_factor", largest},
+      {"dt_unscaled", std::isfinite(dt_unscaled) ? json(dt_unscaled) : json(nullptr)},
+      {"step_gain", std::isfinite(dt_unscaled) && dt_unscaled > 0 ? json(rep.dt / dt_unscaled) : json(nullptr)}};
+  if (fraction > kMassScalingWarning)
+    io::add_warning(ctx.summary,
+                    "mass scaling added " + number(100.0 * fraction) + " % of the free blocks' mass (" +
+                        std::to_string(scaled) + " blocks, up to " + number(largest) + " times their own): above " +
+                        number(100.0 * kMassScalingWarning) +
+                        " % the motion of the blocks next to the scaled ones is not that of the real rock "
+                        "(docs/engine.md, \"Mass scaling\"); lower mechanics.mass_scaling_limit");
+}
+
+/// The world of the run: the cut model with its boundary conditions, or the [[block]]s with their own
+/// `fixed` flags; the block rules of [boundary_conditions] apply to both. Fills `conditions`.
+engine::World build_run_world(const RunContext& ctx, engine::BlockConditions& conditions) {
   const io::Case& c = ctx.kase;
   const engine::MechanicsSettings& m = c.mechanics;
-  if (!ctx.model && m.blocks.empty())
+  try {
+    if (ctx.model) {
+      conditions = engine::assign_boundary_conditions(*ctx.model, c.model.domain, m.boundary_conditions);
+      return engine::build_world(*ctx.model, c.rock, m.gravity, conditions);
+    }
+    std::vector<std::uint8_t> fixed;
+    std::vector<Vec3> centroids;
+    for (const engine::BlockSettings& b : m.blocks) {
+      fixed.push_back(b.fixed ? 1 : 0);
+      centroids.push_back(b.position);
+    }
+    conditions = engine::assign_block_rules(fixed, centroids, m.boundary_conditions);
+    std::vector<engine::BlockSettings> blocks = m.blocks;
+    for (std::size_t i = 0; i < blocks.size(); ++i) blocks[i].fixed = conditions.fixed[i] != 0;
+    return engine::build_world(blocks, c.rock, m.gravity);
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw InputError(c.file, 0, e.key(), e.what());
+  }
+}
+
+/// The [[boundary]] loads: entries with `surface` load the block faces of a cut model on that face of the
+/// intact volume, the others the faces in their plane (engine::select_boundary_faces).
+std::vector<engine::BoundaryFaceLoad> boundary_loads(const RunContext& ctx, const engine::World& world,
+                                                     const engine::BlockConditions& conditions) {
+  std::vector<engine::BoundaryFaceLoad> loads;
+  for (const engine::BoundarySettings& b : ctx.kase.mechanics.boundaries) {
+    if (!b.surface) {
+      const std::vector<engine::BoundaryFaceLoad> l = engine::select_boundary_faces(world, {b});
+      loads.insert(loads.end(), l.begin(), l.end());
+      continue;
+    }
+    if (!ctx.model)
+      throw InputError(b.file, b.line, b.key, "`surface` names a face of the intact volume: it needs a cut model");
+    std::size_t selected = 0;
+    for (BodyId i = 0; i < world.body_count(); ++i)
+      for (std::size_t f = 0; f < conditions.surface_of_face[static_cast<std::size_t>(i)].size(); ++f) {
+        if (conditions.surface_of_face[static_cast<std::size_t>(i)][f] != static_cast<int>(*b.surface)) continue;
+        engine::BoundaryFaceLoad l;
+        l.body = i;
+        l.face = static_cast<int>(f);
+        l.kind = b.kind;
+        l.traction = b.traction;
+        l.pressure = b.pressure;
+        l.stress = b.stress;
+        loads.push_back(l);
+        ++selected;
+      }
+    if (selected == 0)
+      throw InputError(b.file, b.line, b.key,
+                       std::string("no block has a face on '") + blocks::surface_name(*b.surface) + "'");
+  }
+  return loads;
+}
+
+/// Warnings about boundary conditions that leave nothing to compute or hold what should move.
+void warn_about_conditions(RunContext& ctx, const engine::World& world, const engine::BlockConditions& conditions) {
+  const io::Case& c = ctx.kase;
+  const int fixed = conditions.count_fixed();
+  if (world.body_count() > 0 && fixed == world.body_count()) {
+    std::string rules;
+    for (const engine::BlockConditions::RuleCount& r : conditions.rules)
+      if ((r.action == "fixed" || r.action == "fix") && r.blocks > 0)
+        rules += (rules.empty() ? "" : ", ") + r.rule + " (" + std::to_string(r.blocks) + " blocks)";
+    warn_now(ctx,
+             "no block can move: all " + std::to_string(fixed) + " blocks are fixed, by " +
+                 (rules.empty() ? std::string("their own `fixed`") : rules) +
+                 "; free the faces that are free surfaces in [boundary_conditions]");
+  }
+  if (ctx.keyblock_flagged)
+    for (int b : *ctx.keyblock_flagged)
+      if (b >= 0 && b < world.body_count() && world.fixed(b))
+        warn_now(ctx,
+                 "block " + std::to_string(b) +
+                     " is one the key-block screen flags for a dynamic check (it can move), but it is fixed by " +
+                     conditions.fixed_by[static_cast<std::size_t>(b)] +
+                     ": its motion is not computed; change that rule in [boundary_conditions]");
+  if (fixed == 0 && world.boundary_loads().empty() && c.mechanics.gravity.norm() > 0 && world.body_count() > 0) {
+    bool rollers = false;
+    for (BodyId i = 0; i < world.body_count(); ++i) rollers = rollers || world.roller(i);
+    if (!rollers)
+      warn_now(ctx,
+               "nothing supports the blocks: no block is fixed, none is held by a roller and no [[boundary]] "
+               "loads a face, so under gravity the whole assembly falls" +
+                   std::string(c.mechanics.mode == engine::RunMode::Relax
+                                   ? "; the relaxation cannot converge and will run to max_steps"
+                                   : "") +
+                   " (fix a block: `fixed = true` or [boundary_conditions])");
+  }
+}
+
+}  // namespace
+
+void run_mechanics(RunContext& ctx) {
+  const io::Case& c = ctx.kase;
+  if (!ctx.model && c.mechanics.blocks.empty())
     throw InputError(c.file, 0, "block",
                      "stage 'mechanics' needs blocks: run the 'cut' stage first or give [[block]] tables");
-  engine::World world =
-      ctx.model ? engine::build_world(*ctx.model, c.rock, m.gravity) : engine::build_world(m.blocks, c.rock, m.gravity);
-  engine::ContactModel* contacts =
-      engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
+  engine::BlockConditions conditions;
+  engine::World world = build_run_world(ctx, conditions);
+  engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
+  const auto contact_model = [&world] { return dynamic_cast<engine::ContactModel*>(world.interactions()); };
+  // The faces to load are chosen here, once (a restart keeps those of its checkpoint).
+  engine::MechanicsSettings m = c.mechanics;
+  world.set_boundary_loads(boundary_loads(ctx, world, conditions));
+  m.boundaries.clear();
+  warn_about_conditions(ctx, world, conditions);
   if (m.geometry_update_distance > 0.0 && ctx.model) {
     std::size_t bridges = 0;
     for (const blocks::Polyhedron& b : ctx.model->blocks)
@@ -166,7 +344,7 @@ void run_mechanics(RunContext& ctx) {
     io::check_checkpoint_matches(*restart, ctx.restart_from, case_json, c.seed, world);
     try {
       world.import_state(restart->world);
-      contacts->import_state(restart->contacts);
+      contact_model()->import_state(restart->contacts);
     } catch (const InputError& e) {
       throw InputError(file, 0, "", e.what());
     }
@@ -195,7 +373,7 @@ void run_mechanics(RunContext& ctx) {
     cp.body_count = world.body_count();
     cp.geometry_hash = geometry_hash;
     cp.world = world.export_state();
-    cp.contacts = contacts->export_state();
+    cp.contacts = contact_model()->export_state();
     cp.run = so_far;
     cp.next_snapshot = next_snapshot;
     cp.snapshots = snapshot_log;
@@ -239,6 +417,7 @@ void run_mechanics(RunContext& ctx) {
     max_rot = std::max(max_rot, world.rotation_angle(i));
     if (!world.fixed(i) && world.velocity(i).norm() > m.moving_velocity) ++moving;
   }
+  const engine::ContactModel* contacts = contact_model();
   json& s = ctx.summary["mechanics"];
   s["mode"] = m.mode == engine::RunMode::Relax ? "relax" : "dynamic";
   s["bodies_total"] = world.body_count();
@@ -246,8 +425,20 @@ void run_mechanics(RunContext& ctx) {
   s["time"] = rep.time;
   s["dt"] = rep.dt;
   s["dt_critical"] = std::isfinite(rep.critical.dt) ? json(rep.critical.dt) : json(nullptr);
-  s["converged"] = rep.converged;
+  if (m.mode == engine::RunMode::Relax) s["converged"] = rep.converged;
+  else s["time_reached"] = rep.time_reached;
+  s["in_equilibrium"] = rep.ratio_max <= m.ratio_max && rep.ratio_mean <= m.ratio_mean;
   s["stop_reason"] = rep.stop_reason;
+  write_conditions(s, conditions, world);
+  write_initialisation(ctx, s, rep);
+  write_mass_scaling(ctx, s, world, rep);
+  for (const engine::InitialOverlap& o : rep.initial_overlaps)
+    io::add_warning(ctx.summary,
+                    "blocks '" + world.name(o.a) + "' (id " + std::to_string(o.a) + ") and '" + world.name(o.b) +
+                        "' (id " + std::to_string(o.b) + ") overlap by " + number(o.overlap) +
+                        " m at the start, more than " + number(m.initial_overlap_limit) +
+                        " of the smaller one's size: a coordinate may be wrong; the contact springs push "
+                        "them apart with kn x area x overlap");
   s["unbalanced_ratio_max"] = rep.ratio_max;
   s["unbalanced_ratio_mean"] = rep.ratio_mean;
   s["max_displacement"] = max_disp;
@@ -300,7 +491,7 @@ void run_mechanics(RunContext& ctx) {
                         {"rotation_deg", vec(xyz_angles_deg(world.rotation_since_start(i)))}});
     s["bodies"] = bodies;
   }
-  write_history(ctx, rep);
+  write_history(ctx, rep, world);
 }
 
 }  // namespace talus::app

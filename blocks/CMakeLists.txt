@@ -1,2 +1,2 @@
-talus_add_layer(blocks SOURCES polyhedron.cpp polygon.cpp cgal_geometry.cpp cutter.cpp generate.cpp
+talus_add_layer(blocks SOURCES polyhedron.cpp polygon.cpp cgal_geometry.cpp cutter.cpp generate.cpp domain_surfaces.cpp
   PUBLIC_DEPS talus_core PRIVATE_DEPS CGAL::CGAL)

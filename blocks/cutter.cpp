@@ -620,6 +620,9 @@ Model cut(const ModelSettings& s, std::uint64_t seed) {
     check(s.domain.tunnel.has_value(), "domain.tunnel", "a tunnel domain needs a [domain.tunnel] table");
     st.excavated_volume = excavate(blocks, tunnel_planes(*s.domain.tunnel), FaceOrigin::Excavation, cutter);
     check(st.excavated_volume > 0, "domain.tunnel.center", "the tunnel does not pass through the domain");
+    check(!blocks.empty(), "domain.tunnel",
+          "the tunnel removes the whole domain (excavated " + std::to_string(st.excavated_volume) + " m^3 of " +
+              std::to_string(st.intact_volume) + " m^3): its section is larger than the domain's cross-section");
   }
 
   // Open-fracture fraction of every fracture face from its own polygon (a face split by later cuts

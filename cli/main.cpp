@@ -20,6 +20,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -47,7 +48,24 @@ struct Options {
   std::int64_t checkpoint_every = 0;  ///< --checkpoint-every N (mechanics steps; 0 = none)
   std::string checkpoint;             ///< --checkpoint FILE; default <out>/checkpoint.h5
   std::string restart;                ///< --restart FILE
+  bool clean = false;                 ///< --clean: remove the results folder's files this run did not write
 };
+
+/// The regular files of a folder with their modification times (what a run found there before it started).
+std::map<std::string, fs::file_time_type> folder_files(const fs::path& dir) {
+  std::map<std::string, fs::file_time_type> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() != ".tmp") out[e.path().filename().string()] = e.last_write_time();
+  return out;
+}
+
+/// A file a Talus run writes into its results folder (by extension), which --clean may remove.
+bool talus_output(const fs::path& p) {
+  for (const char* ext : {".h5", ".xdmf", ".json", ".csv", ".png", ".dat", ".gp", ".log"})
+    if (p.extension() == ext) return true;
+  return false;
+}
 
 // SIGINT / SIGTERM only raise this flag (an atomic store is async-signal-safe); the mechanics step loop
 // polls it, writes a final checkpoint and stops, and execute() finishes the summary as usual.
@@ -128,6 +146,8 @@ int execute(const std::string& command, const Options& o) {
   const bool check = command == "check";
   bool interrupted = false;  // a stop signal arrived; the run checkpointed and stopped early
   bool write_summary = !check || !o.json.empty();
+  std::size_t warnings_printed = 0;                  // warnings a stage printed at once (app::warn_now)
+  std::map<std::string, fs::file_time_type> before;  // the results folder's files before the run
 
   try {
     {
@@ -151,6 +171,7 @@ int execute(const std::string& command, const Options& o) {
 #endif
       summary["threads"] = threads;
       fs::create_directories(out_dir);
+      before = folder_files(out_dir);
       app::Progress progress(o.quiet, ::isatty(STDERR_FILENO) == 1);
       app::RunContext ctx{*kase, out_dir, summary, times, progress, threads, std::nullopt, std::nullopt};
       const bool mechanics = std::find(stages.begin(), stages.end(), "mechanics") != stages.end();
@@ -162,6 +183,7 @@ int execute(const std::string& command, const Options& o) {
       ctx.checkpoint_path = o.checkpoint.empty() ? out_dir / "checkpoint.h5" : fs::path(o.checkpoint);
       ctx.restart_from = o.restart;
       ctx.stop = &g_stop;
+      ctx.warnings_printed = &warnings_printed;
       for (const auto& name : stages) {
         if (g_stop.load() && !(name == "mechanics" || (name == "cut" && mechanics))) break;
         const app::StageFunction f = app::find_stage(name);
@@ -208,7 +230,8 @@ int execute(const std::string& command, const Options& o) {
     case io::RunStatus::Error: std::cerr << "talus: error: " << message << "\n"; break;
   }
   if (summary.contains("warnings"))
-    for (const auto& w : summary["warnings"]) std::cerr << "talus: warning: " << w.get<std::string>() << "\n";
+    for (std::size_t k = warnings_printed; k < summary["warnings"].size(); ++k)
+      std::cerr << "talus: warning: " << summary["warnings"][k].get<std::string>() << "\n";
   if (interrupted && status == io::RunStatus::Ok) {
     const std::string file =
         summary.contains("checkpoint") ? summary["checkpoint"]["file"].get<std::string>() : std::string("<checkpoint>");
@@ -216,12 +239,28 @@ int execute(const std::string& command, const Options& o) {
               << file << "\n";
   }
   if (!check && status == io::RunStatus::Ok) {
-    std::vector<std::string> files;
-    for (const auto& e : fs::directory_iterator(out_dir))
-      if (e.is_regular_file() && e.path().extension() != ".tmp") files.push_back(e.path().filename().string());
-    std::sort(files.begin(), files.end());
-    std::cout << "results in " << out_dir.string() << "/: " << join(files) << "\n";
-    if (std::find(files.begin(), files.end(), "results.xdmf") != files.end())
+    // What this run wrote (new, or rewritten since it started), and what an earlier run left there.
+    std::vector<std::string> written, stale;
+    for (const auto& [name, time] : folder_files(out_dir)) {
+      const auto it = before.find(name);
+      const bool old = it != before.end() && it->second == time;
+      std::error_code ec;
+      if (old && !o.restart.empty() && fs::equivalent(out_dir / name, o.restart, ec)) continue;  // read, not stale
+      (old ? stale : written).push_back(name);
+    }
+    std::cout << "results in " << out_dir.string() << "/: " << join(written) << "\n";
+    if (!stale.empty()) {
+      if (o.clean) {
+        std::vector<std::string> removed;
+        for (const std::string& name : stale)
+          if (talus_output(name) && fs::remove(out_dir / name)) removed.push_back(name);
+        if (!removed.empty()) std::cout << "removed older files (--clean): " << join(removed) << "\n";
+      } else {
+        std::cout << "older files in " << out_dir.string() << "/ not written by this run: " << join(stale)
+                  << " (--clean removes them)\n";
+      }
+    }
+    if (std::find(written.begin(), written.end(), "results.xdmf") != written.end())
       std::cout << "open " << (out_dir / "results.xdmf").string() << " in ParaView to see the blocks\n";
   }
   if (write_summary && (!check || status != io::RunStatus::Ok)) std::cout << "summary: " << json_path.string() << "\n";
@@ -253,6 +292,9 @@ void add_common_options(CLI::App* sub, Options& o, bool runs) {
         ->check(CLI::PositiveNumber);
     sub->add_option("--checkpoint", o.checkpoint, "checkpoint file (default DIR/checkpoint.h5)")->type_name("FILE");
     sub->add_option("--restart", o.restart, "continue the mechanics run saved in this checkpoint")->type_name("FILE");
+    sub->add_flag(
+        "--clean", o.clean,
+        "remove the results folder's Talus files (.h5, .xdmf, .json, .csv, .png, ...) this run did not write");
   }
 }
 

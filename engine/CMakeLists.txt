@@ -1,6 +1,6 @@
 talus_add_layer(engine SOURCES world.cpp contacts.cpp coulomb_kernel.cpp coulomb_kernel_avx2.cpp coulomb_kernel_avx512.cpp
                 free_body_kernel.cpp free_body_kernel_avx2.cpp free_body_kernel_avx512.cpp
-                scene.cpp run.cpp PUBLIC_DEPS talus_contact OpenMP::OpenMP_CXX)
+                scene.cpp run.cpp boundary_conditions.cpp PUBLIC_DEPS talus_contact OpenMP::OpenMP_CXX)
 # Each vector kernel is compiled for its instruction set (called only where the CPU has it) and without FMA
 # contraction, so that every width stays bitwise the scalar path (engine/coulomb_kernel_lanes.hpp,
 # engine/free_body_kernel_lanes.hpp).

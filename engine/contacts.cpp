@@ -1383,6 +1383,32 @@ void ContactModel::gather(World& world) {
   }
 }
 
+void ContactModel::replace_laws(const joints::JointSettings& joint,
+                                const std::vector<joints::JointSettings>& fracture_joint) {
+  if (fracture_joint.size() != settings_.fracture_joint.size())
+    throw InputError("replace_laws: " + std::to_string(fracture_joint.size()) + " fracture laws for a model of " +
+                     std::to_string(settings_.fracture_joint.size()));
+  std::vector<joints::JointLaw> laws{joints::make_joint_law(joint)};
+  for (const joints::JointSettings& j : fracture_joint) {
+    laws.push_back(joints::make_joint_law(j));
+    laws.push_back(joints::make_bridge_law(j));
+  }
+  joints::ContactKinematics unit;
+  unit.area = 1.0;
+  for (std::size_t k = 0; k < laws.size(); ++k) {
+    const joints::ContactStiffness a = joints::stiffness(laws[k], unit, joints::ContactHistory{});
+    const joints::ContactStiffness b = joints::stiffness(laws_[k], unit, joints::ContactHistory{});
+    if (laws[k].index() != laws_[k].index() || a.normal != b.normal || a.shear != b.shear ||
+        (joints::uses_area(laws[k]) && tension_free(laws[k])) != (law_tension_free_[k] != 0))
+      throw InputError("replace_laws: law " + std::to_string(k) + " differs in kind, stiffness or tension");
+  }
+  law_ = laws[0];
+  laws_ = std::move(laws);
+  coulomb_table_ = detail::CoulombTable(laws_);
+  settings_.joint = joint;
+  settings_.fracture_joint = fracture_joint;
+}
+
 ContactModel* install_contacts(World& world, const ContactModelSettings& settings) {
   auto model = std::make_unique<ContactModel>(world, settings);
   ContactModel* raw = model.get();

@@ -132,6 +132,13 @@ class ContactModel : public Interactions {
   double viscous_dissipation() const override { return viscous_; }
   double geometry_energy() const override { return geometry_; }
   double stiffness_scale() const override { return stiffness_scale_; }
+  /// The settings it was built with (interaction ranges as raised by the constructor).
+  const ContactModelSettings& settings() const { return settings_; }
+  /// Replaces the joint laws by those of `joint` and `fracture_joint` (as ContactModelSettings), keeping
+  /// every sub-contact and its history: the strength of an elastic phase (engine::run, ElasticFirst).
+  /// The new laws must match the old ones in kind, stiffness and tension (so detection ranges, pair rules
+  /// and the critical step stay valid); throws InputError otherwise.
+  void replace_laws(const joints::JointSettings& joint, const std::vector<joints::JointSettings>& fracture_joint);
 
   /// Every sub-contact, sorted by key (a copy in key order while the storage is not, see pair_begin_).
   const SubContactArrays& sub_contacts() const;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/contacts.hpp"
 #include "engine/settings.hpp"
 #include "engine/world.hpp"
 
@@ -27,16 +28,37 @@ struct HistoryRecord {
   double max_speed = 0.0;      ///< largest block speed [m/s]
 };
 
+/// A pair of blocks that overlapped at the start by more than MechanicsSettings::initial_overlap_limit.
+struct InitialOverlap {
+  BodyId a = -1, b = -1;
+  double overlap = 0.0;  ///< deepest sub-contact [m]
+};
+
 struct RunReport {
   std::int64_t steps = 0;
   double time = 0.0;                         ///< simulated time [s]
   double dt = 0.0;                           ///< time step used [s]
   CriticalStep critical;                     ///< critical step estimate (real masses)
-  bool converged = false;                    ///< Relax: both ratios below their limits; Dynamic: reached `time`
+  bool converged = false;                    ///< Relax: both ratios below their limits (never set by a dynamic run)
+  bool time_reached = false;                 ///< Dynamic: the run reached `time`
   double ratio_max = 0.0, ratio_mean = 0.0;  ///< at the end
   std::string stop_reason;                   ///< "converged", "time reached", "step limit", "interrupted"
   std::vector<HistoryRecord> history;
+  Initialisation initialisation = Initialisation::None;  ///< how the run started (resolved default)
+  /// ElasticFirst: the step at which the joints got their strength (-1: still in the elastic phase).
+  std::int64_t elastic_steps = -1;
+  bool elastic_converged = false;  ///< ElasticFirst: the elastic phase reached equilibrium (else its step limit)
+  std::vector<InitialOverlap> initial_overlaps;  ///< after the first step of a fresh run
 };
+
+/// The initialisation a run of `s` uses: the case's, else ElasticFirst for a relaxation, None for dynamics.
+Initialisation resolved_initialisation(const MechanicsSettings& s);
+
+/// Contact settings for the elastic phase of ElasticFirst: every Coulomb joint and bridge law of `s` with
+/// a cohesion (peak and residual) of 1e20 Pa, so that no contact slips; tensile strengths, stiffnesses and
+/// friction unchanged. Throws InputError naming `mechanics.initialisation` for a joint model other than
+/// "coulomb" (whose strength is not a parameter that can be lifted without changing its history).
+ContactModelSettings elastic_phase_settings(const ContactModelSettings& s);
 
 /// Time step for `world` under `s` [s]: s.dt if set, else s.dt_safety x the critical estimate for the
 /// world's contact stiffness (and 1e-3 s when nothing limits it). Fills `critical`.
@@ -59,7 +81,13 @@ struct RunControl {
 };
 
 /// Runs `world` as `s` says. The faces of `s.boundaries` are selected (engine::select_boundary_faces)
-/// unless the world already has boundary loads. `progress(done, total)` is called every history record (total = max steps
+/// unless the world already has boundary loads. The initialisation (resolved_initialisation) is applied:
+/// ElasticFirst relaxes with elastic_phase_settings() of the world's ContactModel until equilibrium (or
+/// `elastic_max_steps`), then continues with its own; GravityRamp raises World::set_load_factor from 0 to 1
+/// over `ramp_steps` and judges convergence only after. Mass scaling (dynamic runs) chooses the step by
+/// added mass (World::add_mass_for_step). After the first step, pairs overlapping by more than
+/// `initial_overlap_limit` of the smaller block's radius are listed; at every history record a sub-contact
+/// deeper than `penetration_limit` of it throws NumericalError naming the pair. `progress(done, total)` is called every history record (total = max steps
 /// for Relax, steps to `time` for Dynamic). Throws NumericalError from World::step on instability.
 RunReport run(World& world, const MechanicsSettings& s,
               const std::function<void(std::int64_t done, std::int64_t total)>& progress = {},

@@ -86,18 +86,19 @@ World build_world(const std::vector<BlockSettings>& blocks, const RockSettings& 
   return w;
 }
 
-World build_world(const blocks::Model& model, const RockSettings& rock, const Vec3& gravity) {
+World build_world(const blocks::Model& model, const RockSettings& rock, const Vec3& gravity,
+                  const BlockConditions& conditions) {
+  if (conditions.fixed.size() != model.blocks.size() || conditions.roller_normals.size() != model.blocks.size())
+    throw InputError("boundary conditions given for " + std::to_string(conditions.fixed.size()) +
+                     " blocks, the model has " + std::to_string(model.blocks.size()));
   World w(gravity);
   for (std::size_t i = 0; i < model.blocks.size(); ++i) {
     BodyDefinition d;
     d.shape = model.blocks[i];
     d.density = rock.density;
     d.name = "block" + std::to_string(i);
-    // The rock mass continues beyond the base and the sides of the domain: a block with a domain face that
-    // does not face upwards (outward normal z < 0.5) is held fixed; blocks bounded only by fractures,
-    // excavations and the ground surface are free.
-    for (const blocks::Face& f : d.shape.faces())
-      if (f.origin == blocks::FaceOrigin::Domain && f.plane.normal.z() < 0.5) d.fixed = true;
+    d.fixed = conditions.fixed[i] != 0;
+    d.roller_normals = conditions.roller_normals[i];
     w.add_body(d);
   }
   return w;

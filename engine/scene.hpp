@@ -4,6 +4,7 @@
 
 #include "blocks/model.hpp"
 #include "blocks/polyhedron.hpp"
+#include "engine/boundary_conditions.hpp"
 #include "engine/settings.hpp"
 #include "engine/world.hpp"
 
@@ -27,8 +28,9 @@ World build_world(const std::vector<BlockSettings>& blocks, const RockSettings& 
 std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
                                                     const std::vector<BoundarySettings>& boundaries);
 
-/// World of a cut model, density of [rock]. Blocks with a domain face whose outward normal has z < 0.5
-/// (base and sides of the domain) are fixed; the others are free.
-World build_world(const blocks::Model& model, const RockSettings& rock, const Vec3& gravity);
+/// World of a cut model, density of [rock], each block fixed, held by rollers or free as `conditions` say
+/// (engine::assign_boundary_conditions).
+World build_world(const blocks::Model& model, const RockSettings& rock, const Vec3& gravity,
+                  const BlockConditions& conditions);
 
 }  // namespace talus::engine

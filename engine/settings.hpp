@@ -1,11 +1,13 @@
 #pragma once
 /// Mechanics run control and explicit blocks ([rock], [mechanics], [[block]]). Owned by engine/;
 /// read by io/read_mechanics.cpp. Plain data: the World and the run driver validate what they use.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "blocks/domain_surfaces.hpp"
 #include "core/types.hpp"
 
 namespace talus::engine {
@@ -57,6 +59,9 @@ enum class BoundaryLoadKind : std::int8_t {
 };
 
 struct BoundarySettings {
+  /// Faces chosen by name: every block face on this face of the intact volume (a cut model only); unset =
+  /// chosen by the plane below.
+  std::optional<blocks::DomainSurface> surface;
   Vec3 point = Vec3::Zero();    ///< a point of the plane [m]
   Vec3 normal = Vec3::UnitZ();  ///< outward normal of the loaded faces (unit after reading) [-]
   double tolerance = 1e-6;      ///< largest distance of a face vertex from the plane [m]
@@ -68,6 +73,57 @@ struct BoundarySettings {
   std::string file;
   int line = 0;
   std::string key;  ///< dotted key, e.g. "boundary[0].plane"
+};
+
+/// What a face of the intact volume does to the blocks that have a face on it ([boundary_conditions]).
+enum class FaceRule : std::int8_t {
+  Free = 0,    ///< nothing: a free surface
+  Fixed = 1,   ///< the blocks on it are fixed (the rock continues beyond it)
+  Roller = 2,  ///< the blocks on it keep that face in its plane: no motion along its normal (frictionless)
+  Loaded = 3,  ///< free, loaded by the [[boundary]] entries that name it (`surface`)
+};
+const char* face_rule_name(FaceRule r);
+
+/// Fix or free chosen blocks ([[boundary_conditions.blocks]]), after the face rules, in the order given.
+struct BlockRuleSettings {
+  std::vector<int> ids;            ///< block indices (cut model order, or [[block]] order)
+  std::optional<Vec3> region_min;  ///< with region_max: every block whose centroid lies in the box [m]
+  std::optional<Vec3> region_max;
+  bool fixed = true;  ///< fix them, or free them (also of a face rule)
+  std::string key;    ///< "boundary_conditions.blocks[0]", for messages
+};
+
+/// Boundary conditions of a cut model's blocks: one rule per face of the intact volume and block rules.
+struct BoundaryConditionSettings {
+  /// Per blocks::DomainSurface. Defaults: base fixed; west, east, south, north rollers; the rest free.
+  std::array<FaceRule, blocks::kDomainSurfaceCount> rule = [] {
+    std::array<FaceRule, blocks::kDomainSurfaceCount> r{};
+    r.fill(FaceRule::Free);
+    r[static_cast<int>(blocks::DomainSurface::Base)] = FaceRule::Fixed;
+    for (blocks::DomainSurface s : {blocks::DomainSurface::West, blocks::DomainSurface::East,
+                                    blocks::DomainSurface::South, blocks::DomainSurface::North})
+      r[static_cast<int>(s)] = FaceRule::Roller;
+    return r;
+  }();
+  /// Per surface: true when the case set the rule (a warning then says "set in the case", else "default").
+  std::array<bool, blocks::kDomainSurfaceCount> given{};
+  std::vector<BlockRuleSettings> blocks;
+};
+
+/// How a relaxation starts (docs/engine.md, "Quasi-static answers near the limit").
+enum class Initialisation : std::int8_t {
+  None = 0,          ///< gravity and loads at full value from the first step, joints at their strength
+  ElasticFirst = 1,  ///< joints with unlimited shear strength until equilibrium, then their strength
+  GravityRamp = 2,   ///< gravity, applied forces and boundary loads ramped up linearly over `ramp_steps`
+};
+const char* initialisation_name(Initialisation i);
+
+/// Time-step control of a dynamic run by added mass (docs/engine.md, "Mass scaling").
+enum class MassScaling : std::int8_t {
+  None = 0,
+  /// The step is chosen so that the mass added to the blocks below it (each made denser until its own
+  /// critical step reaches it) is at most `mass_scaling_limit` of the free blocks' mass.
+  AddedMass = 1,
 };
 
 struct MechanicsSettings {
@@ -109,6 +165,26 @@ struct MechanicsSettings {
   std::optional<Mat3> initial_stress;
   /// Boundary face loads ([[boundary]]); faces are selected when the run starts (engine::run).
   std::vector<BoundarySettings> boundaries;
+  /// Face rules and block rules of a cut model ([boundary_conditions]).
+  BoundaryConditionSettings boundary_conditions;
+  /// How the run starts; unset = ElasticFirst for a relaxation, None for a dynamic run.
+  std::optional<Initialisation> initialisation;
+  /// GravityRamp: steps over which the loads rise linearly from 0 to their value.
+  std::int64_t ramp_steps = 2000;
+  /// ElasticFirst: step limit of the elastic phase (the run goes on with the joints' strength after it).
+  std::int64_t elastic_max_steps = 50000;
+  MassScaling mass_scaling = MassScaling::None;
+  /// AddedMass: largest mass that may be added, as a fraction of the free blocks' real mass [-].
+  double mass_scaling_limit = 0.01;
+  /// A free block moving more than this fraction of its bounding radius in one step is a numerical
+  /// failure (World::set_step_motion_limit) [-].
+  double step_motion_limit = 0.25;
+  /// A sub-contact deeper than this fraction of the smaller block's bounding radius is a numerical failure
+  /// (one block has passed into the other); at the start it is only a warning [-].
+  double penetration_limit = 0.5;
+  /// A pair overlapping at the start by more than this fraction of the smaller block's bounding radius is
+  /// reported (RunReport::initial_overlaps) [-].
+  double initial_overlap_limit = 0.01;
   /// Explicit blocks ([[block]]); used when no cut model exists.
   std::vector<BlockSettings> blocks;
 };

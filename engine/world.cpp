@@ -38,6 +38,16 @@ double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
 bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
+/// Body damping force (or torque) for the total force f and the half-step velocity v, per world component:
+/// local -alpha |F| sign(v); combined -alpha |F| (sign v - sign F) / 2 = alpha F while F opposes v, else 0.
+Vec3 damping_of(const Vec3& f, const Vec3& v, double alpha, bool combined) {
+  Vec3 d = Vec3::Zero();
+  if (!(alpha > 0)) return d;
+  for (int k = 0; k < 3; ++k)
+    d[k] = combined ? (f[k] * v[k] < 0 ? alpha * f[k] : 0.0) : -alpha * std::abs(f[k]) * sign(v[k]);
+  return d;
+}
+
 }  // namespace
 
 World::World(const Vec3& gravity) : gravity_(gravity) {}
@@ -73,15 +83,38 @@ BodyId World::add_body(const BodyDefinition& def) {
   mass_.push_back(m);
   inertia_.push_back(def.density * mp.principal_moments);
   fixed_.push_back(def.fixed ? 1 : 0);
+  gravity_mass_.push_back(m);
   inv_mass_.push_back(def.fixed ? 0.0 : 1.0 / m);
+  constraint_of_.push_back(-1);
+  if (!def.fixed && !def.roller_normals.empty()) {
+    // Orthonormal basis of the held normals (Gram-Schmidt; near-parallel normals count once).
+    std::vector<Vec3> basis;
+    for (const Vec3& n : def.roller_normals) {
+      if (!finite(n) || !(n.norm() > 0)) throw InputError(label + ": a roller normal must be a non-zero vector");
+      Vec3 u = n.normalized();
+      for (const Vec3& b : basis) u -= u.dot(b) * b;
+      if (u.norm() > 1e-6) basis.push_back(u.normalized());
+    }
+    RollerConstraint c;
+    for (const Vec3& b : basis) c.translation -= b * b.transpose();
+    if (basis.size() == 1) c.axis = basis[0];
+    constraint_of_.back() = static_cast<int>(constraints_.size());
+    constraints_.push_back(c);
+  }
   applied_force_.push_back(def.applied_force);
   applied_torque_.push_back(def.applied_torque);
   prescribed_velocity_.push_back(def.fixed ? def.velocity : Vec3::Zero());
   prescribed_omega_.push_back(def.fixed ? def.angular_velocity : Vec3::Zero());
-  velocity_.push_back(def.velocity);
+  Vec3 v0 = def.velocity, w0 = def.angular_velocity;
+  if (constraint_of_.back() >= 0) {
+    const RollerConstraint& c = constraints_.back();
+    v0 = c.translation * v0;
+    w0 = w0.dot(c.axis) * c.axis;
+  }
+  velocity_.push_back(v0);
   const Mat3 inertia_world = axes * inertia_.back().asDiagonal() * axes.transpose();
-  angular_momentum_.push_back(inertia_world * def.angular_velocity);
-  omega_.push_back(def.angular_velocity);
+  angular_momentum_.push_back(inertia_world * w0);
+  omega_.push_back(w0);
   force_.push_back(Vec3::Zero());
   torque_.push_back(Vec3::Zero());
   contact_force_.push_back(Vec3::Zero());
@@ -173,8 +206,8 @@ void World::compute_boundary_loads() {
     const BoundaryFaceLoad& l = boundary_loads_[k];
     if (fixed_[l.body]) continue;
     const FaceResultant r = boundary_face_resultant(l, boundary_geometry_[k]);
-    boundary_force_[l.body] += r.force;
-    boundary_torque_[l.body] += r.torque;
+    boundary_force_[l.body] += load_factor_ == 1.0 ? r.force : Vec3(load_factor_ * r.force);
+    boundary_torque_[l.body] += load_factor_ == 1.0 ? r.torque : Vec3(load_factor_ * r.torque);
   }
 }
 
@@ -196,6 +229,12 @@ CriticalStep World::critical_step(double k) const {
   return best;
 }
 
+double World::own_critical_step(BodyId i, double k) const {
+  const double kt = k * surface_area_[i];
+  const double kr = kt * radius_[i] * radius_[i];
+  return std::min(std::sqrt(2.0 * inertial_mass(i) / kt), std::sqrt(2.0 * inertia_[i].minCoeff() / kr));
+}
+
 void World::scale_density(double k, double dt, double safety) {
   if (!(k > 0) || !(dt > 0) || !(safety > 0)) return;
   const double target = dt / safety;
@@ -213,6 +252,25 @@ void World::scale_density(double k, double dt, double safety) {
       angular_momentum_[i] *= s;
     }
   }
+}
+
+double World::add_mass_for_step(double k, double dt, double safety) {
+  if (!(k > 0) || !(dt > 0) || !(safety > 0)) return 0.0;
+  const double target = dt / safety;
+  double added = 0.0;
+  for (BodyId i = 0; i < body_count(); ++i) {
+    if (fixed_[i]) continue;
+    const double own = own_critical_step(i, k);
+    if (!(own < target)) continue;
+    // A denser block: mass, moments and weight by the same factor (both critical steps grow by its root).
+    const double f = (target / own) * (target / own);
+    added += (f - 1.0) * gravity_mass_[i];
+    inv_mass_[i] /= f;
+    inertia_[i] *= f;
+    angular_momentum_[i] *= f;
+    gravity_mass_[i] *= f;
+  }
+  return added;
 }
 
 void World::start_ledger() {
@@ -253,6 +311,24 @@ void World::step(double dt) {
   time_ += dt;
   ++steps_;
   check_stability(dt);
+  check_step_motion(dt);
+}
+
+void World::check_step_motion(double dt) const {
+  if (!(step_motion_limit_ > 0)) return;
+  for (BodyId i = 0; i < body_count(); ++i) {
+    if (fixed_[i]) continue;
+    const double r = radius_[i];
+    const double move = (velocity_[i].norm() + omega_[i].norm() * r) * dt;
+    if (!(move > step_motion_limit_ * r)) continue;
+    std::ostringstream msg;
+    msg << "block '" << name_[i] << "' (id " << i << ") moved " << move << " m in one step at step " << steps_
+        << " (t = " << time_ << " s, dt = " << dt << " s, speed " << velocity_[i].norm() << " m/s), more than "
+        << step_motion_limit_ << " of its size (bounding radius " << r
+        << " m): contacts cannot be resolved at this speed and it may pass through other blocks; check its "
+           "initial velocity and the loads, or use a smaller time step";
+    throw NumericalError(msg.str());
+  }
 }
 
 void World::set_integrate_simd_lanes(int lanes) {
@@ -271,18 +347,19 @@ void World::integrate(double dt) {
   const double h = steps_ == 0 ? 0.5 * dt : dt;  // first kick is a half kick (velocities live at half steps)
   const double alpha = alpha_;
   const bool combined = damping_ == DampingKind::Combined;
-  const Vec3 g = gravity_;
+  const Vec3 g = load_factor_ * gravity_;
+  const bool ramped = load_factor_ != 1.0;  // applied loads scaled too: the scalar path only
   // Runs of `width` free blocks go through the vector kernel, bitwise the scalar path (engine/free_body_kernel.hpp);
   // the lanes it hands back, and the blocks after the last full run of a chunk, through the scalar path.
   int width = 0;
-  const detail::FreeBodyKernel kernel = detail::free_body_kernel(integrate_simd_lanes_, width);
+  const detail::FreeBodyKernel kernel = ramped ? nullptr : detail::free_body_kernel(integrate_simd_lanes_, width);
   detail::FreeBodyArgs args{};
   if (kernel && n > 0) {
     const detail::FreeBodyDamping damping = !(alpha > 0) ? detail::FreeBodyDamping::None
         : combined                                       ? detail::FreeBodyDamping::Combined
                                                          : detail::FreeBodyDamping::Local;
     args = {.fixed = fixed_.data(),
-            .mass = mass_.data(),
+            .mass = gravity_mass_.data(),
             .inv_mass = inv_mass_.data(),
             .inertia = inertia_[0].data(),
             .applied_force = applied_force_[0].data(),
@@ -321,26 +398,18 @@ void World::integrate(double dt) {
         rotate_prescribed(orientation_[i], omega_[i], dt);
         return;
       }
-      const Vec3 f_grav = mass_[i] * g;
-      const Vec3 f_load = applied_force_[i] + boundary_force_[i];
-      const Vec3 t_load = applied_torque_[i] + boundary_torque_[i];
+      const Vec3 f_grav = gravity_mass_[i] * g;
+      const Vec3 f_load = (ramped ? load_factor_ * applied_force_[i] : applied_force_[i]) + boundary_force_[i];
+      const Vec3 t_load = (ramped ? load_factor_ * applied_torque_[i] : applied_torque_[i]) + boundary_torque_[i];
+      if (constraint_of_[i] >= 0) {
+        step_roller(i, constraints_[static_cast<std::size_t>(constraint_of_[i])], f_grav, f_load, t_load, h, dt, s);
+        return;
+      }
       const Vec3 f = f_grav + f_load + contact_force_[i];
       const Vec3 t = t_load + contact_torque_[i];
       force_[i] = f;
       torque_[i] = t;
-      Vec3 fd = Vec3::Zero(), td = Vec3::Zero();
-      if (alpha > 0 && combined) {
-        // -alpha |F| (sign v - sign F) / 2 = alpha F while F opposes v, else 0 (also at v = 0).
-        for (int k = 0; k < 3; ++k) {
-          fd[k] = f[k] * velocity_[i][k] < 0 ? alpha * f[k] : 0.0;
-          td[k] = t[k] * omega_[i][k] < 0 ? alpha * t[k] : 0.0;
-        }
-      } else if (alpha > 0) {
-        for (int k = 0; k < 3; ++k) {
-          fd[k] = -alpha * std::abs(f[k]) * sign(velocity_[i][k]);
-          td[k] = -alpha * std::abs(t[k]) * sign(omega_[i][k]);
-        }
-      }
+      const Vec3 fd = damping_of(f, velocity_[i], alpha, combined), td = damping_of(t, omega_[i], alpha, combined);
       // Translation.
       const Vec3 v_old = velocity_[i];
       velocity_[i] += (h * inv_mass_[i]) * (f + fd);
@@ -365,6 +434,12 @@ void World::integrate(double dt) {
     int i = c * kChunk;
     if (kernel)
       for (; i + width <= end; i += width) {
+        // A batch with a roller block goes through the scalar path (the kernel has no constraints).
+        if (!constraints_.empty() &&
+            std::any_of(&constraint_of_[i], &constraint_of_[i] + width, [](int k) { return k >= 0; })) {
+          for (int l = 0; l < width; ++l) step_body(i + l);
+          continue;
+        }
         alignas(64) double e[detail::kFreeBodyEnergies * detail::kFreeBodyMaxLanes];
         const unsigned done = kernel(args, i, e);
         vector_lanes += static_cast<std::uint64_t>(__builtin_popcount(done));
@@ -399,6 +474,45 @@ void World::integrate(double dt) {
   energy_.damping = local_dissipation_;
   energy_.contact_work += total[4];
   stage_times_.add("integrate", sw.seconds());
+}
+
+void World::step_roller(BodyId i, const RollerConstraint& c, const Vec3& f_grav, const Vec3& f_load, const Vec3& t_load,
+                        double h, double dt, std::array<double, 5>& s) {
+  const bool combined = damping_ == DampingKind::Combined;
+  const Vec3 f = c.translation * (f_grav + f_load + contact_force_[i]);
+  force_[i] = f;
+  const Vec3 fd = damping_of(f, velocity_[i], alpha_, combined);
+  const Vec3 v_old = velocity_[i];
+  velocity_[i] = c.translation * (v_old + (h * inv_mass_[i]) * (f + fd));
+  const Vec3 vbar = 0.5 * (v_old + velocity_[i]);
+  s[1] += f_grav.dot(vbar) * h;
+  s[2] += f_load.dot(vbar) * h;
+  s[3] += fd.dot(vbar) * h;
+  s[4] += contact_force_[i].dot(vbar) * h;
+  position_[i] += dt * velocity_[i];
+  // Rotation about the fixed axis a only: I_aa dw/dt = T . a, with I_aa = a^T I a, which a rotation about a
+  // does not change.
+  const Vec3& a = c.axis;
+  const Vec3 t_all = t_load + contact_torque_[i];
+  const Vec3 t = a.dot(t_all) * a;
+  torque_[i] = t;
+  if (a.isZero()) {
+    omega_[i].setZero();
+    angular_momentum_[i].setZero();
+  } else {
+    const double w_old = omega_[i].dot(a);
+    const Vec3 td = damping_of(t, omega_[i], alpha_, combined);
+    const double i_aa = a.dot(inertia_world(i) * a);
+    const double w = w_old + h * (t + td).dot(a) / i_aa;
+    const double wbar = 0.5 * (w_old + w);
+    s[2] += t_load.dot(a) * wbar * h;
+    s[3] += td.dot(a) * wbar * h;
+    s[4] += contact_torque_[i].dot(a) * wbar * h;
+    omega_[i] = w * a;
+    rotate_prescribed(orientation_[i], omega_[i], dt);
+    angular_momentum_[i] = inertia_world(i) * omega_[i];
+  }
+  s[0] += 0.5 * velocity_[i].squaredNorm() / inv_mass_[i] + 0.5 * omega_[i].dot(angular_momentum_[i]);
 }
 
 void World::check_stability(double dt) const {
@@ -441,7 +555,9 @@ World::UnbalancedRatios World::unbalanced_ratios() const {
   int count = 0;
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
-    fsum += 0.5 * ((mass_[i] * gravity_ + applied_force_[i] + boundary_force_[i]).norm() + contact_force_abs_[i]);
+    fsum += 0.5 *
+        ((gravity_mass_[i] * load_factor_ * gravity_ + load_factor_ * applied_force_[i] + boundary_force_[i]).norm() +
+         contact_force_abs_[i]);
     const double u = force_[i].norm();
     usum += u;
     if (u > umax) umax = u, r.worst = i;
@@ -501,6 +617,7 @@ WorldState World::export_state() const {
   s.local_dissipation = local_dissipation_;
   s.energy_floor = energy_floor_;
   s.boundary_loads = boundary_loads_;
+  s.gravity_mass = gravity_mass_;
   return s;
 }
 
@@ -529,6 +646,7 @@ void World::import_state(const WorldState& s) {
   check(s.prescribed_omega.size(), "prescribed_omega");
   check(s.initial_position.size(), "initial_position");
   check(s.initial_orientation.size(), "initial_orientation");
+  check(s.gravity_mass.size(), "gravity_mass");
   position_ = s.position;
   velocity_ = s.velocity;
   angular_momentum_ = s.angular_momentum;
@@ -555,6 +673,7 @@ void World::import_state(const WorldState& s) {
   energy_ = s.energy;
   local_dissipation_ = s.local_dissipation;
   energy_floor_ = s.energy_floor;
+  gravity_mass_ = s.gravity_mass;
   set_boundary_loads(s.boundary_loads);  // validated; their resultants are recomputed by the next step
 }
 
@@ -573,6 +692,11 @@ std::uint64_t World::geometry_hash() const {
     mix(initial_position_[i].data(), 3 * sizeof(double));
     mix(initial_orientation_[i].coeffs().data(), 4 * sizeof(double));
     for (const Vec3& v : local_shape_[i].vertices()) mix(v.data(), 3 * sizeof(double));
+    if (constraint_of_[i] >= 0) {  // roller boundaries (a world without them hashes as before they existed)
+      const RollerConstraint& c = constraints_[static_cast<std::size_t>(constraint_of_[i])];
+      mix(c.translation.data(), 9 * sizeof(double));
+      mix(c.axis.data(), 3 * sizeof(double));
+    }
   }
   return h;
 }

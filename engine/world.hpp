@@ -12,6 +12,7 @@
 ///   L(n+1/2) = L(n-1/2) + dt (T(n) + T_damp(n))                    (world angular momentum)
 ///   q(n+1)   = free rotation of q(n) over dt at constant L(n+1/2)  (engine/rotation.hpp)
 /// Forces on a block: gravity, applied force/torque, and contact forces from the Interactions object.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -38,6 +39,9 @@ struct BodyDefinition {
   Vec3 applied_force = Vec3::Zero();     ///< constant force at the centroid [N]
   Vec3 applied_torque = Vec3::Zero();    ///< constant torque [N m]
   std::string name;                      ///< label for messages ("block<id>" if empty)
+  /// Roller boundary: outward unit normals of faces held in their planes (the block moves only along
+  /// them and turns only about their common normal; two distinct normals or more stop every rotation).
+  std::vector<Vec3> roller_normals;
 };
 
 /// A uniform load on one face of one block ([[boundary]], selected by engine::select_boundary_faces).
@@ -116,6 +120,12 @@ class World {
   const Vec3& principal_inertia(BodyId i) const { return inertia_[i]; }  ///< [kg m^2] (inertial)
   Mat3 inertia_world(BodyId i) const;                                    ///< [kg m^2]
   bool fixed(BodyId i) const { return fixed_[i] != 0; }
+  /// True if the block is held by a roller boundary (BodyDefinition::roller_normals).
+  bool roller(BodyId i) const { return constraint_of_[i] >= 0; }
+  /// Mass that gravity acts on [kg]: the real mass, times the added-mass factor of mass scaling.
+  double gravity_mass(BodyId i) const { return gravity_mass_[i]; }
+  /// Added-mass factor of mass scaling (1 = none) [-].
+  double mass_scale(BodyId i) const { return gravity_mass_[i] / mass_[i]; }
   const std::string& name(BodyId i) const { return name_[i]; }
   /// Shape in the body (principal) frame [m].
   const blocks::Polyhedron& local_shape(BodyId i) const { return local_shape_[i]; }
@@ -180,9 +190,22 @@ class World {
   /// translation dt_t = sqrt(2 m / (k S)), rotation dt_r = sqrt(2 I_min / (k S R^2)), S the block's
   /// surface area, R its bounding radius; the minimum over the free blocks.
   CriticalStep critical_step(double stiffness_per_area) const;
+  /// The critical step of block i alone for stiffness k: min(dt_t, dt_r) as above [s].
+  double own_critical_step(BodyId i, double stiffness_per_area) const;
   /// Density scaling: raises each free block's inertial mass and moments so that its critical step for
   /// stiffness k is at least dt / safety. Gravity keeps using the real mass.
   void scale_density(double stiffness_per_area, double dt, double safety);
+  /// Mass scaling of dynamics (added mass, as explicit FEM codes add it): every free block whose own
+  /// critical step for stiffness k is below dt / safety gets its mass and moments multiplied by the factor
+  /// that raises it to dt / safety, and gravity acts on the scaled mass (a block's motion under its own
+  /// weight and friction does not depend on its density). Returns the added mass [kg].
+  double add_mass_for_step(double stiffness_per_area, double dt, double safety);
+  /// Factor on gravity, applied forces and boundary loads (a load ramp), in [0, 1] [-].
+  void set_load_factor(double f) { load_factor_ = f; }
+  double load_factor() const { return load_factor_; }
+  /// A free block may move at most this fraction of its bounding radius in one step (translation plus
+  /// rotation times the radius); beyond it World::step throws NumericalError naming it (0 = no check).
+  void set_step_motion_limit(double fraction) { step_motion_limit_ = fraction; }
   /// Advances one step of dt seconds. Throws NumericalError (naming the block and a smaller step) on
   /// NaN/Inf or on energy growth that the loads cannot explain.
   void step(double dt);
@@ -209,6 +232,7 @@ class World {
   void start_ledger();
   void integrate(double dt);
   void check_stability(double dt) const;
+  void check_step_motion(double dt) const;
   void compute_boundary_loads();
   struct BoundaryFaceGeometry {
     Vec3 area;      // outward area vector of the face, body frame [m^2]
@@ -226,6 +250,7 @@ class World {
   std::vector<double> inv_mass_;  // inertial; 0 for fixed blocks
   std::vector<Vec3> inertia_;     // principal moments (inertial) [kg m^2]
   std::vector<std::uint8_t> fixed_;
+  std::vector<double> gravity_mass_;  // mass gravity acts on [kg] (real mass times the added-mass factor)
   // per-body data read every step but rarely changed
   std::vector<double> mass_;
   std::vector<Vec3> applied_force_, applied_torque_;
@@ -237,8 +262,22 @@ class World {
   std::vector<blocks::Polyhedron> local_shape_;
   std::vector<double> radius_, surface_area_;
   std::vector<std::string> name_;
+  // Roller boundaries: per body an index into constraints_ (-1 = none).
+  struct RollerConstraint {
+    Mat3 translation = Mat3::Identity();  // projector onto the allowed translations
+    Vec3 axis = Vec3::Zero();             // the one allowed rotation axis (unit), or zero: no rotation
+  };
+  std::vector<int> constraint_of_;
+  std::vector<RollerConstraint> constraints_;
+  /// integrate() of a roller block: the forces projected on the allowed motions (the roller's reaction
+  /// takes the rest), the rotation about the one allowed axis integrated as a scalar. `sums` as integrate's
+  /// per-chunk sums (kinetic, gravity, applied, damping, contact work).
+  void step_roller(BodyId i, const RollerConstraint& c, const Vec3& f_grav, const Vec3& f_load, const Vec3& t_load,
+                   double h, double dt, std::array<double, 5>& sums);
 
   Vec3 gravity_;
+  double load_factor_ = 1.0;
+  double step_motion_limit_ = 0.25;
   DampingKind damping_ = DampingKind::None;
   double alpha_ = 0.0;
   int integrate_simd_lanes_ = 0;
@@ -291,6 +330,7 @@ struct WorldState {
   double local_dissipation = 0.0;                ///< [J]
   double energy_floor = 0.0;                     ///< [J]
   std::vector<BoundaryFaceLoad> boundary_loads;  ///< [[boundary]] loads on their selected faces
+  std::vector<double> gravity_mass;              ///< mass gravity acts on (added-mass scaling) [kg]
 };
 
 }  // namespace talus::engine

@@ -73,7 +73,20 @@ std::optional<std::string> write_chart_png(const Chart& chart, const std::filesy
                                   " y values");
     points += s.x.size();
   }
-  if (points == 0) return what + "no data";
+  if (points == 0) return what + "no data" + (chart.empty_reason.empty() ? "" : " (" + chart.empty_reason + ")");
+  // Points gnuplot can draw: finite, and above 0 on a log axis. Without one it would fail with "all
+  // points y value undefined": say why instead.
+  std::size_t drawable = 0;
+  for (const auto& s : chart.series)
+    for (std::size_t i = 0; i < s.x.size(); ++i)
+      drawable +=
+          std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!chart.log_x || s.x[i] > 0) && (!chart.log_y || s.y[i] > 0)
+          ? 1
+          : 0;
+  if (drawable == 0)
+    return what + "none of its " + std::to_string(points) + " values can be drawn (" +
+        (chart.log_y || chart.log_x ? "none is finite and above 0 on the log axis" : "none is finite") + ")" +
+        (chart.empty_reason.empty() ? "" : ": " + chart.empty_reason);
 
   const std::filesystem::path target = std::filesystem::absolute(png);
   std::filesystem::path dat = target, script = target, log = target;

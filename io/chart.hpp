@@ -29,13 +29,16 @@ struct Chart {
   std::vector<ChartSeries> series;
   bool log_x = false, log_y = false;
   int width = 900, height = 600;  ///< [pixels]
+  /// Why the chart may have nothing to plot, for the warning when it has not (e.g. "no block is free").
+  std::string empty_reason;
 };
 
 /// Draws `chart` into `png`. Writes `<stem>.dat` (the data, one gnuplot index block per series) and
 /// `<stem>.gp` (the script) beside it and keeps them, so the chart can be redrawn or restyled with
 /// `gnuplot <stem>.gp`; gnuplot writes `<png>.tmp`, which is renamed over `png` (atomic).
 /// Returns std::nullopt when the PNG was written, otherwise a warning naming the chart and the cause
-/// (gnuplot not installed, gnuplot failed, no data). Throws std::invalid_argument if a series has x and
+/// (gnuplot not installed, gnuplot failed, no data, no point that can be drawn: none finite, or none above
+/// 0 on a log axis, followed by `empty_reason`). Throws std::invalid_argument if a series has x and
 /// y of different lengths, std::runtime_error if the data or script cannot be written.
 /// The gnuplot program is `gnuplot` from PATH, or the value of the environment variable TALUS_GNUPLOT.
 std::optional<std::string> write_chart_png(const Chart& chart, const std::filesystem::path& png);

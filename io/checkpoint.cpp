@@ -131,6 +131,7 @@ void write_world(const h5::Group& g, const engine::WorldState& w) {
   put(g, "contact_torque", w.contact_torque);
   put(g, "contact_force_abs", w.contact_force_abs);
   put(g, "inv_mass", w.inv_mass);
+  put(g, "gravity_mass", w.gravity_mass);
   put(g, "inertia", w.inertia);
   put(g, "applied_force", w.applied_force);
   put(g, "applied_torque", w.applied_torque);
@@ -182,6 +183,7 @@ engine::WorldState read_world(const h5::Group& g) {
   w.contact_torque = get_vec3(g, "contact_torque");
   w.contact_force_abs = get_doubles(g, "contact_force_abs");
   w.inv_mass = get_doubles(g, "inv_mass");
+  w.gravity_mass = get_doubles(g, "gravity_mass");
   w.inertia = get_vec3(g, "inertia");
   w.applied_force = get_vec3(g, "applied_force");
   w.applied_torque = get_vec3(g, "applied_torque");
@@ -335,6 +337,8 @@ void write_run(const h5::Group& g, const engine::RunReport& r, std::int64_t next
   g.set_attribute("critical_body", std::int64_t{r.critical.body});
   g.set_attribute("critical_rotational", std::int64_t{r.critical.rotational});
   g.set_attribute("next_snapshot", next_snapshot);
+  g.set_attribute("elastic_steps", r.elastic_steps);
+  g.set_attribute("elastic_converged", std::int64_t{r.elastic_converged});
   std::vector<std::int64_t> step;
   std::vector<double> rows;
   for (const engine::HistoryRecord& h : r.history) {
@@ -356,6 +360,8 @@ engine::RunReport read_run(const h5::Group& g, std::int64_t& next_snapshot) {
   r.critical.body = static_cast<BodyId>(g.attribute_int("critical_body"));
   r.critical.rotational = g.attribute_int("critical_rotational") != 0;
   next_snapshot = g.attribute_int("next_snapshot");
+  r.elastic_steps = g.attribute_int("elastic_steps");
+  r.elastic_converged = g.attribute_int("elastic_converged") != 0;
   const std::vector<std::int64_t> step = get_ints(g, "history_step");
   const std::vector<double> rows = get_doubles(g, "history", kHistoryColumns);
   if (rows.size() != step.size() * kHistoryColumns) bad(g, "history", "does not match history_step");

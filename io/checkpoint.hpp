@@ -19,7 +19,7 @@ namespace talus::io {
 
 /// Format name and version of the file (root attributes `format`, `format_version`).
 inline constexpr const char* kCheckpointFormat = "talus-checkpoint";
-inline constexpr std::int64_t kCheckpointFormatVersion = 3;
+inline constexpr std::int64_t kCheckpointFormatVersion = 4;
 
 /// One results.h5 snapshot as the mechanics stage wrote it, kept so that a restart can write the same
 /// snapshots again before continuing (results.h5 of a restarted run equals that of an uninterrupted one).

@@ -26,7 +26,16 @@ void read_slope(CaseTable& t, keyblock::SlopeSettings& s, std::size_t sets) {
   s.face_dip_direction = t.number("face_dip_direction", Range::half_open(0.0, 360.0));
   s.upper_dip = t.number("upper_dip", 0.0, Range::half_open(0.0, 90.0));
   s.upper_dip_direction = t.number("upper_dip_direction", s.face_dip_direction, Range::half_open(0.0, 360.0));
-  s.height = t.number("height", Range::positive());
+  if (t.has("height") == t.has("height_plane1"))
+    throw t.error("height",
+                  "expected the slope height: `height` (toe to crest on the face's dip line) or "
+                  "`height_plane1` (Hoek & Bray's H1, toe to crest along plane 1), one of them");
+  if (t.has("height_plane1")) {
+    s.height_plane1 = t.number("height_plane1", Range::positive());
+    s.height = *s.height_plane1;  // for the crest check below; analyze_slope converts it
+  } else {
+    s.height = t.number("height", Range::positive());
+  }
   {
     // The toe must lie below the upper face through the crest (a convex crest): n_u . (toe - crest) < 0.
     const Vec3 nu = normal_from_dip(s.upper_dip, s.upper_dip_direction);
@@ -69,7 +78,13 @@ void read_slope(CaseTable& t, keyblock::SlopeSettings& s, std::size_t sets) {
     s.tension_crack = true;
     s.crack_dip = c->number("dip", 90.0, Range{0.0, 90.0, true, false});
     s.crack_dip_direction = c->number("dip_direction", s.face_dip_direction, Range::half_open(0.0, 360.0));
-    s.crack_distance = c->number("distance", Range::non_negative());
+    if (c->has("distance") == c->has("distance_plane1"))
+      throw c->error("distance",
+                     "expected the crack's position: `distance` (horizontal, behind the crest on the "
+                     "face's dip line) or `distance_plane1` (Hoek & Bray's L, along plane 1's trace), one "
+                     "of them");
+    if (c->has("distance_plane1")) s.crack_distance_plane1 = c->number("distance_plane1", Range::non_negative());
+    else s.crack_distance = c->number("distance", Range::non_negative());
     c->finish();
   }
   t.finish();
@@ -123,7 +138,12 @@ void read_tunnel(CaseTable& t, keyblock::TunnelSettings& s) {
 }
 
 void read_water(CaseTable& t, keyblock::WaterSettings& w, std::size_t sets, const keyblock::SlopeSettings* slope) {
-  w.model = t.choice("model", "none", {"none", "water_table", "tension_crack", "face_pressure"});
+  w.model = t.choice("model", "none", {"none", "water_table", "tension_crack", "face_pressure", "saturated_wedge"});
+  if (w.model == "saturated_wedge" &&
+      (!slope || slope->joint_sets.size() != 2 || slope->tension_crack || slope->basal_joint_set >= 0))
+    throw t.error("model",
+                  "the saturated_wedge water model (Hoek & Bray) is for a slope wedge of two joint sets without a "
+                  "tension crack or basal plane");
   w.unit_weight = t.number("unit_weight", 9810.0, Range::positive());
   if (w.model == "water_table") w.level = t.number("level", Range::any());
   if (w.model == "tension_crack") {
@@ -182,6 +202,7 @@ void read_keyblock_sections(CaseTable& root, std::vector<CaseTable>& joint_sets,
     bs.capacity = b.number("capacity", Range::non_negative());
     bs.surface =
         b.choice("surface", "", {"", "slope", "roof", "floor", "left_wall", "right_wall", "end_ahead", "end_behind"});
+    bs.passive = b.choice("type", "passive", {"passive", "active"}) == "passive";
     b.finish();
     k.bolts.push_back(bs);
   }

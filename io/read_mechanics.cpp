@@ -1,6 +1,8 @@
 // Case reader for the sections owned by joints/, contact/ and engine/: [joint], [contact], [rock], [mechanics],
 // [[boundary]], [[block]]. Every key is documented in docs/cases/joints.md ([joint]), docs/cases/contact.md ([contact]) and
 // docs/cases/engine.md (the others).
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -79,20 +81,89 @@ Mat3 stress_tensor(CaseTable& t, const std::string& key) {
   return 0.5 * (S + S.transpose());
 }
 
+/// A face of the intact volume named at `key`.
+blocks::DomainSurface surface_key(CaseTable& t, const std::string& key) {
+  const std::string name = t.string(key);
+  const std::optional<blocks::DomainSurface> s = blocks::parse_surface(name);
+  if (!s)
+    throw t.error(key,
+                  "unknown face '" + name +
+                      "': expected base, top, west, east, south, north, slope_face, upper_face, toe, excavation "
+                      "or surface");
+  return *s;
+}
+
+void read_boundary_conditions(CaseTable& t, engine::BoundaryConditionSettings& bc) {
+  const std::vector<std::string> rules = {"free", "fixed", "roller", "loaded"};
+  const auto rule_of = [&](const std::string& key) -> std::optional<engine::FaceRule> {
+    if (!t.has(key)) return std::nullopt;
+    const std::string r = t.choice(key, "free", rules);
+    return static_cast<engine::FaceRule>(std::find(rules.begin(), rules.end(), r) - rules.begin());
+  };
+  // `sides` sets the four sides; a side given by name wins over it.
+  if (const auto r = rule_of("sides"))
+    for (blocks::DomainSurface s : {blocks::DomainSurface::West, blocks::DomainSurface::East,
+                                    blocks::DomainSurface::South, blocks::DomainSurface::North}) {
+      bc.rule[static_cast<std::size_t>(s)] = *r;
+      bc.given[static_cast<std::size_t>(s)] = true;
+    }
+  for (int k = 0; k < blocks::kDomainSurfaceCount; ++k)
+    if (const auto r = rule_of(blocks::surface_name(static_cast<blocks::DomainSurface>(k)))) {
+      bc.rule[static_cast<std::size_t>(k)] = *r;
+      bc.given[static_cast<std::size_t>(k)] = true;
+    }
+  std::vector<CaseTable> blocks = t.tables("blocks");
+  for (CaseTable& b : blocks) {
+    engine::BlockRuleSettings r;
+    r.key = b.path();
+    for (double x : b.numbers("ids", 0)) {
+      if (x != std::floor(x) || x < 0 || x > 1e9) throw b.error("ids", "expected block indices (integers >= 0)");
+      r.ids.push_back(static_cast<int>(x));
+    }
+    if (b.has("region_min") != b.has("region_max"))
+      throw b.error(b.has("region_min") ? "region_max" : "region_min",
+                    "a region needs both region_min and region_max [x, y, z] [m]");
+    if (b.has("region_min")) {
+      r.region_min = b.vec3("region_min");
+      r.region_max = b.vec3("region_max");
+      if (!(r.region_max->array() >= r.region_min->array()).all())
+        throw b.error("region_max", "expected region_max >= region_min in x, y and z");
+    }
+    if (r.ids.empty() && !r.region_min)
+      throw b.error("ids", "a block rule needs `ids = [...]` or `region_min` and `region_max`");
+    r.fixed = b.choice("rule", "fixed", {"fixed", "free"}) == "fixed";
+    b.finish();
+    bc.blocks.push_back(std::move(r));
+  }
+}
+
 engine::BoundarySettings read_boundary(CaseTable& t) {
   engine::BoundarySettings b;
-  std::optional<CaseTable> plane = t.table("plane");
-  if (!plane) throw t.error("plane", "a [[boundary]] needs `plane = { point = [x, y, z], normal = [nx, ny, nz] }`");
-  b.point = plane->vec3("point");
-  b.normal = plane->vec3("normal");
-  if (!(b.normal.norm() > 0) || !b.normal.allFinite())
-    throw plane->error("normal", "expected a non-zero outward normal [nx, ny, nz]");
-  b.normal.normalize();
-  b.tolerance = plane->number("tolerance", b.tolerance, kPositive);
-  b.file = plane->file();
-  b.line = plane->line();
-  b.key = plane->path();
-  plane->finish();
+  if (t.has("surface") && t.has("plane"))
+    throw t.error("surface", "a [[boundary]] chooses its faces by `surface` or by `plane`, not both");
+  if (t.has("surface")) {
+    b.surface = surface_key(t, "surface");
+    b.file = t.file();
+    b.line = t.line();
+    b.key = t.path() + ".surface";
+  }
+  std::optional<CaseTable> plane = b.surface ? std::nullopt : t.table("plane");
+  if (!plane && !b.surface)
+    throw t.error("plane",
+                  "a [[boundary]] needs `plane = { point = [x, y, z], normal = [nx, ny, nz] }` or `surface = \"top\"` "
+                  "(a face of the intact volume)");
+  if (plane) {
+    b.point = plane->vec3("point");
+    b.normal = plane->vec3("normal");
+    if (!(b.normal.norm() > 0) || !b.normal.allFinite())
+      throw plane->error("normal", "expected a non-zero outward normal [nx, ny, nz]");
+    b.normal.normalize();
+    b.tolerance = plane->number("tolerance", b.tolerance, kPositive);
+    b.file = plane->file();
+    b.line = plane->line();
+    b.key = plane->path();
+    plane->finish();
+  }
   const int given = int(t.has("traction")) + int(t.has("pressure")) + int(t.has("stress"));
   if (given != 1)
     throw t.error(t.has("traction")       ? "traction"
@@ -143,6 +214,23 @@ void read_mechanics(CaseTable& t, engine::MechanicsSettings& m) {
   m.normal_margin_tolerance = t.number("normal_margin_tolerance", m.normal_margin_tolerance, Range::closed(0.0, 1e-2));
   if (t.has("initial_stress")) m.initial_stress = stress_tensor(t, "initial_stress");
   m.snapshot_interval = t.integer("snapshot_interval", m.snapshot_interval, 0, 1000000000LL);
+  if (t.has("initialisation")) {
+    const std::string i = t.choice("initialisation", "none", {"none", "elastic_first", "gravity_ramp"});
+    m.initialisation = i == "none" ? engine::Initialisation::None
+        : i == "elastic_first"     ? engine::Initialisation::ElasticFirst
+                                   : engine::Initialisation::GravityRamp;
+  }
+  m.ramp_steps = t.integer("ramp_steps", m.ramp_steps, 1, 1000000000LL);
+  m.elastic_max_steps = t.integer("elastic_max_steps", m.elastic_max_steps, 1, 1000000000000LL);
+  m.mass_scaling = t.choice("mass_scaling", "none", {"none", "added_mass"}) == "none" ? engine::MassScaling::None
+                                                                                      : engine::MassScaling::AddedMass;
+  if (m.mass_scaling == engine::MassScaling::AddedMass && m.mode != engine::RunMode::Dynamic)
+    throw t.error("mass_scaling",
+                  "mass scaling is for dynamic runs; a relaxation uses `density_scaling = true` (inertia only)");
+  m.mass_scaling_limit = t.number("mass_scaling_limit", m.mass_scaling_limit, Range{0.0, 10.0, true, false});
+  m.step_motion_limit = t.number("step_motion_limit", m.step_motion_limit, Range::closed(0.0, 10.0));
+  m.penetration_limit = t.number("penetration_limit", m.penetration_limit, Range{0.0, 10.0, true, false});
+  m.initial_overlap_limit = t.number("initial_overlap_limit", m.initial_overlap_limit, Range{0.0, 10.0, true, false});
 }
 
 void read_contact(CaseTable& t, contact::ContactSettings& c) {
@@ -216,11 +304,39 @@ void read_mechanics_sections(CaseTable& root, std::vector<CaseTable>& joint_sets
     read_mechanics(*t, c.mechanics);
     t->finish();
   }
+  if (auto t = root.table("boundary_conditions")) {
+    read_boundary_conditions(*t, c.mechanics.boundary_conditions);
+    t->finish();
+  }
   std::vector<CaseTable> boundaries = root.tables("boundary");
   for (CaseTable& b : boundaries) {
     c.mechanics.boundaries.push_back(read_boundary(b));
     b.finish();
   }
+  // A face named by a [[boundary]] is loaded; one declared loaded needs such an entry; a fixed face takes no load.
+  engine::BoundaryConditionSettings& bc = c.mechanics.boundary_conditions;
+  std::array<bool, blocks::kDomainSurfaceCount> named{};
+  for (std::size_t k = 0; k < boundaries.size(); ++k) {
+    const std::optional<blocks::DomainSurface> s = c.mechanics.boundaries[k].surface;
+    if (!s) continue;
+    const std::size_t i = static_cast<std::size_t>(*s);
+    named[i] = true;
+    if (bc.rule[i] == engine::FaceRule::Fixed || bc.rule[i] == engine::FaceRule::Roller)
+      throw boundaries[k].error("surface",
+                                std::string("the face '") + blocks::surface_name(*s) + "' is " +
+                                    engine::face_rule_name(bc.rule[i]) + (bc.given[i] ? "" : " by default") +
+                                    ": a load on it would do nothing; set boundary_conditions." +
+                                    blocks::surface_name(*s) + " = \"loaded\"");
+    bc.rule[i] = engine::FaceRule::Loaded;
+  }
+  if (auto t = root.table("boundary_conditions"))
+    for (int k = 0; k < blocks::kDomainSurfaceCount; ++k)
+      if (bc.rule[static_cast<std::size_t>(k)] == engine::FaceRule::Loaded && !named[static_cast<std::size_t>(k)]) {
+        const char* name = blocks::surface_name(static_cast<blocks::DomainSurface>(k));
+        throw t->error(name,
+                       std::string("a loaded face needs a [[boundary]] with surface = \"") + name +
+                           "\" and its traction, pressure or stress");
+      }
   std::vector<CaseTable> blocks = root.tables("block");
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     c.mechanics.blocks.push_back(read_block(blocks[i], static_cast<int>(i)));

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <utility>
+
+#include <Eigen/Core>
 
 #include "core/error.hpp"
 #include "keyblock/geometry.hpp"
@@ -16,11 +20,13 @@ const char* mode_name(Mode m) {
     case Mode::SlidingTwoPlanes: return "sliding_two_planes";
     case Mode::Stable: return "stable";
     case Mode::NotRemovable: return "not_removable";
+    case Mode::Toppling: return "toppling";
+    case Mode::SlidingToppling: return "sliding_and_toppling";
   }
   return "stable";
 }
 
-Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& active) {
+Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& active, const Vec3& passive) {
   Equilibrium eq;
   const double rn = active.norm();
   if (!(rn > 0) || !active.allFinite()) return eq;  // no active force: stable
@@ -44,7 +50,7 @@ Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& ac
     eq.mode = rh.z() < 0 ? Mode::Falling : Mode::Lifting;
     eq.direction = rh;
     eq.driving = rn;
-    finish(0.0);
+    finish(std::max(0.0, -passive.dot(rh)));
     return eq;
   }
 
@@ -61,12 +67,13 @@ Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& ac
     for (std::size_t j = 0; j < n && ok; ++j)
       if (j != i && faces[j].inward.dot(sh) < -tol) ok = false;
     if (!ok) continue;
+    const double n_i = std::max(0.0, -ri - passive.dot(vi));
     eq.mode = Mode::SlidingOnePlane;
     eq.sliding_faces = {int(i)};
-    eq.normal_reaction = {-ri};
+    eq.normal_reaction = {n_i};
     eq.direction = sh;
     eq.driving = sn;
-    finish(-ri * faces[i].tan_friction + faces[i].cohesion_force);
+    finish(n_i * faces[i].tan_friction + faces[i].cohesion_force + std::max(0.0, -passive.dot(sh)));
     return eq;
   }
 
@@ -94,13 +101,16 @@ Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& ac
       for (std::size_t k = 0; k < n && ok; ++k)
         if (k != i && k != j && faces[k].inward.dot(e) < -tol) ok = false;
       if (!ok) continue;
+      // The passive force's share of the normal reactions, by the same decomposition.
+      const double pi = passive.dot(vi), pj = passive.dot(vj);
+      const double n_i = std::max(0.0, -alpha - (pi - c * pj) / det), n_j = std::max(0.0, -beta - (pj - c * pi) / det);
       eq.mode = Mode::SlidingTwoPlanes;
       eq.sliding_faces = {int(i), int(j)};
-      eq.normal_reaction = {-alpha, -beta};
+      eq.normal_reaction = {n_i, n_j};
       eq.direction = e;
       eq.driving = t;
-      finish(-alpha * faces[i].tan_friction - beta * faces[j].tan_friction + faces[i].cohesion_force +
-             faces[j].cohesion_force);
+      finish(n_i * faces[i].tan_friction + n_j * faces[j].tan_friction + faces[i].cohesion_force +
+             faces[j].cohesion_force + std::max(0.0, -passive.dot(e)));
       return eq;
     }
 
@@ -193,6 +203,142 @@ Vec3 unit_active_direction(const Loads& loads) {
   return loads.down + loads.seismic_coefficient * loads.seismic_direction;
 }
 
+namespace {
+
+/// Centroid of the closed polyhedron bounded by `faces` (polygons with outward normals) [m].
+Vec3 centroid_of(std::span<const BlockFace> faces) {
+  const Vec3 o = faces.front().polygon.front();
+  double volume = 0.0;
+  Vec3 moment = Vec3::Zero();
+  for (const BlockFace& f : faces)
+    for (std::size_t k = 1; k + 1 < f.polygon.size(); ++k) {
+      const Vec3 a = f.polygon[0] - o, b = f.polygon[k] - o, c = f.polygon[k + 1] - o;
+      const double v = a.dot(b.cross(c)) / 6.0;  // signed: the loops' orientation cancels in moment / volume
+      volume += v;
+      moment += v * (a + b + c) / 4.0;
+    }
+  return o + moment / volume;
+}
+
+/// The pair of vertices shared by two polygons (an edge of both), if any.
+std::optional<std::pair<Vec3, Vec3>> shared_edge(const std::vector<Vec3>& p, const std::vector<Vec3>& q, double tol) {
+  std::vector<Vec3> common;
+  for (const Vec3& a : p)
+    for (const Vec3& b : q)
+      if ((a - b).norm() <= tol) common.push_back(a);
+  if (common.size() < 2) return std::nullopt;
+  return std::make_pair(common[0], common[1]);
+}
+
+/// Hoek & Bray's saturated wedge: the water force on each face of the two wedge planes (0 and 1),
+/// gamma_w h / 2 x area / 3 along its inward normal (the integral of the piecewise-linear pressure that is
+/// zero at every vertex of the face and gamma_w h / 2 at the midpoint of the line of intersection).
+/// Returns per face (index into `faces`) the water force magnitude [N].
+std::vector<double> saturated_wedge_forces(std::span<const BlockFace> faces, const Water& w) {
+  std::vector<double> force(faces.size(), 0.0);
+  double scale = 0.0;
+  for (const BlockFace& f : faces)
+    for (const Vec3& v : f.polygon) scale = std::max(scale, v.norm());
+  const double tol = 1e-9 * std::max(scale, 1.0);
+  std::optional<std::pair<Vec3, Vec3>> line;
+  for (const BlockFace& a : faces)
+    for (const BlockFace& b : faces)
+      if (!line && a.role == FaceRole::Joint && b.role == FaceRole::Joint && a.plane == 0 && b.plane == 1)
+        line = shared_edge(a.polygon, b.polygon, tol);
+  if (!line)
+    throw InputError("", 0, "keyblock.water.model",
+                     "the saturated_wedge water model needs a wedge of two joint planes that meet along an edge of "
+                     "the block (its line of intersection)");
+  const double u_max = w.unit_weight * 0.5 * std::abs(line->first.z() - line->second.z());
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    if (faces[k].role == FaceRole::Joint && (faces[k].plane == 0 || faces[k].plane == 1))
+      force[k] = u_max * polygon_area(faces[k].polygon) / 3.0;
+  return force;
+}
+
+/// 2D convex hull (Andrew's monotone chain), counter-clockwise.
+std::vector<Eigen::Vector2d> hull2(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+/// Toppling check of a block bearing on contact `base` (Hoek & Bray's b/h against tan(psi), for any
+/// convex block): where the active force's line of action through the centroid meets the base plane,
+/// against the hull of the base faces. FS_t = |F E| / |F X| with F the centroid's normal foot, X the
+/// line's point and E where the ray F->X leaves the hull (the restoring over the overturning moment about
+/// the edge at E). The block topples when FS_t < 1 and the rotation about that edge moves it away from
+/// every other contact face.
+void check_toppling(std::span<const BlockFace> faces, const std::vector<ContactFace>& contacts,
+                    const std::vector<std::vector<const BlockFace*>>& contact_faces, int base, const Vec3& active,
+                    Equilibrium& eq) {
+  const std::vector<const BlockFace*>& bf = contact_faces[static_cast<std::size_t>(base)];
+  if (bf.empty() || !(active.norm() > 0)) return;
+  const Vec3 n = -contacts[static_cast<std::size_t>(base)].inward;  // out of the block through its base
+  const Vec3 r = active.normalized();
+  if (!(r.dot(n) > kConeTolerance)) return;
+  const Vec3 c = centroid_of(faces);
+  const Vec3 p0 = bf.front()->polygon.front();
+  const Vec3 x = c + ((p0 - c).dot(n) / r.dot(n)) * r;
+  const Vec3 f = c - (c - p0).dot(n) * n;
+  const Vec3 e1 = n.unitOrthogonal(), e2 = n.cross(e1);
+  const auto to2 = [&](const Vec3& p) { return Eigen::Vector2d((p - f).dot(e1), (p - f).dot(e2)); };
+  std::vector<Eigen::Vector2d> pts;
+  for (const BlockFace* face : bf)
+    for (const Vec3& v : face->polygon) pts.push_back(to2(v));
+  const std::vector<Eigen::Vector2d> h = hull2(pts);
+  if (h.size() < 3) return;
+  const Eigen::Vector2d d = to2(x);
+  double fs = std::numeric_limits<double>::infinity();
+  std::size_t pivot = 0;
+  for (std::size_t k = 0; k < h.size(); ++k) {
+    const Eigen::Vector2d a = h[k], b = h[(k + 1) % h.size()];
+    const Eigen::Vector2d out(b.y() - a.y(), a.x() - b.x());  // outward normal of a counter-clockwise hull
+    const double along = out.dot(d);
+    if (!(along > 0)) continue;
+    const double ratio = std::max(0.0, out.dot(a)) / along;
+    if (ratio < fs) fs = ratio, pivot = k;
+  }
+  eq.fs_toppling = fs;
+  if (!(fs < 1.0)) return;
+  // Rotation about the pivot edge, in the sense the active force turns the block.
+  const Eigen::Vector2d a2 = h[pivot], b2 = h[(pivot + 1) % h.size()];
+  const Vec3 a = f + a2.x() * e1 + a2.y() * e2, b = f + b2.x() * e1 + b2.y() * e2;
+  Vec3 w = (b - a).normalized();
+  if (w.cross(c - a).dot(r) < 0) w = -w;
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    if (int(k) == base) continue;
+    for (const BlockFace* face : contact_faces[k])
+      for (const Vec3& v : face->polygon)
+        if (w.cross(v - a).dot(contacts[k].inward) < -kConeTolerance * (v - a).norm()) return;  // blocked
+  }
+  eq.toppling = true;
+  if (eq.mode == Mode::Stable || eq.fs >= 1.0) {
+    eq.mode = Mode::Toppling;
+    eq.direction = w.cross(c - a).normalized();
+    eq.fs = fs;
+  } else {
+    eq.mode = Mode::SlidingToppling;
+  }
+}
+
+}  // namespace
+
 BlockLoads evaluate_block(std::span<const BlockFace> faces, double volume, std::span<const JointPlane> planes,
                           const Loads& loads) {
   BlockLoads b;
@@ -211,7 +357,10 @@ BlockLoads evaluate_block(std::span<const BlockFace> faces, double volume, std::
 
   const Water& w = loads.water;
   Vec3 water = Vec3::Zero();
-  for (const BlockFace& f : faces) {
+  const std::vector<double> saturated =
+      w.model == WaterModel::SaturatedWedge ? saturated_wedge_forces(faces, w) : std::vector<double>();
+  for (std::size_t fi = 0; fi < faces.size(); ++fi) {
+    const BlockFace& f = faces[fi];
     if (f.role == FaceRole::Joint) {
       if (f.plane < 0 || f.plane >= int(planes.size()))
         throw InputError("block face names joint plane " + std::to_string(f.plane) + " which does not exist");
@@ -252,16 +401,17 @@ BlockLoads evaluate_block(std::span<const BlockFace> faces, double volume, std::
           wet = true;
         }
         break;
+      case WaterModel::SaturatedWedge: wet = saturated[fi] > 0; break;
     }
     if (!wet) continue;
-    const double u = integrate_pressure(f.polygon, pf);
+    const double u = w.model == WaterModel::SaturatedWedge ? saturated[fi] : integrate_pressure(f.polygon, pf);
     if (f.role == FaceRole::Joint) b.water_force[f.plane] += u;
     if (f.role == FaceRole::Crack) b.crack_water_force += u;
     water -= u * f.outward.normalized();  // pressure pushes into the block
   }
 
   b.active = b.weight * loads.down + loads.seismic_coefficient * b.weight * loads.seismic_direction + water;
-  for (const Bolt& bolt : loads.bolts) b.active += bolt.capacity * bolt.direction;
+  for (const Bolt& bolt : loads.bolts) (bolt.passive ? b.passive : b.active) += bolt.capacity * bolt.direction;
 
   std::vector<ContactFace> contacts;
   for (std::size_t i = 0; i < planes.size(); ++i) {
@@ -280,7 +430,27 @@ BlockLoads evaluate_block(std::span<const BlockFace> faces, double volume, std::
     if (seen) continue;
     contacts.push_back({in, 0.0, 0.0});
   }
-  b.equilibrium = limit_equilibrium(contacts, b.active);
+  b.equilibrium = limit_equilibrium(contacts, b.active, b.passive);
+  // The faces of each contact, for the toppling check of a block bearing on one of them.
+  std::vector<std::vector<const BlockFace*>> contact_faces(contacts.size());
+  for (const BlockFace& f : faces) {
+    if (f.role == FaceRole::Joint) {
+      const auto it = std::find(b.contact_plane.begin(), b.contact_plane.end(), f.plane);
+      if (it != b.contact_plane.end())
+        contact_faces[static_cast<std::size_t>(it - b.contact_plane.begin())].push_back(&f);
+    } else if (f.role == FaceRole::Boundary) {
+      for (std::size_t k = b.contact_plane.size(); k < contacts.size(); ++k)
+        if (contacts[k].inward.dot(-f.outward.normalized()) > 1.0 - 1e-12) contact_faces[k].push_back(&f);
+    }
+  }
+  int base = -1;
+  if (b.equilibrium.mode == Mode::SlidingOnePlane) {
+    base = b.equilibrium.sliding_faces[0];
+  } else if (b.equilibrium.mode == Mode::Stable) {
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      if (contacts[k].inward.dot(b.active) < -kConeTolerance * b.active.norm()) base = base == -1 ? int(k) : -2;
+  }
+  if (base >= 0) check_toppling(faces, contacts, contact_faces, base, b.active, b.equilibrium);
   // Report sliding faces as joint-plane indices (-1 for a release).
   for (int& k : b.equilibrium.sliding_faces) k = k < int(b.contact_plane.size()) ? b.contact_plane[k] : -1;
   return b;

@@ -23,8 +23,19 @@ struct JointPlane {
   int joint_set = -1;            ///< index of the case's [[joint_set]] it came from, -1 if none
 };
 
-/// Modes of a block, named as in summary.json.
-enum class Mode { Falling, Lifting, SlidingOnePlane, SlidingTwoPlanes, Stable, NotRemovable };
+/// Modes of a block, named as in summary.json. Toppling: the block would not slide (FS >= 1) but the
+/// active force's line of action misses its base, so it rotates about a base edge; SlidingToppling: it
+/// slides and topples (the two failure regions of Hoek & Bray's chart for a block on a plane).
+enum class Mode {
+  Falling,
+  Lifting,
+  SlidingOnePlane,
+  SlidingTwoPlanes,
+  Stable,
+  NotRemovable,
+  Toppling,
+  SlidingToppling
+};
 const char* mode_name(Mode m);
 
 /// A face of a block that bears on the rock (a contact), for the limit-equilibrium analysis.
@@ -42,15 +53,27 @@ struct Equilibrium {
   Vec3 direction = Vec3::Zero();        ///< unit direction of motion; zero when stable or not removable
   double driving = 0.0;                 ///< active force along `direction` [N]
   double resisting = 0.0;               ///< friction + cohesion along the faces [N]
-  /// resisting / driving; 0 for a falling/lifting block, +infinity when stable.
+  /// resisting / driving; 0 for a falling/lifting block without passive support, +infinity when stable.
+  /// With passive support (Unwedge's convention) the passive force adds to the resisting side: a falling
+  /// block held by a passive force T along its path has FS = T / W.
   double fs = std::numeric_limits<double>::infinity();
+  /// Toppling check (evaluate_block, a block bearing on one plane): the ratio of the restoring to the
+  /// overturning moment of the active force about the base edge it tips over, (b/h) / tan(psi) for a
+  /// b x h block on a plane of dip psi; NaN where it does not apply. toppling = fs_toppling < 1 with the
+  /// rotation free of the other contact faces.
+  double fs_toppling = std::numeric_limits<double>::quiet_NaN();
+  bool toppling = false;
 };
 
 /// Goodman–Shi vector analysis of a removable block with contact faces `faces` under the resultant
-/// active force `active` (weight, seismic, bolts and water forces together): the block lifts off every
-/// face (falling or lifting), slides on one face, slides on two faces along their intersection, or is
-/// pushed into its socket (stable). Friction and cohesion then give FS = resisting / driving.
-Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& active);
+/// active force `active` (weight, seismic, active bolts and water forces together): the block lifts off
+/// every face (falling or lifting), slides on one face, slides on two faces along their intersection, or is
+/// pushed into its socket (stable). Friction and cohesion then give FS = resisting / driving. The resultant
+/// `passive` force (passive bolts) does not decide the mode; as in Unwedge it adds to the resisting side:
+/// its component against the motion, and its normal components on the sliding faces times tan(phi)
+/// (Rocscience Unwedge and SWedge theory manuals, "active and passive forces").
+Equilibrium limit_equilibrium(std::span<const ContactFace> faces, const Vec3& active,
+                              const Vec3& passive = Vec3::Zero());
 
 /// A free surface of the excavation, through the origin for the infinite-plane analysis.
 struct FreeSurface {
@@ -96,6 +119,9 @@ struct Bolt {
   Vec3 direction = Vec3::UnitZ();  ///< unit direction of the force on the block
   double capacity = 0.0;           ///< force [N]
   std::string surface;             ///< free surface whose blocks it holds ("" = every block)
+  /// Passive (a grouted bolt that takes load as the block moves): its force adds to the resisting side of
+  /// the FS. Active (a tensioned anchor): its force is part of the active force (Goodman & Shi).
+  bool passive = true;
 };
 
 enum class WaterModel {
@@ -108,6 +134,10 @@ enum class WaterModel {
   TensionCrack,
   /// A uniform pressure on each joint plane's faces (`face_pressure[i]` for plane i) [Pa].
   FacePressure,
+  /// Hoek & Bray's saturated wedge: on each of the two wedge planes the pressure is zero on the face's
+  /// outcrop traces and rises linearly to gamma_w h / 2 at the midpoint of the line of intersection, h the
+  /// height between its ends (each face then carries gamma_w h A / 6). Needs a wedge without a tension crack.
+  SaturatedWedge,
 };
 
 struct Water {
@@ -153,6 +183,7 @@ struct BlockLoads {
   std::vector<double> water_force;  ///< per joint plane: resultant water force on it [N]
   double crack_water_force = 0.0;   ///< [N]
   Vec3 active = Vec3::Zero();       ///< resultant active force incl. water [N]
+  Vec3 passive = Vec3::Zero();      ///< resultant of the passive bolts [N]
   std::vector<int> contact_plane;   ///< plane index of each contact face given to limit_equilibrium
   Equilibrium equilibrium;
 };

@@ -125,7 +125,59 @@ SlopeFrame slope_frame(const SlopeGeometry& g, double height) {
 
 }  // namespace
 
-Analysis analyze_slope(std::span<const JointPlane> all, const SlopeGeometry& g, const Loads& loads) {
+SlopeGeometry with_hoek_bray_inputs(std::span<const JointPlane> planes, SlopeGeometry g) {
+  if (!g.plane1_height && !g.crack_distance_plane1) return g;
+  if (g.planes.empty() || g.planes[0] < 0 || g.planes[0] >= int(planes.size()))
+    throw InputError("", 0, "keyblock.slope.joint_sets", "plane 1 (the first of joint_sets) does not exist");
+  const Vec3 n1 = planes[static_cast<std::size_t>(g.planes[0])].normal;
+  // C1 = where plane 1 (through the toe) meets the crest line, for a slope of unit height; everything is
+  // homothetic about the toe, so C1 scales with the height.
+  const auto crest_point_of_plane1 = [&](double height) {
+    const SlopeFrame fr = slope_frame(g, height);
+    const Vec3 d = fr.face_normal.cross(fr.upper_normal);
+    const double den = n1.dot(d);
+    if (std::abs(den) < 1e-12 * d.norm())
+      throw InputError("", 0, "keyblock.slope.height_plane1",
+                       "plane 1 is parallel to the crest line: it never meets it");
+    return Vec3(fr.crest - (n1.dot(fr.crest) / den) * d);
+  };
+  if (g.plane1_height) {
+    const double z1 = crest_point_of_plane1(1.0).z();
+    if (!(z1 > 1e-12))
+      throw InputError("", 0, "keyblock.slope.height_plane1", "plane 1 meets the crest line below the toe");
+    g.height = *g.plane1_height / z1;
+  }
+  if (g.crack_distance_plane1) {
+    const SlopeFrame fr = slope_frame(g, g.height);
+    const Vec3 c1 = crest_point_of_plane1(g.height);
+    Vec3 u = n1.cross(fr.upper_normal);  // the trace of plane 1 on the upper face
+    if (!(u.norm() > 1e-12))
+      throw InputError("", 0, "keyblock.slope.tension_crack.distance_plane1", "plane 1 is parallel to the upper face");
+    u.normalize();
+    if (u.dot(fr.face_normal) > 0) u = -u;  // into the rock, away from the crest
+    const Vec3 t = c1 + *g.crack_distance_plane1 * u;
+    // The crack's trace point behind the crest P on the face's dip line: Q(d) = P + d w (on the upper face);
+    // the crack through T holds Q(d) where nc . (Q(d) - T) = 0.
+    const Vec3 h = horizontal(g.face_dip_direction);
+    Vec3 w = -h;
+    if (std::abs(fr.upper_normal.z()) > 1e-12) w.z() += fr.upper_normal.dot(h) / fr.upper_normal.z();
+    const Vec3 nc = normal_from_dip(g.crack_dip, g.crack_dip_direction);
+    if (!(std::abs(nc.dot(w)) > 1e-12))
+      throw InputError("", 0, "keyblock.slope.tension_crack.distance_plane1",
+                       "the crack is parallel to the upper face's dip line behind the crest");
+    const double d = nc.dot(t - fr.crest) / nc.dot(w);
+    if (!(d >= 0))
+      throw InputError("", 0, "keyblock.slope.tension_crack.distance_plane1",
+                       "the crack through that point lies in front of the crest");
+    g.crack_distance = d;
+  }
+  g.plane1_height.reset();
+  g.crack_distance_plane1.reset();
+  return g;
+}
+
+Analysis analyze_slope(std::span<const JointPlane> all, const SlopeGeometry& g_in, const Loads& loads) {
+  const SlopeGeometry g = with_hoek_bray_inputs(all, g_in);
   if (g.planes.empty() || g.planes.size() > 2)
     throw InputError("slope analysis needs one (planar slide) or two (wedge) slide planes, got " +
                      std::to_string(g.planes.size()));

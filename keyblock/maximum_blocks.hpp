@@ -3,6 +3,7 @@
 /// tunnel (as Unwedge defines them): for every removable joint pyramid the largest block the free
 /// surfaces and the size limit allow, built as convex polyhedra from half-spaces, with its loads, mode
 /// and factor of safety. See docs/keyblock.md for the geometry conventions.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,7 +56,18 @@ struct SlopeGeometry {
   /// dip direction [m].
   double crack_distance = 0.0;
   double width = 1.0;  ///< planar slide: width between the two frictionless lateral releases [m]
+  /// Hoek & Bray's inputs, used instead of `height` and `crack_distance` when set (analyze_slope converts
+  /// them, docs/keyblock.md): H1, the height of the crest above the toe where plane 1 (planes[0]) meets it
+  /// [m]; L, the distance of the tension crack's trace from the crest along the trace of plane 1 on the
+  /// upper face [m].
+  std::optional<double> plane1_height;
+  std::optional<double> crack_distance_plane1;
 };
+
+/// `g` with Hoek & Bray's plane-1 inputs (plane1_height, crack_distance_plane1) turned into `height` and
+/// `crack_distance` for the planes `planes` (the analysed list). Throws InputError when plane 1 does not
+/// meet the crest line or the crack's trace, or the crack would lie in front of the crest.
+SlopeGeometry with_hoek_bray_inputs(std::span<const JointPlane> planes, SlopeGeometry g);
 
 /// Analyses the slope: pyramids of the slide planes on the free surface "slope" (slope face + upper face)
 /// and the maximum block of every removable code. Bolts whose `surface` is empty or "slope" act on it.

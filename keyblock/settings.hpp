@@ -26,6 +26,9 @@ struct SlopeSettings {
   double crack_dip_direction = 0.0;      ///< [deg]
   double crack_distance = 0.0;           ///< behind the crest, horizontally [m]
   double width = 1.0;                    ///< planar slide width between lateral releases [m]
+  /// Hoek & Bray's inputs instead of `height` / crack `distance` (keyblock::SlopeGeometry).
+  std::optional<double> height_plane1;          ///< H1: crest height above the toe where plane 1 meets it [m]
+  std::optional<double> crack_distance_plane1;  ///< L: crack trace from the crest along plane 1's trace [m]
 };
 
 /// [keyblock.tunnel]: axis and convex cross-section.
@@ -38,7 +41,7 @@ struct TunnelSettings {
 
 /// [keyblock.water]
 struct WaterSettings {
-  std::string model = "none";         ///< "none", "water_table", "tension_crack", "face_pressure"
+  std::string model = "none";         ///< "none", "water_table", "tension_crack", "face_pressure", "saturated_wedge"
   double unit_weight = 9810.0;        ///< [N/m^3]
   double level = 0.0;                 ///< water table elevation [m]
   double crack_depth = 0.0;           ///< water depth in the tension crack [m]
@@ -51,6 +54,7 @@ struct BoltSettings {
   double plunge = -90.0;  ///< [deg], negative = upward
   double capacity = 0.0;  ///< [N]
   std::string surface;    ///< free surface name ("" = every block)
+  bool passive = true;    ///< "passive" (adds to the resisting side) or "active" (part of the active force)
 };
 
 /// [keyblock.screen]: finite-block screen of a cut model.

@@ -81,6 +81,7 @@ ColumnResult column(double alpha, double fraction) {
   }
   ContactModel* c = install_contacts(w, contact_settings(1e9, 1e9, 30.0));
   MechanicsSettings m;
+  m.initialisation = Initialisation::None;  // the relaxation of the documented figures: gravity at once
   m.local_damping = alpha;
   m.dt_safety = std::min(1.0, fraction);
   if (fraction > 1.0) {

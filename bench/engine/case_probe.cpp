@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   const double d = std::atof(argv[2]);
   const long steps = std::atol(argv[3]), more = argc > 4 ? std::atol(argv[4]) : 5;
   const blocks::Model model = blocks::cut(c.model, c.seed);
-  World w = build_world(model, c.rock, c.mechanics.gravity);
+  World w = build_world(model, c.rock, c.mechanics.gravity,
+                        assign_boundary_conditions(model, c.model.domain, c.mechanics.boundary_conditions));
   ContactModelSettings cs = app::contact_settings(c, &model);
   cs.geometry_update_distance = d;
   ContactModel* contacts = install_contacts(w, cs);

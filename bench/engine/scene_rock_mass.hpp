@@ -69,9 +69,11 @@ inline ContactModelSettings rock_mass_contacts(double update_distance) {
   return cs;
 }
 
-/// The relaxation of the accuracy checks: local damping 0.8, unbalanced-force ratios 2e-5 (max) and 2e-6 (mean).
+/// The relaxation of the accuracy checks: local damping 0.8, unbalanced-force ratios 2e-5 (max) and 2e-6 (mean),
+/// gravity at once (initialisation None, as the figures of docs/performance/engine.md were taken).
 inline MechanicsSettings rock_mass_relaxation(std::int64_t max_steps) {
   MechanicsSettings m;
+  m.initialisation = Initialisation::None;
   m.ratio_max = 2e-5;
   m.ratio_mean = 2e-6;
   m.max_steps = max_steps;

@@ -148,7 +148,7 @@ TEST(BoundaryLoad, HydrostaticStressOnACubeWithTheSameInSituStressIsInEquilibriu
       m.boundaries.push_back(b);
     }
   const RunReport rep = run(w, m);
-  ASSERT_TRUE(rep.converged);
+  ASSERT_TRUE(rep.time_reached);
   EXPECT_EQ(w.boundary_loads().size(), 10u);  // 5 outer faces per half
   const double d = std::max(w.displacement(0).norm(), w.displacement(1).norm());
   std::printf("hydrostatic cube: largest displacement %.3g m after %lld steps (bound 1e-7 m)\n", d,

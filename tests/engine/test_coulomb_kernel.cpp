@@ -41,7 +41,8 @@ Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
   cs.simd = simd_lanes != kScalar;
   cs.simd_lanes = simd_lanes == kScalar ? 0 : simd_lanes;
   ContactModel* c = install_contacts(w, cs);
-  MechanicsSettings m;  // relax, local damping 0.8
+  MechanicsSettings m;  // relax, local damping 0.8, gravity at once (the joints must slip)
+  m.initialisation = Initialisation::None;
   m.max_steps = 1;
   Outcome out;
   for (int k = 0; k < steps; ++k) {

@@ -73,7 +73,7 @@ TEST(CombinedDamping, FreeFallIsUndampedLocalDampingSlowsIt) {
     m.local_damping = alpha;
     m.dt = 1e-3;
     const RunReport rep = run(w, m);
-    ASSERT_TRUE(rep.converged);
+    ASSERT_TRUE(rep.time_reached);
     const double expected =
         kind == DampingKind::Combined ? -0.5 * g * t * t : -0.5 * (1 - alpha) * g * t * t - 0.5 * alpha * g * m.dt * t;
     std::printf("free fall, %s damping: %.9f m, closed form %.9f m\n",
@@ -96,7 +96,7 @@ TEST(CombinedDamping, SlideKeepsTheClosedFormAcceleration) {
     m.damping = kind;
     m.local_damping = 0.8;
     const RunReport rep = run(s.world, m);
-    ASSERT_TRUE(rep.converged);
+    ASSERT_TRUE(rep.time_reached);
     const double t = s.world.time();
     const double expected = 0.5 * a * t * t;
     const double got = s.world.displacement(s.block).dot(s.down_slope);

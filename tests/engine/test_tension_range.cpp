@@ -92,7 +92,7 @@ TEST(TensionRange, BondedContactBreaksAboveItsStrength) {
     const double pull = 1.5 * kTensile * 1.0;
     PullScene s = pull_scene(pull, bridge);
     const RunReport rep = run(s.world, dynamic_run(0.1));
-    ASSERT_TRUE(rep.converged);
+    ASSERT_TRUE(rep.time_reached);
     const double a = pull / s.world.mass(1), t = s.world.time();
     std::printf("%s under 1.5 T: rose %.4g m, free flight %.4g m\n", bridge ? "bridge" : "joint",
                 s.world.displacement(1).z(), 0.5 * a * t * t);

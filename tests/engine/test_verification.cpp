@@ -21,7 +21,7 @@ TEST(InclinedPlane, SlidesWithTheClosedFormAcceleration) {
   const double psi = 30.0, phi = 20.0;
   SlopeScene s = slope_scene(psi, phi, 1.0, 1.0);
   const RunReport rep = run(s.world, dynamic_run(1.0));
-  ASSERT_TRUE(rep.converged);
+  ASSERT_TRUE(rep.time_reached);
   const double t = s.world.time();
   const double a = 9.81 * (std::sin(deg2rad(psi)) - std::cos(deg2rad(psi)) * std::tan(deg2rad(phi)));
   const double expected = 0.5 * a * t * t;
@@ -64,7 +64,7 @@ TEST(InclinedPlane, StaysPutWhenFrictionExceedsTheSlope) {
   const double psi = 20.0, phi = 30.0;
   SlopeScene s = slope_scene(psi, phi, 1.0, 1.0);
   const RunReport rep = run(s.world, dynamic_run(1.0));
-  ASSERT_TRUE(rep.converged);
+  ASSERT_TRUE(rep.time_reached);
   const double bound = 3.0 * s.mass * 9.81 * std::sin(deg2rad(psi)) / (1e9 * 1.0);
   const double d = s.world.displacement(s.block).norm();
   std::printf("sticking: displacement %.3g m, bound %.3g m\n", d, bound);
@@ -307,7 +307,7 @@ double slide_on_set(double set_phi, bool mark) {
   cs.fracture_joint = {set};
   install_contacts(w, cs);
   const RunReport rep = run(w, dynamic_run(1.0));
-  EXPECT_TRUE(rep.converged);
+  EXPECT_TRUE(rep.time_reached);
   return w.displacement(b).norm();
 }
 
@@ -356,7 +356,7 @@ TEST(JointSetLaw, RockBridgeHoldsInTensionUntilItsStrength) {
     cs.detection.narrow.interaction_range = cs.detection.broad.interaction_range = 1e-3;
     install_contacts(w, cs);
     const RunReport rep = run(w, dynamic_run(0.1));
-    EXPECT_TRUE(rep.converged);
+    EXPECT_TRUE(rep.time_reached);
     return w.displacement(b).z();
   };
   const double held = lift(0.5e5), broken = lift(1.5e5);
@@ -432,7 +432,7 @@ TEST(EnergyLedger, AreaChangeOfASpinningBlockIsBookedAsContactGeometry) {
     cs.geometry_update_distance = d;
     ContactModel* c = install_contacts(w, cs);
     const RunReport rep = run(w, dynamic_run(t_end));
-    ASSERT_TRUE(rep.converged);
+    ASSERT_TRUE(rep.time_reached);
     const double phi = w.rotation_angle(b);
     ASSERT_NEAR(phi, omega * t_end, 1e-3 * omega * t_end);  // frictionless and centred: no torque about z
     const double a_end = square_intersection_area(0.5, 0.4, phi);

@@ -443,7 +443,7 @@ TEST(KeyblockSinglePlane, SeismicForceAndBoltOnAPlanarSlide) {
   loads.seismic_direction = Vec3::UnitX();  // horizontal, towards 090
   const double W = gamma * 0.5 * H * H * (1 / std::tan(d2r(psi_p)) - 1 / std::tan(d2r(psi_f)));
   const double T = 0.3 * W;
-  loads.bolts.push_back({-p[0].normal, T, ""});
+  loads.bolts.push_back({-p[0].normal, T, "", false});  // active: part of the active force
   const Analysis a = analyze_slope(p, g, loads);
   ASSERT_EQ(a.blocks.size(), 1u);
   const double psi = d2r(psi_p);

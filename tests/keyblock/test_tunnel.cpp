@@ -103,10 +103,22 @@ TEST(KeyblockTunnel, MaximumRoofWedgeByHand) {
   const double r = t / std::sqrt(3.0), face = 0.5 * 2 * t * 2 * r;
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(roof->loads.joint_area[i], face, 1e-9 * face);
 
-  // A bolt pattern holding the roof: vertical bolts of total capacity 1.5 W make it stable.
+  // A bolt pattern holding the roof, vertical bolts of total capacity T: active (tensioned anchors, part of
+  // the active force) 1.5 W make it stable (Goodman & Shi); passive (grouted, Unwedge's resisting side) the
+  // wedge still falls, with FS = T / W, also below W (0.6 W: FS 0.6, the margin an active bolt hides).
   Loads bolted = loads;
-  bolted.bolts.push_back({Vec3::UnitZ(), 1.5 * gamma * V, "roof"});
+  bolted.bolts.push_back({Vec3::UnitZ(), 1.5 * gamma * V, "roof", false});
   const Analysis b = analyze_tunnel(p, rectangle(w, 5.0, 0), bolted);
+  for (const double ratio : {0.6, 1.5}) {
+    Loads passive = loads;
+    passive.bolts.push_back({Vec3::UnitZ(), ratio * gamma * V, "roof", true});
+    const Analysis c = analyze_tunnel(p, rectangle(w, 5.0, 0), passive);
+    for (const KeyBlock& k : c.blocks)
+      if (k.code == roof->code && k.free_surface == "roof") {
+        EXPECT_EQ(k.loads.equilibrium.mode, Mode::Falling);
+        EXPECT_NEAR(k.loads.equilibrium.fs, ratio, 1e-9);
+      }
+  }
   for (const KeyBlock& k : b.blocks) {
     if (k.code == "111") {
       EXPECT_EQ(k.loads.equilibrium.mode, Mode::Stable);
