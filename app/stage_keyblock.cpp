@@ -75,6 +75,7 @@ void run_keyblock(RunContext& ctx) {
   std::vector<double> pressure_by_set = k.water.face_pressure;
 
   keyblock::Analysis a;
+  json converted;  // slope geometry from Hoek & Bray's inputs, when given
   ctx.progress.begin("keyblock", 0);
   try {
     if (k.mode == "slope") {
@@ -100,6 +101,12 @@ void run_keyblock(RunContext& ctx) {
       loads.water.face_pressure.clear();
       for (int i : idx) loads.water.face_pressure.push_back(i < int(pressure_by_set.size()) ? pressure_by_set[i] : 0.0);
       a = keyblock::analyze_slope(all, g, loads);
+      if (g.plane1_height || g.crack_distance_plane1) {
+        // Hoek & Bray's inputs as the analysis used them (docs/keyblock.md, "Hoek & Bray's wedge inputs").
+        const keyblock::SlopeGeometry used = keyblock::with_hoek_bray_inputs(all, g);
+        converted = json{{"height", used.height}};
+        if (g.tension_crack) converted["crack_distance"] = used.crack_distance;
+      }
     } else {
       keyblock::TunnelGeometry t;
       t.trend = k.tunnel.trend;
@@ -131,6 +138,7 @@ void run_keyblock(RunContext& ctx) {
                       {"cohesion", p.cohesion}});
   }
   out["planes"] = planes;
+  if (!converted.is_null()) out["slope_geometry"] = converted;
   json pyramids = json::object();
   for (const keyblock::SurfacePyramids& s : a.surfaces) {
     json arr = json::array();

@@ -271,7 +271,8 @@ void warn_about_conditions(RunContext& ctx, const engine::World& world, const en
     std::string rules;
     for (const engine::BlockConditions::RuleCount& r : conditions.rules)
       if ((r.action == "fixed" || r.action == "fix") && r.blocks > 0)
-        rules += (rules.empty() ? "" : ", ") + r.rule + " (" + std::to_string(r.blocks) + " blocks)";
+        rules += (rules.empty() ? "" : ", ") + r.rule + " (" + std::to_string(r.blocks) +
+            (r.blocks == 1 ? " block)" : " blocks)");
     warn_now(ctx,
              "no block can move: all " + std::to_string(fixed) + " blocks are fixed, by " +
                  (rules.empty() ? std::string("their own `fixed`") : rules) +
@@ -490,6 +491,19 @@ void run_mechanics(RunContext& ctx) {
                         {"angular_velocity", vec(world.angular_velocity(i))},
                         {"rotation_deg", vec(xyz_angles_deg(world.rotation_since_start(i)))}});
     s["bodies"] = bodies;
+  }
+  if (ctx.keyblock_flagged) {
+    // The blocks the key-block screen flags, whatever the model's size: what the run says about them.
+    json flagged = json::array();
+    for (int b : *ctx.keyblock_flagged)
+      if (b >= 0 && b < world.body_count())
+        flagged.push_back({{"id", b},
+                           {"fixed", world.fixed(b)},
+                           {"displacement", vec(world.displacement(b))},
+                           {"speed", world.velocity(b).norm()},
+                           {"rotation_deg", rad2deg(world.rotation_angle(b))},
+                           {"mass_scale", world.mass_scale(b)}});
+    s["keyblock_flagged"] = flagged;
   }
   write_history(ctx, rep, world);
 }

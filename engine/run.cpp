@@ -162,6 +162,15 @@ RunReport run(World& world, const MechanicsSettings& s, const std::function<void
   bool elastic_phase = rep.initialisation == Initialisation::ElasticFirst && rep.elastic_steps < 0;
   const auto set_laws = [&](const ContactModelSettings& c) { contacts->replace_laws(c.joint, c.fracture_joint); };
   if (elastic_phase) set_laws(elastic_phase_settings(joints));
+  // However the run ends (also by an exception), the joints keep their own strength afterwards; a report that
+  // ends inside the elastic phase says so (elastic_steps -1), and a resumed run lifts them again.
+  struct RestoreLaws {
+    const bool& elastic;
+    std::function<void()> restore;
+    ~RestoreLaws() {
+      if (elastic) restore();
+    }
+  } restore_laws{elastic_phase, [&] { set_laws(joints); }};
 
   std::int64_t total = s.max_steps;
   if (s.mode == RunMode::Dynamic) {
@@ -194,9 +203,13 @@ RunReport run(World& world, const MechanicsSettings& s, const std::function<void
     world.step(rep.dt);
     if (n == 1 && !control.resume) rep.initial_overlaps = deep_pairs(world, s.initial_overlap_limit);
     const bool last = n == total;
-    if (n % s.history_interval == 0 || last) {
+    const bool record_step = n % s.history_interval == 0 || last;
+    if (record_step) {
       rep.history.push_back(record(world));
       if (progress) progress(n, total);
+    }
+    // A block inside another (checked after the first step and at every history record).
+    if (record_step || n == 1)
       for (const InitialOverlap& p : deep_pairs(world, s.penetration_limit)) {
         std::ostringstream msg;
         msg << "block '" << world.name(p.b) << "' (id " << p.b << ") is inside block '" << world.name(p.a) << "' (id "
@@ -207,6 +220,7 @@ RunReport run(World& world, const MechanicsSettings& s, const std::function<void
             msg << "; they overlapped by " << o.overlap << " m at the start: check their coordinates";
         throw NumericalError(msg.str());
       }
+    if (record_step) {
       const HistoryRecord& h = rep.history.back();
       const bool loaded = !ramp || n >= s.ramp_steps;
       if (s.mode == RunMode::Relax && loaded && h.ratio_max <= s.ratio_max && h.ratio_mean <= s.ratio_mean) {
@@ -227,9 +241,6 @@ RunReport run(World& world, const MechanicsSettings& s, const std::function<void
     checkpoint();
     rep.stop_reason = "interrupted";
   }
-  // A run that ends in the elastic phase (step limit, stop signal) leaves the joints with their own strength;
-  // its report says the elastic phase did not end (elastic_steps -1), and a resumed run lifts them again.
-  if (elastic_phase) set_laws(joints);
   if (!interrupted && s.mode == RunMode::Dynamic && world.steps() * rep.dt >= s.time * (1 - 1e-12)) {
     rep.time_reached = true;
     rep.stop_reason = "time reached";

@@ -219,6 +219,9 @@ void read_mechanics(CaseTable& t, engine::MechanicsSettings& m) {
     m.initialisation = i == "none" ? engine::Initialisation::None
         : i == "elastic_first"     ? engine::Initialisation::ElasticFirst
                                    : engine::Initialisation::GravityRamp;
+    if (m.initialisation == engine::Initialisation::ElasticFirst && m.mode == engine::RunMode::Dynamic)
+      throw t.error("initialisation",
+                    "\"elastic_first\" starts a relaxation; a dynamic run starts with \"none\" or \"gravity_ramp\"");
   }
   m.ramp_steps = t.integer("ramp_steps", m.ramp_steps, 1, 1000000000LL);
   m.elastic_max_steps = t.integer("elastic_max_steps", m.elastic_max_steps, 1, 1000000000000LL);

@@ -279,18 +279,24 @@ std::vector<Eigen::Vector2d> hull2(std::vector<Eigen::Vector2d> p) {
 }
 
 /// Toppling check of a block bearing on contact `base` (Hoek & Bray's b/h against tan(psi), for any
-/// convex block): where the active force's line of action through the centroid meets the base plane,
-/// against the hull of the base faces. FS_t = |F E| / |F X| with F the centroid's normal foot, X the
-/// line's point and E where the ray F->X leaves the hull (the restoring over the overturning moment about
-/// the edge at E). The block topples when FS_t < 1 and the rotation about that edge moves it away from
-/// every other contact face.
+/// convex block): where the line of action of the base's reaction through the centroid meets the base
+/// plane, against the hull of the base faces. At rest (FS >= 1) the reaction balances the active force, so
+/// the line is the active force's (b/h against tan psi for a b x h block on a plane of dip psi); a sliding
+/// block (FS < 1) moves without turning only if the reaction, inclined by its friction (resisting / normal
+/// force), passes through the centroid (b/h against tan phi: docs/keyblock.md, "Toppling"). FS_t = |F E| /
+/// |F X| with F the centroid's normal foot, X the line's point and E where the ray F->X leaves the hull (the
+/// restoring over the overturning moment about the edge at E). The block topples when FS_t < 1 and the
+/// rotation about that edge moves it away from every other contact face.
 void check_toppling(std::span<const BlockFace> faces, const std::vector<ContactFace>& contacts,
                     const std::vector<std::vector<const BlockFace*>>& contact_faces, int base, const Vec3& active,
                     Equilibrium& eq) {
   const std::vector<const BlockFace*>& bf = contact_faces[static_cast<std::size_t>(base)];
   if (bf.empty() || !(active.norm() > 0)) return;
   const Vec3 n = -contacts[static_cast<std::size_t>(base)].inward;  // out of the block through its base
-  const Vec3 r = active.normalized();
+  const bool sliding =
+      eq.mode == Mode::SlidingOnePlane && eq.fs < 1.0 && !eq.normal_reaction.empty() && eq.normal_reaction[0] > 0;
+  const Vec3 r = sliding ? Vec3((n + (eq.resisting / eq.normal_reaction[0]) * eq.direction).normalized())
+                         : Vec3(active.normalized());
   if (!(r.dot(n) > kConeTolerance)) return;
   const Vec3 c = centroid_of(faces);
   const Vec3 p0 = bf.front()->polygon.front();

@@ -9,3 +9,5 @@ talus_add_test(test_engine_loads SOURCES test_damping.cpp test_boundary.cpp test
 talus_add_test(test_engine_geometry_update SOURCES test_geometry_update.cpp LIBS talus_engine talus_blocks)
 talus_add_test(test_engine_coulomb_kernel SOURCES test_coulomb_kernel.cpp LIBS talus_engine talus_blocks)
 talus_add_test(test_engine_free_body_kernel SOURCES test_free_body_kernel.cpp LIBS talus_engine talus_blocks)
+talus_add_test(test_engine_quasi_static SOURCES test_quasi_static.cpp LIBS talus_engine)
+talus_add_test(test_engine_boundary_conditions SOURCES test_boundary_conditions.cpp test_mass_scaling.cpp LIBS talus_engine talus_blocks)

@@ -41,8 +41,9 @@ struct SlopeScene {
 
 /// `zeta`: viscous contact damping (fraction of critical): it removes the rocking vibration that the
 /// sudden application of gravity excites, which would otherwise ratchet an undamped block down the slope.
+/// `seated` false: the block starts exactly touching (no overlap), as blocks cut from one volume do.
 inline SlopeScene slope_scene(double psi_deg, double phi_deg, double b, double h, double zeta = 0.2, double kn = 1e9,
-                              double ks = 1e9, double density = 2600.0) {
+                              double ks = 1e9, double density = 2600.0, bool seated = true) {
   const double psi = deg2rad(psi_deg);
   const Mat3 R = Eigen::AngleAxisd(psi, Vec3::UnitY()).toRotationMatrix();
   SlopeScene s{World(Vec3(0, 0, -9.81)), nullptr, 1, R * Vec3::UnitX(), R * Vec3::UnitZ(), 0.0};
@@ -53,7 +54,7 @@ inline SlopeScene slope_scene(double psi_deg, double phi_deg, double b, double h
   base.name = "base";
   s.world.add_body(base);
   const double m = density * b * h;
-  const double overlap = m * 9.81 * std::cos(psi) / (kn * b * 1.0);
+  const double overlap = seated ? m * 9.81 * std::cos(psi) / (kn * b * 1.0) : 0.0;
   BodyDefinition blk;
   blk.shape = blocks::Polyhedron::box(Vec3(-2.0 - 0.5 * b, -0.5, -overlap), Vec3(-2.0 + 0.5 * b, 0.5, h - overlap))
                   .transformed(R, Vec3::Zero());

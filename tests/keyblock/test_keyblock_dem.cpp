@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "core/orientation.hpp"
 #include "engine/contacts.hpp"
@@ -35,6 +36,11 @@ keyblock::Analysis wedge_analysis(double phi) {
   return keyblock::analyze_slope(p, g, loads);
 }
 
+/// The maximum wedge for friction `phi` released on two fixed slabs (one under each joint plane) in a World
+/// with contacts kn = ks = 1e9 Pa/m and viscous contact damping `zeta`; returns the wedge's body id.
+BodyId wedge_world(engine::World& w, const keyblock::KeyBlock& k, const keyblock::Analysis& a, double phi, double zeta,
+                   double kn_over_ks = 1.0);
+
 /// Displacement of the wedge along its key-block sliding direction after `time` seconds of dynamic
 /// relaxation with joint friction angle `phi` [deg] [m].
 double dem_slide(double phi, double time) {
@@ -43,6 +49,18 @@ double dem_slide(double phi, double time) {
   const keyblock::KeyBlock& k = a.blocks.at(0);
   const Vec3 s = k.loads.equilibrium.direction;
   engine::World w(Vec3(0, 0, -9.81));
+  const BodyId id = wedge_world(w, k, a, phi, 0.2);  // contact damping: the wedge starts exactly touching
+  engine::MechanicsSettings ms;
+  ms.mode = engine::RunMode::Dynamic;
+  ms.time = time;
+  ms.damping = engine::DampingKind::None;
+  ms.local_damping = 0.0;
+  engine::run(w, ms);
+  return w.displacement(id).dot(s);
+}
+
+BodyId wedge_world(engine::World& w, const keyblock::KeyBlock& k, const keyblock::Analysis& a, double phi, double zeta,
+                   double kn_over_ks) {
   // A fixed slab under each joint plane, 2 m thick, 16 m square about the toe, under the whole wedge.
   for (const keyblock::JointPlane& jp : a.planes) {
     const Vec3 n = jp.normal, e1 = n.unitOrthogonal(), e2 = n.cross(e1);
@@ -58,20 +76,14 @@ double dem_slide(double phi, double time) {
   wd.name = "wedge";
   const BodyId id = w.add_body(wd);
   engine::ContactModelSettings cs;
-  cs.joint.normal_stiffness = 1e9;
+  cs.joint.normal_stiffness = 1e9 * kn_over_ks;
   cs.joint.shear_stiffness = 1e9;
   cs.joint.friction_angle = phi;
-  cs.contact_damping = 0.2;  // damps the release transient (the wedge starts exactly touching)
+  cs.contact_damping = zeta;
   cs.detection.narrow.interaction_range = 1e-3;
   cs.detection.broad.interaction_range = 1e-3;
   engine::install_contacts(w, cs);
-  engine::MechanicsSettings ms;
-  ms.mode = engine::RunMode::Dynamic;
-  ms.time = time;
-  ms.damping = engine::DampingKind::None;
-  ms.local_damping = 0.0;
-  engine::run(w, ms);
-  return w.displacement(id).dot(s);
+  return id;
 }
 
 /// Friction angle that gives the symmetric wedge the key-block FS `fs` (FS is proportional to tan phi).
@@ -110,6 +122,53 @@ TEST(KeyblockDem, StrengthReductionFactorMatchesKeyBlockFs) {
   const double srf = 0.5 * (lo + hi);
   std::printf("DEM strength-reduction FS %.4f, key-block FS %.4f (%.2f %%)\n", srf, fs, 100 * (srf - fs) / fs);
   EXPECT_NEAR(srf, fs, 0.03 * fs) << "DEM strength-reduction FS " << srf << ", key-block FS " << fs;
+}
+
+/// The wedge relaxed (the default: elastic first, local damping) with friction `phi`: its displacement [m],
+/// its speed along the key-block sliding direction [m/s] and the run's report.
+struct Relaxed {
+  double displacement = 0.0, speed = 0.0;
+  engine::RunReport report;
+};
+Relaxed dem_relax(double phi, std::int64_t max_steps,
+                  engine::Initialisation init = engine::Initialisation::ElasticFirst, double kn_over_ks = 1.0) {
+  const keyblock::Analysis a = wedge_analysis(phi);
+  const keyblock::KeyBlock& k = a.blocks.at(0);
+  engine::World w(Vec3(0, 0, -9.81));
+  const BodyId id = wedge_world(w, k, a, phi, 0.0, kn_over_ks);
+  engine::MechanicsSettings ms;
+  ms.max_steps = max_steps;
+  ms.initialisation = init;
+  Relaxed r;
+  r.report = engine::run(w, ms);
+  r.displacement = w.displacement(id).norm();
+  r.speed = w.velocity(id).dot(k.loads.equilibrium.direction);
+  return r;
+}
+
+// Near the limit, relaxed as stability work does (elastic first, local damping), the wedge stays: at key-block
+// FS 1.001 to 1.05 the relaxation converges with the wedge within 20, 12, 8 and 4 times its elastic displacement
+// (the relaxation with a friction it cannot reach; measured 16.4, 9.2, 5.8, 3.2 with kn = ks). The multiple is
+// larger than on an incline because the elastic solution carries shear across the line of intersection that
+// limit equilibrium does not: at the strength switch it redistributes by slip towards the limit-equilibrium
+// normal forces, more the closer FS is to 1 (with gravity at once the same runs give 14.4, 8.4, 5.4, 2.9; with
+// kn = 10 ks, 15.0, 7.9, 4.4, 1.8). At FS 0.95 to 0.999 it still fails: the relaxation stops at its step limit
+// with the wedge moving along the line of intersection.
+TEST(KeyblockDem, NearTheLimitWedgeEndsAtItsElasticPosition) {
+  const double u_el = dem_relax(80.0, 200000).displacement;
+  ASSERT_GT(u_el, 1e-7);
+  for (const auto& [fs, bound] : {std::pair{1.001, 20.0}, {1.003, 12.0}, {1.01, 8.0}, {1.05, 4.0}}) {
+    const Relaxed r = dem_relax(phi_for(fs), 200000);
+    std::printf("wedge FS %.3f: %.3g m = %.2f x elastic, %lld steps\n", fs, r.displacement, r.displacement / u_el,
+                static_cast<long long>(r.report.steps));
+    EXPECT_TRUE(r.report.converged) << "FS " << fs;
+    EXPECT_LE(r.displacement, bound * u_el) << "FS " << fs;
+  }
+  for (double fs : {0.95, 0.99, 0.999}) {
+    const Relaxed r = dem_relax(phi_for(fs), 20000);
+    EXPECT_FALSE(r.report.converged) << "FS " << fs;
+    EXPECT_GT(r.speed, 0.0) << "FS " << fs;
+  }
 }
 
 }  // namespace

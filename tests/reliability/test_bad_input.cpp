@@ -179,7 +179,55 @@ INSTANTIATE_TEST_SUITE_P(
             cube_case(kSet + "dip = 10.0\nspacing = 1.0\norigin = [inf, 0.0, 0.0]\n"),
             2,
             {"inf_origin.toml:9:", "'joint_set[0].origin'", "finite"}},
-        Row{"inf_seed", "seed = inf\n", 2, {"inf_seed.toml:1:", "'seed'", "integer"}}),
+        Row{"inf_seed", "seed = inf\n", 2, {"inf_seed.toml:1:", "'seed'", "integer"}},
+        // Boundary conditions, initialisation and mass scaling.
+        Row{"face_rule_glued",
+            cube_case("[boundary_conditions]\nbase = \"glued\"\n"),
+            2,
+            {"face_rule_glued.toml:6:", "'boundary_conditions.base'", "fixed", "roller"}},
+        Row{"boundary_unknown_surface",
+            cube_case("[[boundary]]\nsurface = \"slope\"\npressure = 1e5\n"),
+            2,
+            {"'boundary[0].surface'", "unknown face 'slope'", "slope_face"}},
+        Row{"loaded_face_without_load",
+            cube_case("[boundary_conditions]\ntop = \"loaded\"\n"),
+            2,
+            {"'boundary_conditions.top'", "needs a [[boundary]] with surface = \"top\""}},
+        Row{"load_on_a_fixed_face",
+            cube_case("[[boundary]]\nsurface = \"base\"\npressure = 1e5\n"),
+            2,
+            {"'boundary[0].surface'", "is fixed by default", "would do nothing"}},
+        Row{"block_rule_without_blocks",
+            cube_case("[[boundary_conditions.blocks]]\nrule = \"fixed\"\n"),
+            2,
+            {"'boundary_conditions.blocks[0].ids'", "region_min"}},
+        Row{"mass_scaling_in_a_relaxation",
+            cube_case("[mechanics]\nmass_scaling = \"added_mass\"\n"),
+            2,
+            {"'mechanics.mass_scaling'", "density_scaling"}},
+        Row{"elastic_first_in_a_dynamic_run",
+            cube_case("[mechanics]\nmode = \"dynamic\"\ntime = 1.0\ninitialisation = \"elastic_first\"\n"),
+            2,
+            {"'mechanics.initialisation'", "gravity_ramp"}},
+        Row{"tunnel_larger_than_the_domain",
+            "[domain]\ntype = \"tunnel\"\nmin = [0.0, 0.0, 0.0]\nmax = [10.0, 10.0, 10.0]\n[domain.tunnel]\nradius = "
+            "30.0\ncenter = [5.0, 5.0, 5.0]\n",
+            2,
+            {"'domain.tunnel'", "removes the whole domain"}},
+        Row{"slope_height_twice",
+            "[[joint_set]]\ndip = 40.0\ndip_direction = 90.0\nspacing = 1.0\n[[joint_set]]\ndip = 60.0\ndip_direction "
+            "= "
+            "180.0\nspacing = 1.0\n[keyblock.slope]\nface_dip = 60.0\nface_dip_direction = 90.0\nheight = "
+            "10.0\nheight_plane1 = 9.0\n",
+            2,
+            {"'keyblock.slope.height'", "height_plane1"}},
+        Row{"saturated_wedge_with_a_crack",
+            "[[joint_set]]\ndip = 40.0\ndip_direction = 60.0\nspacing = 1.0\n[[joint_set]]\ndip = 60.0\ndip_direction "
+            "= "
+            "120.0\nspacing = 1.0\n[keyblock.slope]\nface_dip = 60.0\nface_dip_direction = 90.0\nheight = "
+            "10.0\n[keyblock.slope.tension_crack]\ndistance = 2.0\n[keyblock.water]\nmodel = \"saturated_wedge\"\n",
+            2,
+            {"'keyblock.water.model'", "without a tension crack"}}),
     [](const ::testing::TestParamInfo<Row>& info) {
       std::string n = info.param.name;
       std::replace(n.begin(), n.end(), '-', '_');
