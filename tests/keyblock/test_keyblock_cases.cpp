@@ -15,11 +15,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 double d2r(double d) { return d * kPi / 180.0; }
 
-nlohmann::json run_case(const std::string& name) {
+nlohmann::json run_case(const std::string& name, const std::string& args = "") {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / ("talus_keyblock_case_" + name);
   std::filesystem::remove_all(out);
   const std::string cmd = std::string(TALUS_BINARY_DIR) + "/bin/talus run " + TALUS_SOURCE_DIR + "/cases/keyblock/" +
-      name + ".toml --quiet --out " + out.string();
+      name + ".toml --quiet --out " + out.string() + " " + args;
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::ifstream in(out / "summary.json");
   EXPECT_TRUE(in.good()) << "no summary.json for " << name;
@@ -118,7 +118,8 @@ TEST(KeyblockCases, TunnelWedges) {
 // removable blocks that move (falling, lifting, sliding) with FS below the threshold. The numbers of
 // the screen are checked against closed forms on a hand-built model in test_screen.cpp.
 TEST(KeyblockCases, SlopeScreenOfACutModel) {
-  const nlohmann::json j = run_case("slope_screen");
+  // The key-block stages only (the case's dynamic run is the benchmark of docs/performance/engine.md).
+  const nlohmann::json j = run_case("slope_screen", "--set 'case.stages=[\"cut\", \"keyblock\"]'");
   ASSERT_TRUE(j.contains("keyblock"));
   ASSERT_TRUE(j["keyblock"].contains("screen"));
   const auto& s = j["keyblock"]["screen"];

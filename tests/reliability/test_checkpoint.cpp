@@ -54,7 +54,7 @@ std::string small_case(int steps) {
          "[mechanics]\nmode = \"relax\"\nmax_steps = " +
       std::to_string(steps) +
       "\nratio_max = 1e-11\nratio_mean = 1e-11\nhistory_interval = 10\nsnapshot_interval = 50\n"
-      "contact_damping = 0.1\n";
+      "contact_damping = 0.1\ninitialisation = \"none\"\n";  // gravity at once: the joints slip from the start
 }
 
 /// summary.json without what legitimately differs between runs: wall times, the thread count and the
@@ -172,6 +172,27 @@ TEST_F(Checkpoint, DensityScaledRelaxationRestartsExactly) {
   write("case.toml", small_case(150));
   // dt = 3 x the automatic step: density scaling must raise the inertia of every free block.
   expect_restart_matches("run case.toml --set mechanics.density_scaling=true --set mechanics.dt=6e-4", 60, 120);
+}
+
+// Mass scaling: the added mass (world/gravity_mass) and the step come from the checkpoint.
+TEST_F(Checkpoint, MassScaledDynamicRunRestartsExactly) {
+  expect_restart_matches("mechanics " TALUS_SOURCE_DIR
+                         "/cases/verification/inclined_block.toml --set 'mechanics.mass_scaling=\"added_mass\"'",
+                         3000, 3000);
+  EXPECT_EQ(summary("restarted")["mechanics"]["mass_scaling"]["blocks_scaled"], 1);
+}
+
+// Elastic-first relaxation restarted from a checkpoint inside its elastic phase (step 260; the phase ends at its
+// step limit, 300): the restart lifts the joints' strength again, gives it back at step 300 as the straight run
+// does, and ends identically at step 500 (the joints slip after the switch: FS 1.003).
+TEST_F(Checkpoint, ElasticFirstRestartsInsideTheElasticPhaseExactly) {
+  expect_restart_matches("run " TALUS_SOURCE_DIR
+                         "/cases/verification/incline_near_limit.toml --set mechanics.elastic_max_steps=300 --set "
+                         "mechanics.max_steps=500 --set mechanics.ratio_max=1e-12 --set mechanics.ratio_mean=1e-12",
+                         260, 260);
+  const json s = summary("restarted");
+  EXPECT_EQ(s["mechanics"]["initialisation"]["elastic_steps"], 300);
+  EXPECT_FALSE(s["mechanics"]["initialisation"]["elastic_converged"].get<bool>());
 }
 
 /// Starts `talus args` in dir_ as a child process and returns its pid.
