@@ -2,7 +2,7 @@
 /// The stages `talus run` executes and the context they share. A stage reads the case and what earlier
 /// stages left in the context, adds its keys to the summary, writes its results, and times itself.
 /// Stages: "cut" (app/stage_cut.cpp), "keyblock" (app/stage_keyblock.cpp), "mechanics"
-/// (app/stage_mechanics.cpp). Each stage function throws InputError / NumericalError on failure.
+/// (app/stage_mechanics.cpp), "flow" (app/stage_flow.cpp). Each stage function throws InputError / NumericalError on failure.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -16,6 +16,7 @@
 #include "blocks/model.hpp"
 #include "core/timer.hpp"
 #include "engine/contacts.hpp"
+#include "engine/run.hpp"
 #include "io/case.hpp"
 #include "io/results.hpp"
 
@@ -36,6 +37,10 @@ class Progress {
   /// Reports `done` units so far (cheap to call every step; it rate-limits itself).
   void update(double done);
   void end();
+  /// Also reports to `listener(label, done, total, final)` (the Python bindings' callback): at begin(), at
+  /// most 10 times a second from update(), and at end() with final = true; called also when quiet.
+  using Listener = std::function<void(const std::string& label, double done, double total, bool final)>;
+  void set_listener(Listener listener) { listener_ = std::move(listener); }
 
  private:
   void print(double now, bool final);
@@ -44,6 +49,8 @@ class Progress {
   double total_ = 0, last_print_ = -1e30, start_ = 0;
   double done_ = 0;      ///< units done so far
   bool active_ = false;  ///< between begin() and end()
+  Listener listener_;
+  double last_listened_ = -1e30;  ///< wall time of the last listener call [s]
 };
 
 struct RunContext {
@@ -68,6 +75,9 @@ struct RunContext {
   std::optional<std::vector<int>> keyblock_flagged{};
   /// Warnings of summary["warnings"] already printed on stderr (warn_now); the CLI prints the rest at the end.
   std::size_t* warnings_printed = nullptr;
+  // ---- what the mechanics stage leaves for callers that read it after the stage (Python bindings) ----
+  std::optional<engine::World> world{};                 ///< the world at the end of the run, contacts installed
+  std::optional<engine::RunReport> mechanics_report{};  ///< its run report (history records)
 };
 
 /// Adds `message` to the summary's warnings and prints every warning not yet printed on stderr at once
@@ -83,6 +93,7 @@ StageFunction find_stage(const std::string& name);
 void run_cut(RunContext& ctx);
 void run_keyblock(RunContext& ctx);
 void run_mechanics(RunContext& ctx);
+void run_flow(RunContext& ctx);
 /// The contact settings of the mechanics stage for case `c`: [contact], [joint] and the contact keys of
 /// [mechanics]; for a cut `model` (else nullptr) one joint law per fracture, the joint set's strength
 /// overrides over [joint] (docs/engine.md, "Laws per joint set and rock bridges").

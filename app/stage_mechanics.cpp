@@ -246,14 +246,7 @@ std::vector<engine::BoundaryFaceLoad> boundary_loads(const RunContext& ctx, cons
     for (BodyId i = 0; i < world.body_count(); ++i)
       for (std::size_t f = 0; f < conditions.surface_of_face[static_cast<std::size_t>(i)].size(); ++f) {
         if (conditions.surface_of_face[static_cast<std::size_t>(i)][f] != static_cast<int>(*b.surface)) continue;
-        engine::BoundaryFaceLoad l;
-        l.body = i;
-        l.face = static_cast<int>(f);
-        l.kind = b.kind;
-        l.traction = b.traction;
-        l.pressure = b.pressure;
-        l.stress = b.stress;
-        loads.push_back(l);
+        loads.push_back(engine::face_load(b, i, static_cast<int>(f)));
         ++selected;
       }
     if (selected == 0)
@@ -506,6 +499,8 @@ void run_mechanics(RunContext& ctx) {
     s["keyblock_flagged"] = flagged;
   }
   write_history(ctx, rep, world);
+  ctx.mechanics_report = std::move(rep);
+  ctx.world = std::move(world);  // the contact model moves with it (owned through a unique_ptr)
 }
 
 }  // namespace talus::app

@@ -5,12 +5,8 @@
 #include <signal.h>
 #include <unistd.h>
 
-#include <CGAL/version.h>
 #include <CLI/CLI.hpp>
-#include <Eigen/Core>
-#include <fcl/config.h>
 #include <nlohmann/json.hpp>
-#include <toml.hpp>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -27,8 +23,11 @@
 #include <vector>
 
 #include "app/stage.hpp"
+#include "blocks/library_versions.hpp"
+#include "contact/library_versions.hpp"
+#include "core/library_version.hpp"
 #include "core/version.hpp"
-#include "io/hdf5.hpp"
+#include "io/library_versions.hpp"
 #include "io/summary.hpp"
 
 namespace fs = std::filesystem;
@@ -90,24 +89,19 @@ void install_stop_handlers() {
 }
 
 std::string version_text() {
-  std::ostringstream s;
-  s << "Talus " << kVersion << "\n"
-    << "  Eigen         " << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << "\n"
-    << "  CGAL          " << CGAL_VERSION_STR << "\n"
-    << "  FCL           " << FCL_VERSION << "\n"
-    << "  libccd        " << TALUS_CCD_VERSION << "\n"
-    << "  HDF5          " << io::hdf5_version() << "\n"
-    << "  toml11        " << TOML11_VERSION_MAJOR << "." << TOML11_VERSION_MINOR << "." << TOML11_VERSION_PATCH << "\n"
-    << "  CLI11         " << CLI11_VERSION << "\n"
-    << "  nlohmann_json " << NLOHMANN_JSON_VERSION_MAJOR << "." << NLOHMANN_JSON_VERSION_MINOR << "."
-    << NLOHMANN_JSON_VERSION_PATCH << "\n"
+  std::vector<LibraryVersion> libraries = core_library_versions();
+  for (const auto& layer : {blocks::library_versions(), contact::library_versions(), io::library_versions()})
+    libraries.insert(libraries.end(), layer.begin(), layer.end());
+  libraries.push_back({"CLI11", CLI11_VERSION});
 #ifdef _OPENMP
-    << "  OpenMP        " << _OPENMP << "\n"
+  libraries.push_back({"OpenMP", std::to_string(_OPENMP)});
 #endif
-      ;
-  std::string t = s.str();
-  t.pop_back();  // CLI11 adds the final newline
-  return t;
+  std::ostringstream s;
+  s << "Talus " << kVersion;
+  for (const LibraryVersion& l : libraries) {
+    s << "\n  " << l.name << std::string(l.name.size() < 14 ? 14 - l.name.size() : 1, ' ') << l.version;
+  }
+  return s.str();  // CLI11 adds the final newline
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -122,13 +116,15 @@ std::string located(const std::string& what, const std::string& file, const std:
 }
 
 /// The stages a command runs. `run` runs the case's stages; a single-stage command runs that stage,
-/// preceded by "cut" when the case cuts blocks, because every later stage works on the blocks.
+/// preceded by "cut" when the case cuts blocks, because every later stage works on the blocks ("flow" only
+/// when the case lists "cut" among its stages: it needs the fractures, not the blocks).
 std::vector<std::string> stages_for(const std::string& command, const io::Case& c) {
   if (command == "run" || command == "check") return c.stages;
   std::vector<std::string> s;
   const bool cuts =
       std::find(c.stages.begin(), c.stages.end(), "cut") != c.stages.end() || c.resolved.contains("domain");
-  if (command != "cut" && cuts) s.push_back("cut");
+  const bool lists_cut = std::find(c.stages.begin(), c.stages.end(), "cut") != c.stages.end();
+  if (command != "cut" && cuts && (command != "flow" || lists_cut)) s.push_back("cut");
   s.push_back(command);
   return s;
 }
@@ -316,6 +312,7 @@ int main(int argc, char** argv) {
       {"cut", "cut the domain into blocks (stage 'cut')"},
       {"keyblock", "key-block analysis of the cut blocks (stages 'cut', 'keyblock')"},
       {"mechanics", "mechanical DEM simulation (stages 'cut' if the case cuts blocks, 'mechanics')"},
+      {"flow", "steady flow through the fracture network and its permeability tensor (stage 'flow')"},
   };
   for (const auto& c : commands) {
     CLI::App* sub = cli.add_subcommand(c.name, c.help);

@@ -104,6 +104,17 @@ World build_world(const blocks::Model& model, const RockSettings& rock, const Ve
   return w;
 }
 
+BoundaryFaceLoad face_load(const BoundarySettings& b, BodyId body, int face) {
+  BoundaryFaceLoad l;
+  l.body = body;
+  l.face = face;
+  l.kind = b.kind;
+  l.traction = b.traction;
+  l.pressure = b.pressure;
+  l.stress = b.stress;
+  return l;
+}
+
 std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
                                                     const std::vector<BoundarySettings>& boundaries) {
   const double cos_tol = std::cos(deg2rad(1.0));
@@ -125,14 +136,7 @@ std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
             break;
           }
         if (!in_plane) continue;
-        BoundaryFaceLoad l;
-        l.body = i;
-        l.face = static_cast<int>(f);
-        l.kind = b.kind;
-        l.traction = b.traction;
-        l.pressure = b.pressure;
-        l.stress = b.stress;
-        loads.push_back(l);
+        loads.push_back(face_load(b, i, static_cast<int>(f)));
         ++selected;
       }
     }

@@ -21,6 +21,9 @@ blocks::Polyhedron block_shape(const BlockSettings& b, int index);
 /// World of the explicit blocks. Densities: the block's own, else [rock].
 World build_world(const std::vector<BlockSettings>& blocks, const RockSettings& rock, const Vec3& gravity);
 
+/// The load of entry `b` on face `face` of block `body`.
+BoundaryFaceLoad face_load(const BoundarySettings& b, BodyId body, int face);
+
 /// The faces that the [[boundary]] entries load, in the world's current configuration: for each entry,
 /// every face whose vertices all lie within `tolerance` of the plane and whose outward normal is within
 /// 1 degree of the entry's normal. Throws InputError (at the entry's file, line and key) when an entry's

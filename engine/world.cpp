@@ -38,6 +38,16 @@ double sign(double x) { return x > 0 ? 1.0 : (x < 0 ? -1.0 : 0.0); }
 
 bool finite(const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
+/// Adds the work of one translational kick over h at the mean velocity vbar to a chunk's sums (index 1 gravity,
+/// 2 applied and boundary loads, 3 damping, 4 contacts) [J].
+void book_translation(std::array<double, 5>& s, const Vec3& f_grav, const Vec3& f_load, const Vec3& fd,
+                      const Vec3& contact, const Vec3& vbar, double h) {
+  s[1] += f_grav.dot(vbar) * h;
+  s[2] += f_load.dot(vbar) * h;
+  s[3] += fd.dot(vbar) * h;
+  s[4] += contact.dot(vbar) * h;
+}
+
 /// Body damping force (or torque) for the total force f and the half-step velocity v, per world component:
 /// local -alpha |F| sign(v); combined -alpha |F| (sign v - sign F) / 2 = alpha F while F opposes v, else 0.
 Vec3 damping_of(const Vec3& f, const Vec3& v, double alpha, bool combined) {
@@ -414,10 +424,7 @@ void World::integrate(double dt) {
       const Vec3 v_old = velocity_[i];
       velocity_[i] += (h * inv_mass_[i]) * (f + fd);
       const Vec3 vbar = 0.5 * (v_old + velocity_[i]);
-      s[1] += f_grav.dot(vbar) * h;
-      s[2] += f_load.dot(vbar) * h;
-      s[3] += fd.dot(vbar) * h;
-      s[4] += contact_force_[i].dot(vbar) * h;
+      book_translation(s, f_grav, f_load, fd, contact_force_[i], vbar, h);
       position_[i] += dt * velocity_[i];
       // Rotation: kick the world angular momentum, then rotate freely at constant L.
       const Vec3 L_old = angular_momentum_[i];
@@ -485,10 +492,7 @@ void World::step_roller(BodyId i, const RollerConstraint& c, const Vec3& f_grav,
   const Vec3 v_old = velocity_[i];
   velocity_[i] = c.translation * (v_old + (h * inv_mass_[i]) * (f + fd));
   const Vec3 vbar = 0.5 * (v_old + velocity_[i]);
-  s[1] += f_grav.dot(vbar) * h;
-  s[2] += f_load.dot(vbar) * h;
-  s[3] += fd.dot(vbar) * h;
-  s[4] += contact_force_[i].dot(vbar) * h;
+  book_translation(s, f_grav, f_load, fd, contact_force_[i], vbar, h);
   position_[i] += dt * velocity_[i];
   // Rotation about the fixed axis a only: I_aa dw/dt = T . a, with I_aa = a^T I a, which a rotation about a
   // does not change.

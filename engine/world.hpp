@@ -41,7 +41,7 @@ struct BodyDefinition {
   std::string name;                      ///< label for messages ("block<id>" if empty)
   /// Roller boundary: outward unit normals of faces held in their planes (the block moves only along
   /// them and turns only about their common normal; two distinct normals or more stop every rotation).
-  std::vector<Vec3> roller_normals;
+  std::vector<Vec3> roller_normals{};
 };
 
 /// A uniform load on one face of one block ([[boundary]], selected by engine::select_boundary_faces).

@@ -12,7 +12,7 @@
 
 #include "core/error.hpp"
 
-#include "scenes.hpp"
+#include "support/engine_scenes.hpp"
 
 using namespace talus;
 using namespace talus::engine;

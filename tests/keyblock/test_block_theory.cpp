@@ -11,22 +11,12 @@
 #include "keyblock/block_theory.hpp"
 #include "keyblock/geometry.hpp"
 #include "keyblock/maximum_blocks.hpp"
+#include "support/keyblock_planes.hpp"
 
 using namespace talus;
 using namespace talus::keyblock;
 
-namespace {
-constexpr double kRel = 1e-9;
-double d2r(double d) { return d * kPi / 180.0; }
-
-JointPlane plane(double dip, double dd, double phi, double c = 0.0) {
-  JointPlane p;
-  p.normal = normal_from_dip(dip, dd);
-  p.friction_angle = phi;
-  p.cohesion = c;
-  return p;
-}
-}  // namespace
+using namespace talus::keyblock::testing;
 
 TEST(KeyblockGeometry, InteriorDirectionOfOctantIsItsAxis) {
   // Cone x, y, z >= 0: the most interior unit direction is (1,1,1)/sqrt3 with margin 1/sqrt3 (the

@@ -12,20 +12,28 @@
 #include "core/orientation.hpp"
 #include "keyblock/block_theory.hpp"
 #include "keyblock/maximum_blocks.hpp"
+#include "support/keyblock_planes.hpp"
 
 using namespace talus;
 using namespace talus::keyblock;
 
-namespace {
-constexpr double kRel = 1e-9;
-double d2r(double d) { return d * kPi / 180.0; }
+using namespace talus::keyblock::testing;
 
-JointPlane plane(double dip, double dd, double phi, double c = 0.0) {
-  JointPlane p;
-  p.normal = normal_from_dip(dip, dd);
-  p.friction_angle = phi;
-  p.cohesion = c;
-  return p;
+namespace {
+
+/// The faces of `p` as a key-block BlockFace list: a face is a joint face on plane 0 when `joint(outward)`, else free.
+template <class Joint>
+std::vector<BlockFace> block_faces(const blocks::Polyhedron& p, Joint joint) {
+  std::vector<BlockFace> faces;
+  for (std::size_t f = 0; f < p.faces().size(); ++f) {
+    BlockFace bf;
+    for (int i : p.faces()[f].loop) bf.polygon.push_back(p.vertices()[i]);
+    bf.outward = p.faces()[f].plane.normal;
+    bf.role = joint(bf.outward) ? FaceRole::Joint : FaceRole::Free;
+    bf.plane = bf.role == FaceRole::Joint ? 0 : -1;
+    faces.push_back(bf);
+  }
+  return faces;
 }
 
 /// Hoek & Bray's planar slide of unit width: 70-degree face, 35-degree base (both dipping to 090), 10 m.
@@ -74,16 +82,8 @@ TEST(KeyblockSupport, PassiveAndActiveBoltOnAPlanarSlide) {
 TEST(KeyblockSupport, FallingBlockHeldByAPassiveBoltHasFsTOverW) {
   // A unit cube whose only contact is a vertical face on its west side: it falls.
   const JointPlane planes[1] = {plane(90.0, 270.0, 30.0)};
-  std::vector<BlockFace> faces;
-  const blocks::Polyhedron cube = blocks::Polyhedron::box(Vec3::Zero(), Vec3::Ones());
-  for (std::size_t f = 0; f < cube.faces().size(); ++f) {
-    BlockFace bf;
-    for (int i : cube.faces()[f].loop) bf.polygon.push_back(cube.vertices()[i]);
-    bf.outward = cube.faces()[f].plane.normal;
-    bf.role = bf.outward.x() < -0.5 ? FaceRole::Joint : FaceRole::Free;
-    bf.plane = bf.role == FaceRole::Joint ? 0 : -1;
-    faces.push_back(bf);
-  }
+  const std::vector<BlockFace> faces =
+      block_faces(blocks::Polyhedron::box(Vec3::Zero(), Vec3::Ones()), [](const Vec3& n) { return n.x() < -0.5; });
   for (const double ratio : {0.4, 1.3}) {
     Loads l;
     l.unit_weight = 25000.0;
@@ -218,16 +218,8 @@ BlockLoads block_on_plane(double ratio, double psi_deg, double phi_deg) {
   const blocks::Polyhedron box =
       blocks::Polyhedron::box(Vec3(-b / 2, -0.5, 0), Vec3(b / 2, 0.5, h)).transformed(R, Vec3::Zero());
   const JointPlane planes[1] = {plane(psi_deg, 90.0, phi_deg)};
-  std::vector<BlockFace> faces;
-  for (std::size_t f = 0; f < box.faces().size(); ++f) {
-    BlockFace bf;
-    for (int i : box.faces()[f].loop) bf.polygon.push_back(box.vertices()[i]);
-    bf.outward = box.faces()[f].plane.normal;
-    const bool base = bf.outward.dot(-planes[0].normal) > 1 - 1e-12;
-    bf.role = base ? FaceRole::Joint : FaceRole::Free;
-    bf.plane = base ? 0 : -1;
-    faces.push_back(bf);
-  }
+  const std::vector<BlockFace> faces =
+      block_faces(box, [&](const Vec3& n) { return n.dot(-planes[0].normal) > 1 - 1e-12; });
   Loads l;
   l.unit_weight = 26000.0;
   return evaluate_block(faces, b * h, planes, l);
