@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +20,11 @@
 #include "engine/run.hpp"
 #include "io/case.hpp"
 #include "io/results.hpp"
+
+namespace talus::flow {
+struct FlowRun;
+struct FlowSettings;
+}  // namespace talus::flow
 
 namespace talus::app {
 
@@ -37,10 +43,14 @@ class Progress {
   /// Reports `done` units so far (cheap to call every step; it rate-limits itself).
   void update(double done);
   void end();
-  /// Also reports to `listener(label, done, total, final)` (the Python bindings' callback): at begin(), at
-  /// most 10 times a second from update(), and at end() with final = true; called also when quiet.
+  /// Also reports to `listener(label, done, total, final)` (the Python bindings' callback): at begin(), from
+  /// update() at most once per `interval_s` of wall time (0: every update), and at end() with final = true;
+  /// called also when quiet.
   using Listener = std::function<void(const std::string& label, double done, double total, bool final)>;
-  void set_listener(Listener listener) { listener_ = std::move(listener); }
+  void set_listener(Listener listener, double interval_s = 0.1) {
+    listener_ = std::move(listener);
+    listener_interval_ = interval_s;
+  }
 
  private:
   void print(double now, bool final);
@@ -50,7 +60,8 @@ class Progress {
   double done_ = 0;      ///< units done so far
   bool active_ = false;  ///< between begin() and end()
   Listener listener_;
-  double last_listened_ = -1e30;  ///< wall time of the last listener call [s]
+  double last_listened_ = -1e30;    ///< wall time of the last listener call [s]
+  double listener_interval_ = 0.1;  ///< least wall time between listener calls from update() [s]
 };
 
 struct RunContext {
@@ -78,6 +89,9 @@ struct RunContext {
   // ---- what the mechanics stage leaves for callers that read it after the stage (Python bindings) ----
   std::optional<engine::World> world{};                 ///< the world at the end of the run, contacts installed
   std::optional<engine::RunReport> mechanics_report{};  ///< its run report (history records)
+  /// What the flow stage leaves (not with [flow.study]): network, discretisation and solution on the
+  /// case's apertures.
+  std::shared_ptr<const flow::FlowRun> flow{};
 };
 
 /// Adds `message` to the summary's warnings and prints every warning not yet printed on stderr at once
@@ -94,6 +108,8 @@ void run_cut(RunContext& ctx);
 void run_keyblock(RunContext& ctx);
 void run_mechanics(RunContext& ctx);
 void run_flow(RunContext& ctx);
+/// The `flow` summary keys (docs/summary/flow.md) of run `r` under settings `s`, timings included.
+nlohmann::json flow_summary(const flow::FlowRun& r, const flow::FlowSettings& s);
 /// The contact settings of the mechanics stage for case `c`: [contact], [joint] and the contact keys of
 /// [mechanics]; for a cut `model` (else nullptr) one joint law per fracture, the joint set's strength
 /// overrides over [joint] (docs/engine.md, "Laws per joint set and rock bridges").

@@ -25,10 +25,11 @@ namespace fs = std::filesystem;
 class Run {
  public:
   Run(std::shared_ptr<const io::Case> kase, std::optional<fs::path> out, int threads, py::object progress,
-      std::int64_t checkpoint_every, std::optional<fs::path> checkpoint, std::optional<fs::path> restart,
-      bool write_summary)
+      double progress_interval, std::int64_t checkpoint_every, std::optional<fs::path> checkpoint,
+      std::optional<fs::path> restart, bool write_summary)
       : kase_(std::move(kase)),
         progress_(!progress.is_none() && !progress.is(py::bool_(true)), ::isatty(2) == 1),
+        progress_interval_(progress_interval),
         threads_(threads),
         write_summary_(write_summary) {
     if (progress.is(py::bool_(false)) || progress.is(py::bool_(true))) progress = py::none();
@@ -85,6 +86,12 @@ class Run {
   const app::RunContext& context() const { return *ctx_; }
   const fs::path& summary_path() const { return summary_path_; }
   bool was_interrupted() const { return ctx_->interrupted || status_ == "interrupted"; }
+  /// FlowResults of the flow stage, made once (its re-solves share one set of systems), else None.
+  py::object flow() {
+    if (!ctx_->flow) return py::none();
+    if (flow_.is_none()) flow_ = flow_results(ctx_->flow, kase_->flow);
+    return flow_;
+  }
 
  private:
   static std::string join(const std::vector<std::string>& v) {
@@ -105,7 +112,7 @@ class Run {
       raise_input_error(e, kase_->file);
     }
     ThreadCount threads(threads_);
-    ProgressBridge bridge(progress_, callback_);
+    ProgressBridge bridge(progress_, callback_, progress_interval_);
     try {
       py::gil_scoped_release release;
       ScopedStage t(times_, name);
@@ -169,6 +176,7 @@ class Run {
   StageTimes times_;
   app::Progress progress_;
   py::object callback_;
+  double progress_interval_ = 0.1;  ///< least wall time between callback calls [s]
   int threads_ = 0;
   bool write_summary_ = true;
   std::unique_ptr<app::RunContext> ctx_;
@@ -177,6 +185,7 @@ class Run {
   std::string status_ = "ok";
   Stopwatch total_;
   std::size_t warnings_seen_ = 0;
+  py::object flow_ = py::none();
 };
 
 }  // namespace
@@ -186,26 +195,28 @@ void bind_app(py::module_& m) {
 The stages of `talus run` on one case, in this process: each stage adds its keys to the summary, writes
 its results into `out` (results.h5/.xdmf, CSV, charts, summary.json after every stage, as the CLI
 writes them) and leaves its data for Python: Run.model after 'cut', Run.world and Run.report after
-'mechanics', Run.keyblock after 'keyblock'. The GIL is released while a stage runs.
+'mechanics', Run.keyblock after 'keyblock', Run.flow after 'flow'. The GIL is released while a stage
+runs.
 
 Ctrl-C during 'mechanics' stops the run after a checkpoint (`checkpoint`, default out/checkpoint.h5)
 and raises KeyboardInterrupt naming it; Run(case, restart=that file) continues it. A second Ctrl-C ends
 the process at once, as in the CLI.)doc")
-      .def(py::init<std::shared_ptr<const io::Case>, std::optional<fs::path>, int, py::object, std::int64_t,
+      .def(py::init<std::shared_ptr<const io::Case>, std::optional<fs::path>, int, py::object, double, std::int64_t,
                     std::optional<fs::path>, std::optional<fs::path>, bool>(),
            py::arg("case"), py::arg("out") = py::none(), py::arg("threads") = 0, py::arg("progress") = py::none(),
-           py::arg("checkpoint_every") = 0, py::arg("checkpoint") = py::none(), py::arg("restart") = py::none(),
-           py::arg("write_summary") = true, R"doc(
+           py::arg("progress_interval") = 0.1, py::arg("checkpoint_every") = 0, py::arg("checkpoint") = py::none(),
+           py::arg("restart") = py::none(), py::arg("write_summary") = true, R"doc(
 A run of `case` writing into `out` (default out/<case name>, created). threads: OpenMP threads for the
 stages (0: all cores or OMP_NUM_THREADS). progress: None or True = the CLI's bar on a terminal (a line
-every 10 s otherwise), False = quiet, or a callable progress(stage, done, total, final) called up to 10
-times a second (an exception it raises stops the run and is re-raised). checkpoint_every: mechanics
+every 10 s otherwise), False = quiet, or a callable progress(stage, done, total, final) called at the
+start, at most once per progress_interval seconds of wall time (default 0.1; 0 = after every step), and
+once at the end with final = True (an exception it raises stops the run and is re-raised). checkpoint_every: mechanics
 steps between checkpoints (0: only on Ctrl-C); checkpoint: its file; restart: a checkpoint to continue
 from. write_summary: write out/summary.json after every stage. Raises InputError for restart or
 checkpoint_every without a 'mechanics' stage.)doc")
       .def("run_stage", &Run::run_stage, py::arg("name"), R"doc(
-Runs one stage ('cut', 'keyblock' or 'mechanics'), whether or not the case lists it; each stage runs at
-most once per Run. Raises InputError (with file, line, key), NumericalError, or KeyboardInterrupt after
+Runs one stage ('cut', 'keyblock', 'mechanics' or 'flow'), whether or not the case lists it; each stage
+runs at most once per Run ('flow' after 'cut' uses the cut model's fractures). Raises InputError (with file, line, key), NumericalError, or KeyboardInterrupt after
 Ctrl-C.)doc")
       .def(
           "run",
@@ -254,6 +265,9 @@ The summary so far as a dict (docs/summary.md): the keys summary.json has, comma
             return report_dict(*r.context().mechanics_report);
           },
           "The mechanics run report (World.run's dict with the history arrays) after 'mechanics', else None.")
+      .def_property_readonly("flow", &Run::flow, R"doc(
+The FlowResults of the 'flow' stage (network, mesh or graph, heads, fluxes, tensor; views of the stage's
+arrays, no copy), else None (also after a [flow.study], whose table is out/flow_study.csv).)doc")
       .def("__repr__", [](const Run& r) {
         std::string s;
         for (const auto& x : r.stages_done()) s += (s.empty() ? "" : ", ") + x;
