@@ -29,8 +29,9 @@ using nlohmann::json;
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-/// Added mass (fraction of the free blocks' mass) above which mass scaling gets a warning.
-constexpr double kMassScalingWarning = 0.05;
+/// Added mass (fraction of the free blocks' mass) above which mass scaling gets a warning: on a cut slope
+/// 1 % moves the blocks that matter by at most 2 %, 3 % by 13 % (docs/performance/engine.md, "Mass scaling").
+constexpr double kMassScalingWarning = 0.02;
 
 std::string number(double x) {
   char buf[32];

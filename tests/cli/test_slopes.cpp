@@ -183,6 +183,30 @@ TEST_F(Slopes, OverlapAtTheStartIsNamedAndABlockInsideAnotherIsAFailure) {
 }
 
 // A dynamic run says that it reached its time, not that it converged.
+// Added-mass scaling reports what it added; above 2 % of the free mass it warns (on the cut slope of
+// cases/keyblock/slope_screen.toml, 3 % moves the largest flagged block by 13 % against the unscaled run:
+// docs/performance/engine.md, "Mass scaling"). The solver meets the limit exactly (1e-9 relative).
+TEST_F(Slopes, MassScalingAboveTwoPercentIsWarned) {
+  write("w.toml", kWedgeCase);
+  for (const double limit : {0.01, 0.05}) {
+    const std::string out = "o" + std::to_string(static_cast<int>(100 * limit));
+    const Result r = talus("run w.toml --out " + out +
+                           " --quiet --set mechanics.time=0.005 --set 'mechanics.mass_scaling=\"added_mass\"'"
+                           " --set mechanics.mass_scaling_limit=" +
+                           std::to_string(limit));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json s = summary(out);
+    const nlohmann::json& ms = s["mechanics"]["mass_scaling"];
+    EXPECT_EQ(ms["method"], "added_mass");
+    EXPECT_NEAR(ms["added_fraction"].get<double>(), limit, 1e-9 * limit);
+    EXPECT_GT(ms["step_gain"].get<double>(), 1.0);
+    bool warned = false;
+    for (const auto& w : s.value("warnings", nlohmann::json::array()))
+      warned = warned || w.get<std::string>().find("mechanics.mass_scaling_limit") != std::string::npos;
+    EXPECT_EQ(warned, limit > 0.02) << "limit " << limit;
+  }
+}
+
 TEST_F(Slopes, DynamicRunReportsTimeReachedNotConverged) {
   const Result r =
       talus("run " + std::string(TALUS_SOURCE_DIR) + "/cases/verification/inclined_block.toml --out o --quiet");
