@@ -303,6 +303,7 @@ void run_mechanics(RunContext& ctx) {
                      "stage 'mechanics' needs blocks: run the 'cut' stage first or give [[block]] tables");
   engine::BlockConditions conditions;
   engine::World world = build_run_world(ctx, conditions);
+  world.set_simd_lanes(c.mechanics.simd_lanes);
   engine::install_contacts(world, contact_settings(c, ctx.model ? &*ctx.model : nullptr));
   const auto contact_model = [&world] { return dynamic_cast<engine::ContactModel*>(world.interactions()); };
   // The faces to load are chosen here, once (a restart keeps those of its checkpoint).

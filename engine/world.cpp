@@ -78,10 +78,10 @@ BodyId World::add_body(const BodyDefinition& def) {
   const Mat3& axes = mp.principal_axes;  // columns: principal axes in world coordinates, right-handed
   const Quat q0(axes);
 
-  position_.push_back(mp.centroid);
-  orientation_.push_back(q0.normalized());
-  initial_position_.push_back(mp.centroid);
-  initial_orientation_.push_back(q0.normalized());
+  body_.position.push_back(mp.centroid);
+  body_.orientation.push_back(q0.normalized());
+  body_.initial_position.push_back(mp.centroid);
+  body_.initial_orientation.push_back(q0.normalized());
   local_shape_.push_back(def.shape.transformed(axes.transpose(), -(axes.transpose() * mp.centroid)));
   double r = 0.0;
   for (const Vec3& v : local_shape_.back().vertices()) r = std::max(r, v.norm());
@@ -91,10 +91,10 @@ BodyId World::add_body(const BodyDefinition& def) {
 
   const double m = def.density * mp.volume;
   mass_.push_back(m);
-  inertia_.push_back(def.density * mp.principal_moments);
+  body_.inertia.push_back(def.density * mp.principal_moments);
   fixed_.push_back(def.fixed ? 1 : 0);
-  gravity_mass_.push_back(m);
-  inv_mass_.push_back(def.fixed ? 0.0 : 1.0 / m);
+  body_.gravity_mass.push_back(m);
+  body_.inv_mass.push_back(def.fixed ? 0.0 : 1.0 / m);
   constraint_of_.push_back(-1);
   if (!def.fixed && !def.roller_normals.empty()) {
     // Orthonormal basis of the held normals (Gram-Schmidt; near-parallel normals count once).
@@ -111,25 +111,25 @@ BodyId World::add_body(const BodyDefinition& def) {
     constraint_of_.back() = static_cast<int>(constraints_.size());
     constraints_.push_back(c);
   }
-  applied_force_.push_back(def.applied_force);
-  applied_torque_.push_back(def.applied_torque);
-  prescribed_velocity_.push_back(def.fixed ? def.velocity : Vec3::Zero());
-  prescribed_omega_.push_back(def.fixed ? def.angular_velocity : Vec3::Zero());
+  body_.applied_force.push_back(def.applied_force);
+  body_.applied_torque.push_back(def.applied_torque);
+  body_.prescribed_velocity.push_back(def.fixed ? def.velocity : Vec3::Zero());
+  body_.prescribed_omega.push_back(def.fixed ? def.angular_velocity : Vec3::Zero());
   Vec3 v0 = def.velocity, w0 = def.angular_velocity;
   if (constraint_of_.back() >= 0) {
     const RollerConstraint& c = constraints_.back();
     v0 = c.translation * v0;
     w0 = w0.dot(c.axis) * c.axis;
   }
-  velocity_.push_back(v0);
-  const Mat3 inertia_world = axes * inertia_.back().asDiagonal() * axes.transpose();
-  angular_momentum_.push_back(inertia_world * w0);
-  omega_.push_back(w0);
-  force_.push_back(Vec3::Zero());
-  torque_.push_back(Vec3::Zero());
-  contact_force_.push_back(Vec3::Zero());
-  contact_torque_.push_back(Vec3::Zero());
-  contact_force_abs_.push_back(0.0);
+  body_.velocity.push_back(v0);
+  const Mat3 inertia_world = axes * body_.inertia.back().asDiagonal() * axes.transpose();
+  body_.angular_momentum.push_back(inertia_world * w0);
+  body_.omega.push_back(w0);
+  body_.force.push_back(Vec3::Zero());
+  body_.torque.push_back(Vec3::Zero());
+  body_.contact_force.push_back(Vec3::Zero());
+  body_.contact_torque.push_back(Vec3::Zero());
+  body_.contact_force_abs.push_back(0.0);
   boundary_force_.push_back(Vec3::Zero());
   boundary_torque_.push_back(Vec3::Zero());
 
@@ -142,23 +142,23 @@ double World::rotation_angle(BodyId i) const {
 }
 
 Mat3 World::inertia_world(BodyId i) const {
-  const Mat3 R = orientation_[i].toRotationMatrix();
-  return R * inertia_[i].asDiagonal() * R.transpose();
+  const Mat3 R = body_.orientation[i].toRotationMatrix();
+  return R * body_.inertia[i].asDiagonal() * R.transpose();
 }
 
 blocks::Polyhedron World::world_shape(BodyId i) const {
-  return local_shape_[i].transformed(orientation_[i].toRotationMatrix(), position_[i]);
+  return local_shape_[i].transformed(body_.orientation[i].toRotationMatrix(), body_.position[i]);
 }
 
 void World::set_velocity(BodyId i, const Vec3& v) {
-  if (fixed_[i]) prescribed_velocity_[i] = v;
-  velocity_[i] = v;
+  if (fixed_[i]) body_.prescribed_velocity[i] = v;
+  body_.velocity[i] = v;
 }
 
 void World::set_angular_velocity(BodyId i, const Vec3& w) {
-  if (fixed_[i]) prescribed_omega_[i] = w;
-  angular_momentum_[i] = inertia_world(i) * w;
-  omega_[i] = w;
+  if (fixed_[i]) body_.prescribed_omega[i] = w;
+  body_.angular_momentum[i] = inertia_world(i) * w;
+  body_.omega[i] = w;
 }
 
 void World::set_damping(DampingKind kind, double alpha) {
@@ -195,7 +195,7 @@ FaceResultant World::boundary_face_resultant(const BoundaryFaceLoad& load) const
 
 FaceResultant World::boundary_face_resultant(const BoundaryFaceLoad& load, const BoundaryFaceGeometry& g) const {
   // The face's area vector and centroid are fixed in the body frame; a step only turns them with the block.
-  const Mat3 R = orientation_[load.body].toRotationMatrix();
+  const Mat3 R = body_.orientation[load.body].toRotationMatrix();
   const Vec3 arm = R * g.centroid;  // face centroid - block centroid [m]
   const Vec3 S = R * g.area;        // outward area vector [m^2]
   FaceResultant r;
@@ -232,7 +232,7 @@ CriticalStep World::critical_step(double k) const {
     const double kt = k * surface_area_[i];
     const double kr = kt * radius_[i] * radius_[i];
     const double dt_t = std::sqrt(2.0 * inertial_mass(i) / kt);
-    const double dt_r = std::sqrt(2.0 * inertia_[i].minCoeff() / kr);
+    const double dt_r = std::sqrt(2.0 * body_.inertia[i].minCoeff() / kr);
     const double dt = std::min(dt_t, dt_r);
     if (dt < best.dt) best = {dt, i, dt_r < dt_t};
   }
@@ -242,7 +242,7 @@ CriticalStep World::critical_step(double k) const {
 double World::own_critical_step(BodyId i, double k) const {
   const double kt = k * surface_area_[i];
   const double kr = kt * radius_[i] * radius_[i];
-  return std::min(std::sqrt(2.0 * inertial_mass(i) / kt), std::sqrt(2.0 * inertia_[i].minCoeff() / kr));
+  return std::min(std::sqrt(2.0 * inertial_mass(i) / kt), std::sqrt(2.0 * body_.inertia[i].minCoeff() / kr));
 }
 
 void World::scale_density(double k, double dt, double safety) {
@@ -253,13 +253,13 @@ void World::scale_density(double k, double dt, double safety) {
     const double kt = k * surface_area_[i];
     const double kr = kt * radius_[i] * radius_[i];
     const double dt_t = std::sqrt(2.0 * inertial_mass(i) / kt);
-    const double dt_r = std::sqrt(2.0 * inertia_[i].minCoeff() / kr);
-    if (dt_t < target) inv_mass_[i] /= (target / dt_t) * (target / dt_t);
+    const double dt_r = std::sqrt(2.0 * body_.inertia[i].minCoeff() / kr);
+    if (dt_t < target) body_.inv_mass[i] /= (target / dt_t) * (target / dt_t);
     if (dt_r < target) {
       // Keep the world angular velocity: the angular momentum scales with the moments.
       const double s = (target / dt_r) * (target / dt_r);
-      inertia_[i] *= s;
-      angular_momentum_[i] *= s;
+      body_.inertia[i] *= s;
+      body_.angular_momentum[i] *= s;
     }
   }
 }
@@ -274,11 +274,11 @@ double World::add_mass_for_step(double k, double dt, double safety) {
     if (!(own < target)) continue;
     // A denser block: mass, moments and weight by the same factor (both critical steps grow by its root).
     const double f = (target / own) * (target / own);
-    added += (f - 1.0) * gravity_mass_[i];
-    inv_mass_[i] /= f;
-    inertia_[i] *= f;
-    angular_momentum_[i] *= f;
-    gravity_mass_[i] *= f;
+    added += (f - 1.0) * body_.gravity_mass[i];
+    body_.inv_mass[i] /= f;
+    body_.inertia[i] *= f;
+    body_.angular_momentum[i] *= f;
+    body_.gravity_mass[i] *= f;
   }
   return added;
 }
@@ -287,7 +287,8 @@ void World::start_ledger() {
   double kinetic = 0.0, floor = 0.0;
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
-    const double e = 0.5 * velocity_[i].squaredNorm() * inertial_mass(i) + 0.5 * omega_[i].dot(angular_momentum_[i]);
+    const double e =
+        0.5 * body_.velocity[i].squaredNorm() * inertial_mass(i) + 0.5 * body_.omega[i].dot(body_.angular_momentum[i]);
     kinetic += e;
     // Growth below the energy of lifting every block by 1 nm (or 1e-9 of its kinetic energy) is
     // round-off territory and is not judged.
@@ -302,9 +303,9 @@ void World::step(double dt) {
     throw NumericalError("time step must be positive and finite, got " + std::to_string(dt));
   if (steps_ == 0) start_ledger();
   compute_boundary_loads();
-  std::fill(contact_force_.begin(), contact_force_.end(), Vec3::Zero());
-  std::fill(contact_torque_.begin(), contact_torque_.end(), Vec3::Zero());
-  std::fill(contact_force_abs_.begin(), contact_force_abs_.end(), 0.0);
+  std::fill(body_.contact_force.begin(), body_.contact_force.end(), Vec3::Zero());
+  std::fill(body_.contact_torque.begin(), body_.contact_torque.end(), Vec3::Zero());
+  std::fill(body_.contact_force_abs.begin(), body_.contact_force_abs.end(), 0.0);
   if (interactions_) {
     Stopwatch sw;
     interactions_->compute(*this, dt);
@@ -329,11 +330,11 @@ void World::check_step_motion(double dt) const {
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
     const double r = radius_[i];
-    const double move = (velocity_[i].norm() + omega_[i].norm() * r) * dt;
+    const double move = (body_.velocity[i].norm() + body_.omega[i].norm() * r) * dt;
     if (!(move > step_motion_limit_ * r)) continue;
     std::ostringstream msg;
     msg << "block '" << name_[i] << "' (id " << i << ") moved " << move << " m in one step at step " << steps_
-        << " (t = " << time_ << " s, dt = " << dt << " s, speed " << velocity_[i].norm() << " m/s), more than "
+        << " (t = " << time_ << " s, dt = " << dt << " s, speed " << body_.velocity[i].norm() << " m/s), more than "
         << step_motion_limit_ << " of its size (bounding radius " << r
         << " m): contacts cannot be resolved at this speed and it may pass through other blocks; check its "
            "initial velocity and the loads, or use a smaller time step";
@@ -341,11 +342,9 @@ void World::check_step_motion(double dt) const {
   }
 }
 
-void World::set_integrate_simd_lanes(int lanes) {
-  if (lanes != 0 && lanes != 1 && lanes != 4 && lanes != 8)
-    throw InputError("integrate simd lanes must be 0 (the widest), 1 (the scalar path), 4 or 8, got " +
-                     std::to_string(lanes));
-  integrate_simd_lanes_ = lanes;
+void World::set_simd_lanes(int lanes) {
+  simd::check_lanes(lanes);
+  simd_lanes_ = lanes;
 }
 
 void World::integrate(double dt) {
@@ -362,29 +361,29 @@ void World::integrate(double dt) {
   // Runs of `width` free blocks go through the vector kernel, bitwise the scalar path (engine/free_body_kernel.hpp);
   // the lanes it hands back, and the blocks after the last full run of a chunk, through the scalar path.
   int width = 0;
-  const detail::FreeBodyKernel kernel = ramped ? nullptr : detail::free_body_kernel(integrate_simd_lanes_, width);
+  const detail::FreeBodyKernel kernel = ramped ? nullptr : detail::free_body_kernel(simd_lanes_, width);
   detail::FreeBodyArgs args{};
   if (kernel && n > 0) {
     const detail::FreeBodyDamping damping = !(alpha > 0) ? detail::FreeBodyDamping::None
         : combined                                       ? detail::FreeBodyDamping::Combined
                                                          : detail::FreeBodyDamping::Local;
     args = {.fixed = fixed_.data(),
-            .mass = gravity_mass_.data(),
-            .inv_mass = inv_mass_.data(),
-            .inertia = inertia_[0].data(),
-            .applied_force = applied_force_[0].data(),
+            .mass = body_.gravity_mass.data(),
+            .inv_mass = body_.inv_mass.data(),
+            .inertia = body_.inertia[0].data(),
+            .applied_force = body_.applied_force[0].data(),
             .boundary_force = boundary_force_[0].data(),
-            .applied_torque = applied_torque_[0].data(),
+            .applied_torque = body_.applied_torque[0].data(),
             .boundary_torque = boundary_torque_[0].data(),
-            .contact_force = contact_force_[0].data(),
-            .contact_torque = contact_torque_[0].data(),
-            .position = position_[0].data(),
-            .velocity = velocity_[0].data(),
-            .angular_momentum = angular_momentum_[0].data(),
-            .orientation = orientation_[0].coeffs().data(),
-            .omega = omega_[0].data(),
-            .force = force_[0].data(),
-            .torque = torque_[0].data(),
+            .contact_force = body_.contact_force[0].data(),
+            .contact_torque = body_.contact_torque[0].data(),
+            .position = body_.position[0].data(),
+            .velocity = body_.velocity[0].data(),
+            .angular_momentum = body_.angular_momentum[0].data(),
+            .orientation = body_.orientation[0].coeffs().data(),
+            .omega = body_.omega[0].data(),
+            .force = body_.force[0].data(),
+            .torque = body_.torque[0].data(),
             .gravity = {g.x(), g.y(), g.z()},
             .kick = h,
             .dt = dt,
@@ -398,44 +397,49 @@ void World::integrate(double dt) {
     std::array<double, 5> s{0, 0, 0, 0, 0};
     const auto step_body = [&](int i) {
       if (fixed_[i]) {
-        velocity_[i] = prescribed_velocity_[i];
-        omega_[i] = prescribed_omega_[i];
+        body_.velocity[i] = body_.prescribed_velocity[i];
+        body_.omega[i] = body_.prescribed_omega[i];
         // Power the moving boundary delivers to the blocks it touches.
-        s[2] -= (contact_force_[i].dot(velocity_[i]) + contact_torque_[i].dot(omega_[i])) * dt;
-        force_[i] = contact_force_[i];
-        torque_[i] = contact_torque_[i];
-        position_[i] += dt * velocity_[i];
-        rotate_prescribed(orientation_[i], omega_[i], dt);
+        s[2] -= (body_.contact_force[i].dot(body_.velocity[i]) + body_.contact_torque[i].dot(body_.omega[i])) * dt;
+        body_.force[i] = body_.contact_force[i];
+        body_.torque[i] = body_.contact_torque[i];
+        body_.position[i] += dt * body_.velocity[i];
+        rotate_prescribed(body_.orientation[i], body_.omega[i], dt);
         return;
       }
-      const Vec3 f_grav = gravity_mass_[i] * g;
-      const Vec3 f_load = (ramped ? load_factor_ * applied_force_[i] : applied_force_[i]) + boundary_force_[i];
-      const Vec3 t_load = (ramped ? load_factor_ * applied_torque_[i] : applied_torque_[i]) + boundary_torque_[i];
+      const Vec3 f_grav = body_.gravity_mass[i] * g;
+      const Vec3 f_load =
+          (ramped ? load_factor_ * body_.applied_force[i] : body_.applied_force[i]) + boundary_force_[i];
+      const Vec3 t_load =
+          (ramped ? load_factor_ * body_.applied_torque[i] : body_.applied_torque[i]) + boundary_torque_[i];
       if (constraint_of_[i] >= 0) {
         step_roller(i, constraints_[static_cast<std::size_t>(constraint_of_[i])], f_grav, f_load, t_load, h, dt, s);
         return;
       }
-      const Vec3 f = f_grav + f_load + contact_force_[i];
-      const Vec3 t = t_load + contact_torque_[i];
-      force_[i] = f;
-      torque_[i] = t;
-      const Vec3 fd = damping_of(f, velocity_[i], alpha, combined), td = damping_of(t, omega_[i], alpha, combined);
+      const Vec3 f = f_grav + f_load + body_.contact_force[i];
+      const Vec3 t = t_load + body_.contact_torque[i];
+      body_.force[i] = f;
+      body_.torque[i] = t;
+      const Vec3 fd = damping_of(f, body_.velocity[i], alpha, combined),
+                 td = damping_of(t, body_.omega[i], alpha, combined);
       // Translation.
-      const Vec3 v_old = velocity_[i];
-      velocity_[i] += (h * inv_mass_[i]) * (f + fd);
-      const Vec3 vbar = 0.5 * (v_old + velocity_[i]);
-      book_translation(s, f_grav, f_load, fd, contact_force_[i], vbar, h);
-      position_[i] += dt * velocity_[i];
+      const Vec3 v_old = body_.velocity[i];
+      body_.velocity[i] += (h * body_.inv_mass[i]) * (f + fd);
+      const Vec3 vbar = 0.5 * (v_old + body_.velocity[i]);
+      book_translation(s, f_grav, f_load, fd, body_.contact_force[i], vbar, h);
+      body_.position[i] += dt * body_.velocity[i];
       // Rotation: kick the world angular momentum, then rotate freely at constant L.
-      const Vec3 L_old = angular_momentum_[i];
-      angular_momentum_[i] += h * (t + td);
-      const Vec3 wbar = angular_velocity_of(orientation_[i], 0.5 * (L_old + angular_momentum_[i]), inertia_[i]);
+      const Vec3 L_old = body_.angular_momentum[i];
+      body_.angular_momentum[i] += h * (t + td);
+      const Vec3 wbar =
+          angular_velocity_of(body_.orientation[i], 0.5 * (L_old + body_.angular_momentum[i]), body_.inertia[i]);
       s[2] += t_load.dot(wbar) * h;
       s[3] += td.dot(wbar) * h;
-      s[4] += contact_torque_[i].dot(wbar) * h;
-      rotate_free_body(orientation_[i], angular_momentum_[i], inertia_[i], dt);
-      omega_[i] = angular_velocity_of(orientation_[i], angular_momentum_[i], inertia_[i]);
-      s[0] += 0.5 * velocity_[i].squaredNorm() / inv_mass_[i] + 0.5 * omega_[i].dot(angular_momentum_[i]);
+      s[4] += body_.contact_torque[i].dot(wbar) * h;
+      rotate_free_body(body_.orientation[i], body_.angular_momentum[i], body_.inertia[i], dt);
+      body_.omega[i] = angular_velocity_of(body_.orientation[i], body_.angular_momentum[i], body_.inertia[i]);
+      s[0] += 0.5 * body_.velocity[i].squaredNorm() / body_.inv_mass[i] +
+          0.5 * body_.omega[i].dot(body_.angular_momentum[i]);
     };
     const int end = std::min(n, (c + 1) * kChunk);
     int i = c * kChunk;
@@ -486,37 +490,38 @@ void World::integrate(double dt) {
 void World::step_roller(BodyId i, const RollerConstraint& c, const Vec3& f_grav, const Vec3& f_load, const Vec3& t_load,
                         double h, double dt, std::array<double, 5>& s) {
   const bool combined = damping_ == DampingKind::Combined;
-  const Vec3 f = c.translation * (f_grav + f_load + contact_force_[i]);
-  force_[i] = f;
-  const Vec3 fd = damping_of(f, velocity_[i], alpha_, combined);
-  const Vec3 v_old = velocity_[i];
-  velocity_[i] = c.translation * (v_old + (h * inv_mass_[i]) * (f + fd));
-  const Vec3 vbar = 0.5 * (v_old + velocity_[i]);
-  book_translation(s, f_grav, f_load, fd, contact_force_[i], vbar, h);
-  position_[i] += dt * velocity_[i];
+  const Vec3 f = c.translation * (f_grav + f_load + body_.contact_force[i]);
+  body_.force[i] = f;
+  const Vec3 fd = damping_of(f, body_.velocity[i], alpha_, combined);
+  const Vec3 v_old = body_.velocity[i];
+  body_.velocity[i] = c.translation * (v_old + (h * body_.inv_mass[i]) * (f + fd));
+  const Vec3 vbar = 0.5 * (v_old + body_.velocity[i]);
+  book_translation(s, f_grav, f_load, fd, body_.contact_force[i], vbar, h);
+  body_.position[i] += dt * body_.velocity[i];
   // Rotation about the fixed axis a only: I_aa dw/dt = T . a, with I_aa = a^T I a, which a rotation about a
   // does not change.
   const Vec3& a = c.axis;
-  const Vec3 t_all = t_load + contact_torque_[i];
+  const Vec3 t_all = t_load + body_.contact_torque[i];
   const Vec3 t = a.dot(t_all) * a;
-  torque_[i] = t;
+  body_.torque[i] = t;
   if (a.isZero()) {
-    omega_[i].setZero();
-    angular_momentum_[i].setZero();
+    body_.omega[i].setZero();
+    body_.angular_momentum[i].setZero();
   } else {
-    const double w_old = omega_[i].dot(a);
-    const Vec3 td = damping_of(t, omega_[i], alpha_, combined);
+    const double w_old = body_.omega[i].dot(a);
+    const Vec3 td = damping_of(t, body_.omega[i], alpha_, combined);
     const double i_aa = a.dot(inertia_world(i) * a);
     const double w = w_old + h * (t + td).dot(a) / i_aa;
     const double wbar = 0.5 * (w_old + w);
     s[2] += t_load.dot(a) * wbar * h;
     s[3] += td.dot(a) * wbar * h;
-    s[4] += contact_torque_[i].dot(a) * wbar * h;
-    omega_[i] = w * a;
-    rotate_prescribed(orientation_[i], omega_[i], dt);
-    angular_momentum_[i] = inertia_world(i) * omega_[i];
+    s[4] += body_.contact_torque[i].dot(a) * wbar * h;
+    body_.omega[i] = w * a;
+    rotate_prescribed(body_.orientation[i], body_.omega[i], dt);
+    body_.angular_momentum[i] = inertia_world(i) * body_.omega[i];
   }
-  s[0] += 0.5 * velocity_[i].squaredNorm() / inv_mass_[i] + 0.5 * omega_[i].dot(angular_momentum_[i]);
+  s[0] +=
+      0.5 * body_.velocity[i].squaredNorm() / body_.inv_mass[i] + 0.5 * body_.omega[i].dot(body_.angular_momentum[i]);
 }
 
 void World::check_stability(double dt) const {
@@ -532,11 +537,11 @@ void World::check_stability(double dt) const {
   double worst_e = -1.0;
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
-    if (!finite(position_[i]) || !finite(velocity_[i]) || !finite(angular_momentum_[i])) {
+    if (!finite(body_.position[i]) || !finite(body_.velocity[i]) || !finite(body_.angular_momentum[i])) {
       worst = i;
       break;
     }
-    const double e = velocity_[i].squaredNorm() + omega_[i].squaredNorm() * radius_[i] * radius_[i];
+    const double e = body_.velocity[i].squaredNorm() + body_.omega[i].squaredNorm() * radius_[i] * radius_[i];
     if (e > worst_e) worst_e = e, worst = i;
   }
   double suggested = 0.5 * dt;
@@ -560,9 +565,10 @@ World::UnbalancedRatios World::unbalanced_ratios() const {
   for (BodyId i = 0; i < body_count(); ++i) {
     if (fixed_[i]) continue;
     fsum += 0.5 *
-        ((gravity_mass_[i] * load_factor_ * gravity_ + load_factor_ * applied_force_[i] + boundary_force_[i]).norm() +
-         contact_force_abs_[i]);
-    const double u = force_[i].norm();
+        ((body_.gravity_mass[i] * load_factor_ * gravity_ + load_factor_ * body_.applied_force[i] + boundary_force_[i])
+             .norm() +
+         body_.contact_force_abs[i]);
+    const double u = body_.force[i].norm();
     usum += u;
     if (u > umax) umax = u, r.worst = i;
     ++count;
@@ -584,34 +590,17 @@ std::uint64_t World::state_hash() const {
     }
   };
   for (BodyId i = 0; i < body_count(); ++i) {
-    mix(position_[i].data(), 3);
-    mix(velocity_[i].data(), 3);
-    mix(angular_momentum_[i].data(), 3);
-    mix(orientation_[i].coeffs().data(), 4);
+    mix(body_.position[i].data(), 3);
+    mix(body_.velocity[i].data(), 3);
+    mix(body_.angular_momentum[i].data(), 3);
+    mix(body_.orientation[i].coeffs().data(), 4);
   }
   return h;
 }
 
 WorldState World::export_state() const {
   WorldState s;
-  s.position = position_;
-  s.velocity = velocity_;
-  s.angular_momentum = angular_momentum_;
-  s.omega = omega_;
-  s.orientation = orientation_;
-  s.force = force_;
-  s.torque = torque_;
-  s.contact_force = contact_force_;
-  s.contact_torque = contact_torque_;
-  s.contact_force_abs = contact_force_abs_;
-  s.inv_mass = inv_mass_;
-  s.inertia = inertia_;
-  s.applied_force = applied_force_;
-  s.applied_torque = applied_torque_;
-  s.prescribed_velocity = prescribed_velocity_;
-  s.prescribed_omega = prescribed_omega_;
-  s.initial_position = initial_position_;
-  s.initial_orientation = initial_orientation_;
+  s.bodies = body_;
   s.gravity = gravity_;
   s.damping = damping_;
   s.alpha = alpha_;
@@ -621,54 +610,17 @@ WorldState World::export_state() const {
   s.local_dissipation = local_dissipation_;
   s.energy_floor = energy_floor_;
   s.boundary_loads = boundary_loads_;
-  s.gravity_mass = gravity_mass_;
   return s;
 }
 
 void World::import_state(const WorldState& s) {
-  const std::size_t n = position_.size();
-  const auto check = [n](std::size_t size, const char* what) {
-    if (size != n)
-      throw InputError(std::string("state array '") + what + "' has " + std::to_string(size) +
+  const std::size_t n = body_.position.size();
+  for_each_field(s.bodies, [n](const char* what, const auto& array) {
+    if (array.size() != n)
+      throw InputError(std::string("state array '") + what + "' has " + std::to_string(array.size()) +
                        " entries, the world has " + std::to_string(n) + " blocks");
-  };
-  check(s.position.size(), "position");
-  check(s.velocity.size(), "velocity");
-  check(s.angular_momentum.size(), "angular_momentum");
-  check(s.omega.size(), "omega");
-  check(s.orientation.size(), "orientation");
-  check(s.force.size(), "force");
-  check(s.torque.size(), "torque");
-  check(s.contact_force.size(), "contact_force");
-  check(s.contact_torque.size(), "contact_torque");
-  check(s.contact_force_abs.size(), "contact_force_abs");
-  check(s.inv_mass.size(), "inv_mass");
-  check(s.inertia.size(), "inertia");
-  check(s.applied_force.size(), "applied_force");
-  check(s.applied_torque.size(), "applied_torque");
-  check(s.prescribed_velocity.size(), "prescribed_velocity");
-  check(s.prescribed_omega.size(), "prescribed_omega");
-  check(s.initial_position.size(), "initial_position");
-  check(s.initial_orientation.size(), "initial_orientation");
-  check(s.gravity_mass.size(), "gravity_mass");
-  position_ = s.position;
-  velocity_ = s.velocity;
-  angular_momentum_ = s.angular_momentum;
-  omega_ = s.omega;
-  orientation_ = s.orientation;
-  force_ = s.force;
-  torque_ = s.torque;
-  contact_force_ = s.contact_force;
-  contact_torque_ = s.contact_torque;
-  contact_force_abs_ = s.contact_force_abs;
-  inv_mass_ = s.inv_mass;
-  inertia_ = s.inertia;
-  applied_force_ = s.applied_force;
-  applied_torque_ = s.applied_torque;
-  prescribed_velocity_ = s.prescribed_velocity;
-  prescribed_omega_ = s.prescribed_omega;
-  initial_position_ = s.initial_position;
-  initial_orientation_ = s.initial_orientation;
+  });
+  body_ = s.bodies;
   gravity_ = s.gravity;
   damping_ = s.damping;
   alpha_ = s.alpha;
@@ -677,7 +629,6 @@ void World::import_state(const WorldState& s) {
   energy_ = s.energy;
   local_dissipation_ = s.local_dissipation;
   energy_floor_ = s.energy_floor;
-  gravity_mass_ = s.gravity_mass;
   set_boundary_loads(s.boundary_loads);  // validated; their resultants are recomputed by the next step
 }
 
@@ -693,8 +644,8 @@ std::uint64_t World::geometry_hash() const {
   for (BodyId i = 0; i < body_count(); ++i) {
     mix(&mass_[i], sizeof(double));
     mix(&fixed_[i], 1);
-    mix(initial_position_[i].data(), 3 * sizeof(double));
-    mix(initial_orientation_[i].coeffs().data(), 4 * sizeof(double));
+    mix(body_.initial_position[i].data(), 3 * sizeof(double));
+    mix(body_.initial_orientation[i].coeffs().data(), 4 * sizeof(double));
     for (const Vec3& v : local_shape_[i].vertices()) mix(v.data(), 3 * sizeof(double));
     if (constraint_of_[i] >= 0) {  // roller boundaries (a world without them hashes as before they existed)
       const RollerConstraint& c = constraints_[static_cast<std::size_t>(constraint_of_[i])];

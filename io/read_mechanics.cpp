@@ -8,6 +8,7 @@
 #include <string>
 
 #include "contact/settings.hpp"
+#include "core/simd/dispatch.hpp"
 #include "engine/scene.hpp"
 #include "io/read_sections.hpp"
 #include "joints/joint_law.hpp"
@@ -21,7 +22,7 @@ const Range kPositive = Range::positive();
 const Range kNonNegative = Range::non_negative();
 
 void read_joint(CaseTable& t, joints::JointSettings& j) {
-  j.model = t.choice("model", j.model, {"coulomb", "barton_bandis", "continuously_yielding"});
+  j.model = t.choice("model", j.model, {"coulomb", "barton_bandis", "continuously_yielding", "bandis_coulomb"});
   j.normal_stiffness = t.number("normal_stiffness", j.normal_stiffness, kPositive);
   j.shear_stiffness = t.number("shear_stiffness", j.shear_stiffness, kPositive);
   j.friction_angle = t.number("friction_angle", j.friction_angle, kAngle);
@@ -234,6 +235,11 @@ void read_mechanics(CaseTable& t, engine::MechanicsSettings& m) {
   m.step_motion_limit = t.number("step_motion_limit", m.step_motion_limit, Range::closed(0.0, 10.0));
   m.penetration_limit = t.number("penetration_limit", m.penetration_limit, Range{0.0, 10.0, true, false});
   m.initial_overlap_limit = t.number("initial_overlap_limit", m.initial_overlap_limit, Range{0.0, 10.0, true, false});
+  m.simd_lanes = static_cast<int>(t.integer("simd_lanes", m.simd_lanes, 0, 8));
+  if (!simd::valid_lanes(m.simd_lanes))
+    throw t.error(
+        "simd_lanes",
+        "expected 0 (the widest the CPU runs), 1 (the scalar path), 4 or 8, got " + std::to_string(m.simd_lanes));
 }
 
 void read_contact(CaseTable& t, contact::ContactSettings& c) {

@@ -1,6 +1,6 @@
 #pragma once
 /// Internal to contact/: the AVX2 kernels of the common-plane search (contact/common_plane_avx2.cpp), each
-/// bitwise the scalar loop it replaces. Callers check cpu_has_avx2() first.
+/// bitwise the scalar loop it replaces. Callers check simd::runs(lanes, 4) first.
 #include <cstdint>
 
 #include "contact/shape.hpp"
@@ -8,11 +8,6 @@
 namespace talus::contact::detail {
 
 #if defined(__x86_64__)
-/// Whether the CPU runs AVX2 (checked once).
-inline bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 /// lo[f] = min over the vertices v of `other` of n_f . v for each face f of `faces` (at most 8), four faces
 /// per AVX2 register: the products and sums of Vec3::dot in its order and the minima in vertex order, as
 /// `lo = std::min(lo, n.dot(v))` does (_mm256_min_pd(h, lo) is h < lo ? h : lo), so bitwise the scalar
