@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -81,6 +82,11 @@ struct RunContext {
   std::filesystem::path restart_from{};     ///< checkpoint to continue from; empty = start afresh
   const std::atomic<bool>* stop = nullptr;  ///< raised by SIGINT / SIGTERM: checkpoint and stop
   bool interrupted = false;                 ///< set by a stage that stopped on `stop`
+  /// Set by the "keyblock" stage when it screened a cut model: the blocks it flags for a dynamic check
+  /// (keyblock::Screen::dynamic_check), read by "mechanics" to warn when one of them is fixed.
+  std::optional<std::vector<int>> keyblock_flagged{};
+  /// Warnings of summary["warnings"] already printed on stderr (warn_now); the CLI prints the rest at the end.
+  std::size_t* warnings_printed = nullptr;
   // ---- what the mechanics stage leaves for callers that read it after the stage (Python bindings) ----
   std::optional<engine::World> world{};                 ///< the world at the end of the run, contacts installed
   std::optional<engine::RunReport> mechanics_report{};  ///< its run report (history records)
@@ -96,6 +102,9 @@ struct RunContext {
 
 /// Stages that run on every rank of a distributed run; the others run on rank 0 while the rest wait.
 bool runs_on_every_rank(const std::string& stage);
+/// Adds `message` to the summary's warnings and prints every warning not yet printed on stderr at once
+/// ("talus: warning: ..."), for what the user should know before a long run goes on.
+void warn_now(RunContext& ctx, const std::string& message);
 
 using StageFunction = std::function<void(RunContext&)>;
 

@@ -293,6 +293,9 @@ Model assemble_cut(const ModelSettings& s, std::vector<CutShare> shares) {
       detail::set_face_fractions(p, model.fractures);
       blocks.push_back(std::move(p));
     }
+    if (blocks.empty())
+      throw InputError("", 0, "domain.tunnel",
+                       "the tunnel removes the whole domain: its section is larger than the domain's cross-section");
   }
   double seconds = 0;
   for (const CutShare& c : shares) seconds = std::max(seconds, c.seconds);

@@ -661,6 +661,10 @@ Model cut(const ModelSettings& s, std::uint64_t seed) {
     const detail::Excavation e(tunnel_planes(*s.domain.tunnel), FaceOrigin::Excavation, cutter.tolerance());
     model.stats.excavated_volume = excavate(blocks, e, cutter);
     check(model.stats.excavated_volume > 0, "domain.tunnel.center", "the tunnel does not pass through the domain");
+    check(!blocks.empty(), "domain.tunnel",
+          "the tunnel removes the whole domain (excavated " + std::to_string(model.stats.excavated_volume) +
+              " m^3 of " + std::to_string(model.stats.intact_volume) +
+              " m^3): its section is larger than the domain's cross-section");
   }
   for (Polyhedron& b : blocks) detail::set_face_fractions(b, model.fractures);
   detail::finish_model(model, std::move(blocks), cutter, clock.seconds());

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <Eigen/Eigenvalues>
+#include <string>
 
 #include "contact/manifold.hpp"
 
@@ -14,7 +15,9 @@ namespace {
 constexpr double kTensionRangeFactor = 2.0;
 
 /// True for a model whose normal stiffness is the hyperbola's (its initial stiffness enters the time step).
-bool uses_hyperbola(const joints::JointSettings& j) { return j.model == "barton_bandis" || j.model == "bandis_coulomb"; }
+bool uses_hyperbola(const joints::JointSettings& j) {
+  return j.model == "barton_bandis" || j.model == "bandis_coulomb";
+}
 
 }  // namespace
 
@@ -73,6 +76,30 @@ int ContactLaws::law_of(BodyId a, BodyId b, std::uint64_t feature) const {
 /// kTensionRangeFactor x the largest (T + sigma_0) / kn over the laws in use, T the tensile strength, kn the
 /// normal stiffness and sigma_0 the largest compression of the initial stress (which shifts the opening at
 /// failure). A contact lost by detection earlier would drop its tension without failing.
+void ContactLaws::replace(const joints::JointSettings& joint,
+                          const std::vector<joints::JointSettings>& fracture_joint) {
+  std::vector<joints::JointLaw> laws{joints::make_joint_law(joint)};
+  for (const joints::JointSettings& j : fracture_joint) {
+    laws.push_back(joints::make_joint_law(j));
+    laws.push_back(joints::make_bridge_law(j));
+  }
+  if (laws.size() != laws_.size())
+    throw InputError("replace_laws: " + std::to_string(laws.size()) + " laws for a table of " +
+                     std::to_string(laws_.size()));
+  joints::ContactKinematics unit;
+  unit.area = 1.0;
+  for (std::size_t k = 0; k < laws.size(); ++k) {
+    const joints::ContactStiffness a = joints::stiffness(laws[k], unit, joints::ContactHistory{});
+    const joints::ContactStiffness b = joints::stiffness(laws_[k], unit, joints::ContactHistory{});
+    const joints::LawTraits t = joints::traits(laws[k]);
+    if (laws[k].index() != laws_[k].index() || a.normal != b.normal || a.shear != b.shear ||
+        (t.uses_area && !t.carries_tension) != (tension_free_[k] != 0))
+      throw InputError("replace_laws: law " + std::to_string(k) + " differs in kind, stiffness or tension");
+  }
+  laws_ = std::move(laws);
+  coulomb_ = joints::LinearCoulombTable(laws_);
+}
+
 double ContactLaws::tension_range(const World& world, const ContactModelSettings& s) {
   double sigma0 = 0.0;
   if (s.initial_stress)

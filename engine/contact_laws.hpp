@@ -40,6 +40,11 @@ class ContactLaws {
   /// laws of `settings` on the faces of `world`; see the definition).
   static double tension_range(const World& world, const ContactModelSettings& settings);
 
+  /// Replaces the laws by those of `joint` and `fracture_joint` (as ContactModelSettings); the face laws and the
+  /// stiffness scale stay. Throws InputError unless each new law matches the old one in kind, stiffness per area
+  /// and tension (ContactModel::replace_laws).
+  void replace(const joints::JointSettings& joint, const std::vector<joints::JointSettings>& fracture_joint);
+
  private:
   std::vector<joints::JointLaw> laws_;  // [0] = [joint], then per fracture: joint law, bridge law
   std::vector<std::uint8_t> uses_area_, tension_free_, vector_kernel_;

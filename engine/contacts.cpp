@@ -192,6 +192,16 @@ void ContactModel::classify_pair(const World& world, std::size_t k) {
   gather_.classify(store_, laws_, pairs, k);
 }
 
+void ContactModel::replace_laws(const joints::JointSettings& joint,
+                                const std::vector<joints::JointSettings>& fracture_joint) {
+  if (fracture_joint.size() != settings_.fracture_joint.size())
+    throw InputError("replace_laws: " + std::to_string(fracture_joint.size()) + " fracture laws for a model of " +
+                     std::to_string(settings_.fracture_joint.size()));
+  laws_.replace(joint, fracture_joint);
+  settings_.joint = joint;
+  settings_.fracture_joint = fracture_joint;
+}
+
 ContactModel* install_contacts(World& world, const ContactModelSettings& settings) {
   auto model = std::make_unique<ContactModel>(world, settings);
   ContactModel* raw = model.get();

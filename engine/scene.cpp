@@ -86,21 +86,33 @@ World build_world(const std::vector<BlockSettings>& blocks, const RockSettings& 
   return w;
 }
 
-World build_world(const blocks::Model& model, const RockSettings& rock, const Vec3& gravity) {
+World build_world(const blocks::Model& model, const RockSettings& rock, const Vec3& gravity,
+                  const BlockConditions& conditions) {
+  if (conditions.fixed.size() != model.blocks.size() || conditions.roller_normals.size() != model.blocks.size())
+    throw InputError("boundary conditions given for " + std::to_string(conditions.fixed.size()) +
+                     " blocks, the model has " + std::to_string(model.blocks.size()));
   World w(gravity);
   for (std::size_t i = 0; i < model.blocks.size(); ++i) {
     BodyDefinition d;
     d.shape = model.blocks[i];
     d.density = rock.density;
     d.name = "block" + std::to_string(i);
-    // The rock mass continues beyond the base and the sides of the domain: a block with a domain face that
-    // does not face upwards (outward normal z < 0.5) is held fixed; blocks bounded only by fractures,
-    // excavations and the ground surface are free.
-    for (const blocks::Face& f : d.shape.faces())
-      if (f.origin == blocks::FaceOrigin::Domain && f.plane.normal.z() < 0.5) d.fixed = true;
+    d.fixed = conditions.fixed[i] != 0;
+    d.roller_normals = conditions.roller_normals[i];
     w.add_body(d);
   }
   return w;
+}
+
+BoundaryFaceLoad face_load(const BoundarySettings& b, BodyId body, int face) {
+  BoundaryFaceLoad l;
+  l.body = body;
+  l.face = face;
+  l.kind = b.kind;
+  l.traction = b.traction;
+  l.pressure = b.pressure;
+  l.stress = b.stress;
+  return l;
 }
 
 std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
@@ -124,14 +136,7 @@ std::vector<BoundaryFaceLoad> select_boundary_faces(const World& world,
             break;
           }
         if (!in_plane) continue;
-        BoundaryFaceLoad l;
-        l.body = i;
-        l.face = static_cast<int>(f);
-        l.kind = b.kind;
-        l.traction = b.traction;
-        l.pressure = b.pressure;
-        l.stress = b.stress;
-        loads.push_back(l);
+        loads.push_back(face_load(b, i, static_cast<int>(f)));
         ++selected;
       }
     }

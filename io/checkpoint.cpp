@@ -351,6 +351,8 @@ void write_run(const h5::Group& g, const engine::RunReport& r, std::int64_t next
   g.set_attribute("critical_body", std::int64_t{r.critical.body});
   g.set_attribute("critical_rotational", std::int64_t{r.critical.rotational});
   g.set_attribute("next_snapshot", next_snapshot);
+  g.set_attribute("elastic_steps", r.elastic_steps);
+  g.set_attribute("elastic_converged", std::int64_t{r.elastic_converged});
   std::vector<std::int64_t> step;
   std::vector<double> rows;
   for (const engine::HistoryRecord& h : r.history) {
@@ -372,6 +374,8 @@ engine::RunReport read_run(const h5::Group& g, std::int64_t& next_snapshot) {
   r.critical.body = static_cast<BodyId>(g.attribute_int("critical_body"));
   r.critical.rotational = g.attribute_int("critical_rotational") != 0;
   next_snapshot = g.attribute_int("next_snapshot");
+  r.elastic_steps = g.attribute_int("elastic_steps");
+  r.elastic_converged = g.attribute_int("elastic_converged") != 0;
   const std::vector<std::int64_t> step = get_ints(g, "history_step");
   const std::vector<double> rows = get_doubles(g, "history", kHistoryColumns);
   if (rows.size() != step.size() * kHistoryColumns) bad(g, "history", "does not match history_step");

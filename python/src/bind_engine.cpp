@@ -88,7 +88,8 @@ py::dict report_dict(const engine::RunReport& r) {
   d["time"] = r.time;
   d["dt"] = r.dt;
   d["critical"] = critical_dict(r.critical);
-  d["converged"] = r.converged;
+  d["converged"] = r.converged;        // relaxations
+  d["time_reached"] = r.time_reached;  // dynamic runs
   d["ratio_max"] = r.ratio_max;
   d["ratio_mean"] = r.ratio_mean;
   d["stop_reason"] = r.stop_reason;
@@ -229,14 +230,17 @@ Raises InputError for a body without volume or a non-positive density.)doc")
             const engine::MechanicsSettings& ms = c.mechanics;
             if (!model && ms.blocks.empty())
               throw InputError(c.file, 0, "block", "World.from_case needs blocks: give [[block]] tables or a model");
-            auto w = std::make_unique<World>(model ? engine::build_world(*model, c.rock, ms.gravity)
-                                                   : engine::build_world(ms.blocks, c.rock, ms.gravity));
+            auto w =
+                std::make_unique<World>(model ? engine::build_world(*model, c.rock, ms.gravity,
+                                                                    engine::assign_boundary_conditions(
+                                                                        *model, c.model.domain, ms.boundary_conditions))
+                                              : engine::build_world(ms.blocks, c.rock, ms.gravity));
             engine::install_contacts(*w, app::contact_settings(c, model));
             return w;
           },
           py::arg("case"), py::arg("model") = nullptr, R"doc(
-The world the 'mechanics' stage builds: from `model` (a cut Model; blocks with a domain face whose
-outward normal has z < 0.5 are fixed) or from the case's [[block]]s, with the contacts of [contact] and
+The world the 'mechanics' stage builds: from `model` (a cut Model, with the case's [boundary_conditions]:
+by default the blocks on the base fixed, those on the sides rollers) or from the case's [[block]]s, with the contacts of [contact] and
 [joint] installed (per fracture the joint set's overrides).)doc")
       .def(
           "install_contacts",

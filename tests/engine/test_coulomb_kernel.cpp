@@ -37,7 +37,8 @@ Outcome relax(const joints::JointSettings& joint, int simd_lanes, int steps) {
   ContactModelSettings cs = scenes::rock_mass_contacts(1e-3);
   cs.joint = joint;
   ContactModel* c = install_contacts(w, cs);
-  MechanicsSettings m;  // relax, local damping 0.8
+  MechanicsSettings m;  // relax, local damping 0.8, gravity at once (the joints must slip)
+  m.initialisation = Initialisation::None;
   m.max_steps = 1;
   Outcome out;
   for (int k = 0; k < steps; ++k) {

@@ -12,6 +12,7 @@ from conftest import case_path, cli_summary, comparable
 
 SLOPE = case_path("slope_planar.toml")
 SCREEN = case_path("keyblock/slope_screen.toml")
+KEYBLOCK_ONLY = 'case.stages=["cut", "keyblock"]'  # the screen case without its mechanics stage
 
 
 def h5_datasets(path: Path) -> dict:
@@ -140,8 +141,8 @@ def test_sub_contacts_shapes_and_units(slope_runs):
 
 
 def test_keyblock_stage_matches_the_cli(tmp_path):
-    cli = cli_summary(SCREEN, tmp_path / "cli")
-    run = talus.run(SCREEN, out=tmp_path / "py", threads=1, progress=False)
+    cli = cli_summary(SCREEN, tmp_path / "cli", KEYBLOCK_ONLY)
+    run = talus.run(SCREEN, [KEYBLOCK_ONLY], out=tmp_path / "py", threads=1, progress=False)
     assert comparable(run.summary) == comparable(cli)
     kb = run.keyblock
     screen = cli["keyblock"]["screen"]
@@ -165,7 +166,7 @@ def test_bad_stage_and_rerun_are_input_errors(tmp_path):
     with pytest.raises(talus.InputError, match="already ran"):
         run.run_stage("cut")
     with pytest.raises(talus.InputError) as err:
-        talus.Run(talus.load_case(SCREEN), out=tmp_path / "x", restart=tmp_path / "none.h5")
+        talus.Run(talus.load_case(SCREEN, [KEYBLOCK_ONLY]), out=tmp_path / "x", restart=tmp_path / "none.h5")
     assert err.value.key == "stages"
 
 
